@@ -1,0 +1,5 @@
+//! LIBERO BDDL: parser, printer and validator.
+
+mod vocabulary;
+
+pub use vocabulary::{CategoryRole, Vocabulary};
