@@ -1,1 +1,42 @@
-fn main() {}
+//! The `cerebra` command: argument parsing, printing and exit codes. No domain logic lives here.
+
+mod commands;
+mod output;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Cerebra: the RoboCerebra benchmark for long-horizon manipulation, on MuJoCo with LIBERO's assets.
+#[derive(Debug, Parser)]
+#[command(name = "cerebra", version, about, propagate_version = true)]
+struct Cli {
+    /// Hide progress bars (also when stderr is not a terminal or with JSON output).
+    #[arg(long, global = true, env = "CEREBRA_NO_PROGRESS")]
+    no_progress: bool,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Report what is installed where, versions, and whether an offscreen frame renders.
+    Doctor(commands::doctor::Args),
+    /// Check and format LIBERO BDDL task files.
+    #[command(subcommand)]
+    Bddl(commands::bddl::Cmd),
+    /// Browse the LIBERO asset catalog.
+    #[command(subcommand)]
+    Assets(commands::assets::Cmd),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let global = output::Global { no_progress: cli.no_progress };
+    let result = match cli.command {
+        Command::Doctor(args) => commands::doctor::run(&global, args),
+        Command::Bddl(cmd) => commands::bddl::run(&global, cmd),
+        Command::Assets(cmd) => commands::assets::run(&global, cmd),
+    };
+    output::exit(result)
+}

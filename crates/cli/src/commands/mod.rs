@@ -1,0 +1,5 @@
+//! One module per command group.
+
+pub mod assets;
+pub mod bddl;
+pub mod doctor;
