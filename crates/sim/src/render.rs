@@ -1,0 +1,244 @@
+//! Offscreen rendering through MuJoCo's renderer on EGL.
+
+use std::time::Instant;
+
+use mujoco_rs::prelude::{MjModel, MjvCamera};
+use mujoco_rs::renderer::MjRenderer;
+
+use crate::{Model, ObjKind, Sim, SimError};
+
+/// Rendering quality. MuJoCo reads these from the model's `<visual><quality>` when the GL
+/// context is made, so each [`Renderer`] carries its own copy of the visual settings.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RenderSettings {
+    /// Shadow map size in texels; 0 turns shadows off. LIBERO/robosuite use MuJoCo's 4096.
+    pub shadow_size: u32,
+    /// Multisampling samples for the offscreen buffer; 0 turns MSAA off. MuJoCo's default is 4.
+    pub offscreen_samples: u32,
+}
+
+impl RenderSettings {
+    /// Fast: no shadows, no multisampling (the default here; 10–20× faster on software GL).
+    pub fn fast() -> RenderSettings {
+        RenderSettings {
+            shadow_size: 0,
+            offscreen_samples: 0,
+        }
+    }
+    /// What LIBERO renders with: MuJoCo's defaults (shadow map 4096, 4× multisampling).
+    pub fn libero() -> RenderSettings {
+        RenderSettings {
+            shadow_size: 4096,
+            offscreen_samples: 4,
+        }
+    }
+}
+
+impl Default for RenderSettings {
+    fn default() -> Self {
+        RenderSettings::fast()
+    }
+}
+
+/// An offscreen renderer bound to one model layout, one image size and one GL context.
+///
+/// Not `Send`: create one per thread, inside the thread that uses it.
+pub struct Renderer {
+    inner: MjRenderer,
+    width: usize,
+    height: usize,
+    ncam: usize,
+    // The copy of the model whose visual settings made the GL context.
+    _vis_model: MjModel,
+}
+
+impl std::fmt::Debug for Renderer {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Renderer")
+            .field("width", &self.width)
+            .field("height", &self.height)
+            .finish_non_exhaustive()
+    }
+}
+
+impl Renderer {
+    /// Creates a renderer of `width`×`height` pixels (each 1..=4096) for `model`.
+    pub fn new(
+        model: &Model,
+        width: usize,
+        height: usize,
+        settings: RenderSettings,
+        depth: bool,
+    ) -> Result<Renderer, SimError> {
+        if width == 0 || height == 0 || width > 4096 || height > 4096 {
+            return Err(SimError::ImageSize {
+                width,
+                height,
+                reason: "each side must be between 1 and 4096",
+            });
+        }
+        let mut vis_model: MjModel = (*model.raw).clone();
+        {
+            let vis = vis_model.vis_mut();
+            vis.quality.shadowsize = settings.shadow_size as i32;
+            vis.quality.offsamples = settings.offscreen_samples as i32;
+            vis.global.offwidth = vis.global.offwidth.max(width as i32);
+            vis.global.offheight = vis.global.offheight.max(height as i32);
+        }
+        let inner = MjRenderer::builder()
+            .width(width as u32)
+            .height(height as u32)
+            .rgb(true)
+            .depth(depth)
+            .build(&vis_model)
+            .map_err(|e| SimError::Render {
+                message: format!("{e}"),
+            })?;
+        Ok(Renderer {
+            inner,
+            width,
+            height,
+            ncam: model.ncam(),
+            _vis_model: vis_model,
+        })
+    }
+
+    /// Image width in pixels.
+    pub fn width(&self) -> usize {
+        self.width
+    }
+    /// Image height in pixels.
+    pub fn height(&self) -> usize {
+        self.height
+    }
+
+    /// Renders the current state of `sim` from the fixed camera `camera` (an id from
+    /// [`Model::require`] with [`ObjKind::Camera`]). Afterwards [`Renderer::rgb`] holds the
+    /// image, top row first.
+    pub fn render(&mut self, sim: &mut Sim, camera: usize) -> Result<(), SimError> {
+        if camera >= self.ncam || camera >= sim.model().ncam() {
+            return Err(SimError::UnknownName {
+                kind: ObjKind::Camera.word(),
+                name: format!("#{camera}"),
+            });
+        }
+        self.inner.set_camera(MjvCamera::new_fixed(camera));
+        self.inner
+            .sync_data(sim.raw_data_mut())
+            .map_err(|e| SimError::Render {
+                message: format!("{e}"),
+            })?;
+        self.inner.render().map_err(|e| SimError::Render {
+            message: format!("{e}"),
+        })
+    }
+
+    /// The last RGB image, `height × width × 3` bytes, **top row first** (image order).
+    /// LIBERO's observations are bottom row first; see [`flip_rows`].
+    pub fn rgb(&self) -> &[u8] {
+        self.inner.rgb_flat().unwrap_or(&[])
+    }
+
+    /// The last depth image in metres, `height × width`, top row first (empty if depth is off).
+    pub fn depth(&self) -> &[f32] {
+        self.inner.depth_flat().unwrap_or(&[])
+    }
+}
+
+/// Flips an image vertically in place (`row_len` elements per row). Converts between image
+/// order (top row first) and OpenGL order (bottom row first, LIBERO's convention).
+pub fn flip_rows<T: Copy>(pixels: &mut [T], row_len: usize) {
+    if row_len == 0 {
+        return;
+    }
+    let rows = pixels.len() / row_len;
+    for r in 0..rows / 2 {
+        let (a, b) = pixels.split_at_mut((rows - 1 - r) * row_len);
+        a[r * row_len..(r + 1) * row_len].swap_with_slice(&mut b[..row_len]);
+    }
+}
+
+/// What [`render_check`] found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RenderReport {
+    /// Image width.
+    pub width: usize,
+    /// Image height.
+    pub height: usize,
+    /// Mean of all RGB bytes of the frame (0–255); a black frame means rendering is broken.
+    pub mean_pixel: f64,
+    /// The GL driver library the process loaded (from `/proc/self/maps`), if it can be told.
+    pub gl_renderer: Option<String>,
+    /// Wall time to create the context and draw one frame, in milliseconds.
+    pub elapsed_ms: f64,
+}
+
+const CHECK_XML: &str = r#"<mujoco model="render_check">
+  <visual><global offwidth="1024" offheight="1024"/><quality shadowsize="0" offsamples="0"/></visual>
+  <worldbody>
+    <light pos="0 0 3" dir="0 0 -1"/>
+    <camera name="front" pos="0 -1.5 0.6" xyaxes="1 0 0 0 0.37 0.93"/>
+    <geom type="plane" size="2 2 0.1" rgba="0.5 0.5 0.5 1"/>
+    <geom type="box" size="0.2 0.2 0.2" pos="0 0 0.2" rgba="0.9 0.2 0.2 1"/>
+  </worldbody>
+</mujoco>"#;
+
+/// Compiles a tiny built-in scene, renders one RGB frame offscreen through EGL and reports
+/// on it. This is what `cerebra doctor` calls to tell whether rendering works here.
+pub fn render_check(width: usize, height: usize) -> Result<RenderReport, SimError> {
+    let start = Instant::now();
+    let model = Model::from_xml_str(CHECK_XML)?;
+    let mut sim = Sim::new(&model)?;
+    let camera = model.require(ObjKind::Camera, "front")?;
+    let mut renderer = Renderer::new(&model, width, height, RenderSettings::fast(), false)?;
+    renderer.render(&mut sim, camera)?;
+    let rgb = renderer.rgb();
+    let mean_pixel = if rgb.is_empty() {
+        0.0
+    } else {
+        rgb.iter().map(|&b| b as f64).sum::<f64>() / rgb.len() as f64
+    };
+    Ok(RenderReport {
+        width,
+        height,
+        mean_pixel,
+        gl_renderer: gl_library(),
+        elapsed_ms: start.elapsed().as_secs_f64() * 1e3,
+    })
+}
+
+/// Names the GL driver loaded into this process, by looking at its memory maps.
+fn gl_library() -> Option<String> {
+    let maps = std::fs::read_to_string("/proc/self/maps").ok()?;
+    let known = [
+        ("libEGL_nvidia", "NVIDIA EGL"),
+        ("swrast_dri", "Mesa llvmpipe (software)"),
+        ("libgallium", "Mesa gallium"),
+        ("radeonsi_dri", "Mesa radeonsi"),
+        ("iris_dri", "Mesa iris"),
+        ("libEGL_mesa", "Mesa EGL"),
+    ];
+    known
+        .iter()
+        .find(|(lib, _)| maps.contains(lib))
+        .map(|(_, name)| name.to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn flip_rows_swaps_top_and_bottom() {
+        let mut px = vec![1, 1, 2, 2, 3, 3];
+        flip_rows(&mut px, 2);
+        assert_eq!(px, vec![3, 3, 2, 2, 1, 1]);
+    }
+
+    #[test]
+    fn render_check_draws_a_frame() {
+        let r = render_check(64, 48).expect("offscreen EGL rendering should work here");
+        assert_eq!((r.width, r.height), (64, 48));
+        assert!(r.mean_pixel > 5.0, "frame is black: {r:?}");
+    }
+}

@@ -1,0 +1,36 @@
+#!/bin/bash
+# Builds the throw-away reference virtualenv used to dump LIBERO's own numbers.
+# Lives outside the repository. Pinned: robosuite 1.4.1, hf-libero 0.1.4 (no deps),
+# mujoco 3.2.7 (robosuite 1.4.1 does not run on 3.17), numpy<2, bddl 1.0.1.
+# Assets are not installed into the venv: the package's assets dir is linked to
+# the setup cache ($CEREBRA_HOME/libero/assets), which holds LIBERO's tree byte for byte.
+set -euo pipefail
+CEREBRA_HOME=${CEREBRA_HOME:-$HOME/.cache/cerebra}
+REF=${CEREBRA_REF:-$HOME/.cache/cerebra-ref}
+WHEELS=${CEREBRA_WHEELS:-/tmp/wheels}
+VENV=$REF/venv
+PY=${PYTHON:-python3.11}
+mkdir -p "$REF"
+if [ ! -x "$VENV/bin/python" ]; then
+  "$PY" -m venv "$VENV"
+fi
+P=$VENV/bin/pip
+"$P" install --quiet --upgrade "pip<25"
+"$P" install --quiet \
+  "numpy==1.26.4" "mujoco==3.2.7" "scipy==1.11.4" "numba==0.59.1" "Pillow==10.3.0" \
+  "opencv-python-headless==4.9.0.80" "termcolor==2.4.0" "bddl==1.0.1" "PyYAML==6.0.1" \
+  "gymnasium==0.29.1" "easydict==1.13" "future==1.0.0" "cloudpickle==3.0.0"
+# robosuite and LIBERO themselves, without their (heavy, unused) dependency lists.
+"$P" install --quiet --no-deps --no-index --find-links "$WHEELS" "robosuite==1.4.1" "hf-libero==0.1.4"
+SITE=$("$VENV/bin/python" -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')
+ln -sfn "$CEREBRA_HOME/libero/assets" "$SITE/libero/libero/assets"
+# LIBERO asks interactively for a config on first import; write one.
+mkdir -p "$REF/libero-config"
+cat > "$REF/libero-config/config.yaml" <<YAML
+benchmark_root: $SITE/libero/libero
+bddl_files: $CEREBRA_HOME/libero/bddl_files
+init_states: $CEREBRA_HOME/libero/init_files
+datasets: $REF/datasets
+assets: $CEREBRA_HOME/libero/assets
+YAML
+echo "reference venv ready: $VENV (LIBERO_CONFIG_PATH=$REF/libero-config)"
