@@ -271,27 +271,34 @@ impl Catalog {
         entry.file.as_ref().map(|rel| self.assets_dir.join(rel))
     }
 
-    /// Close matches for an unknown name, best first (at most 5): small edit distance, or one name
-    /// containing the other.
+    /// Close matches for an unknown name, best first (at most 5): a small edit distance, one name containing
+    /// the other, or every `_`-separated word of the query appearing in the candidate (`akita_bowl` →
+    /// `akita_black_bowl`). Word and containment matches rank first, then by edit distance.
     pub fn suggest(&self, name: &str) -> Vec<String> {
         let query = name.trim().to_ascii_lowercase();
         if query.is_empty() {
             return Vec::new();
         }
         let limit = (query.chars().count() / 3).max(2);
-        let mut scored: Vec<(usize, &str)> = self
+        let query_words: Vec<&str> = query.split('_').filter(|w| !w.is_empty()).collect();
+        let mut scored: Vec<(u8, usize, &str)> = self
             .index
             .keys()
             .filter_map(|candidate| {
                 let d = edit_distance(&query, candidate);
                 let contains = query.len() >= 3
                     && (candidate.contains(&query) || query.contains(candidate.as_str()));
-                (d <= limit || contains).then_some((d, candidate.as_str()))
+                let words = !query_words.is_empty()
+                    && query_words
+                        .iter()
+                        .all(|w| candidate.split('_').any(|c| c == *w));
+                let tier = if contains || words { 0 } else { 1 };
+                (tier == 0 || d <= limit).then_some((tier, d, candidate.as_str()))
             })
             .collect();
         scored.sort();
         let mut out: Vec<String> = Vec::new();
-        for (_, candidate) in scored {
+        for (_, _, candidate) in scored {
             let canonical = self.get(candidate).map_or(candidate, |e| e.name.as_str());
             if canonical != query && !out.iter().any(|o| o == canonical) {
                 out.push(canonical.to_owned());
