@@ -69,6 +69,7 @@ mod number;
 mod parser;
 mod printer;
 mod span;
+mod validate;
 mod vocabulary;
 
 pub use ast::{
@@ -80,4 +81,5 @@ pub use diagnostic::{Diagnostic, ParseError, Severity};
 pub use parser::parse;
 pub use printer::{Case, PrintOptions, print, print_with};
 pub use span::Span;
+pub use validate::{PREDICATES, validate};
 pub use vocabulary::{CategoryRole, Vocabulary};
