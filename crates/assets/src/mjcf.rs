@@ -70,6 +70,11 @@ pub struct Site {
     pub pos: [f64; 3],
     /// Orientation in the parent body's frame, **wxyz** (default 1 0 0 0).
     pub quat_wxyz: [f64; 4],
+    /// Position in the frame of the object's root body (`object`, which becomes `{instance}_main`): the
+    /// body chain's `pos`/`quat` composed with the site's own, at joint positions 0. Metres.
+    pub pos_in_object: [f64; 3],
+    /// Orientation in the frame of the object's root body, **wxyz**, at joint positions 0.
+    pub quat_in_object_wxyz: [f64; 4],
     /// Name of the body that holds the site (`"object"` is the object's root body, renamed `main` in a scene);
     /// empty when that body is unnamed.
     pub body: String,
@@ -226,12 +231,16 @@ pub fn parse_object_mjcf(text: &str, path: &Path) -> Result<MjcfFacts> {
                         .collect()
                 })
                 .unwrap_or_default();
+            let (pos_in_object, quat_in_object) = frame_in_object(node, pos, quat)
+                .map_err(|v| bad(format!("bad body pose {v:?} above {name:?}")))?;
             sites.push(Site {
                 name: name.to_owned(),
                 site_type: SiteType::parse(node.attribute("type")),
                 size,
                 pos,
                 quat_wxyz: quat,
+                pos_in_object,
+                quat_in_object_wxyz: quat_in_object,
                 body: body_name,
                 joints: joints_here,
             });
@@ -300,6 +309,60 @@ pub fn check_mjcf_file(path: &Path) -> Result<()> {
     Ok(())
 }
 
+/// Composes the poses of the bodies between the object's root body and `node` (exclusive) with the pose
+/// `(pos, quat)` that `node` has in its parent. Outside an `object` body, the chain goes up to `worldbody`.
+fn frame_in_object(
+    node: roxmltree::Node<'_, '_>,
+    pos: [f64; 3],
+    quat: [f64; 4],
+) -> std::result::Result<([f64; 3], [f64; 4]), String> {
+    let (mut p, mut q) = (pos, quat);
+    let mut cur = node.parent_element();
+    while let Some(body) =
+        cur.filter(|b| b.has_tag_name("body") && b.attribute("name") != Some("object"))
+    {
+        let bp = vec3(body.attribute("pos"), [0.0; 3])?;
+        let bq = match body.attribute("quat") {
+            None => [1.0, 0.0, 0.0, 0.0],
+            Some(t) => fixed::<4>(t)?,
+        };
+        let bq = normalized(bq);
+        let r = rotate(bq, p);
+        p = [bp[0] + r[0], bp[1] + r[1], bp[2] + r[2]];
+        q = quat_mul(bq, q);
+        cur = body.parent_element();
+    }
+    Ok((p, normalized(q)))
+}
+
+fn normalized(q: [f64; 4]) -> [f64; 4] {
+    let n = q.iter().map(|x| x * x).sum::<f64>().sqrt();
+    if n > 0.0 {
+        q.map(|x| x / n)
+    } else {
+        [1.0, 0.0, 0.0, 0.0]
+    }
+}
+
+/// Hamilton product of wxyz quaternions.
+fn quat_mul(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
+    [
+        a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
+        a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
+        a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
+        a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0],
+    ]
+}
+
+/// Rotates `v` by the unit wxyz quaternion `q`.
+fn rotate(q: [f64; 4], v: [f64; 3]) -> [f64; 3] {
+    let qv = quat_mul(
+        quat_mul(q, [0.0, v[0], v[1], v[2]]),
+        [q[0], -q[1], -q[2], -q[3]],
+    );
+    [qv[1], qv[2], qv[3]]
+}
+
 fn attr_msg(attr: &str, element: &str, value: &str) -> String {
     format!("bad {attr} {value:?} on {element:?}")
 }
@@ -346,6 +409,7 @@ mod tests {
         assert!(facts.sites[0].joints.is_empty());
         assert_eq!(facts.sites[1].joints, vec!["slide".to_owned()]);
         assert_eq!(facts.sites[1].body, "drawer");
+        assert_eq!(facts.sites[1].pos_in_object, [0.0, 0.0, 0.0]);
         assert_eq!(
             facts.joints.len(),
             1,
@@ -361,11 +425,36 @@ mod tests {
     }
 
     #[test]
+    fn site_frames_compose_body_poses() {
+        let text = r#"<mujoco><worldbody><body><body name="object" pos="9 9 9">
+          <body name="base" pos="0 0 0.1" quat="0.7071068 0 0 0.7071068">
+            <body name="drawer" pos="0.2 0 0"><site name="s" pos="0 0.1 0"/></body></body>
+        </body></body></worldbody></mujoco>"#;
+        let facts = parse_object_mjcf(text, Path::new("f.xml")).unwrap();
+        let s = &facts.sites[0];
+        // Yaw 90°: x -> y, y -> -x; the object body's own pos is not part of the frame.
+        let want = [-0.1, 0.2, 0.1];
+        assert!(
+            s.pos_in_object
+                .iter()
+                .zip(want)
+                .all(|(g, w)| (g - w).abs() < 1e-6),
+            "{:?}",
+            s.pos_in_object
+        );
+        assert!((s.quat_in_object_wxyz[3] - std::f64::consts::FRAC_1_SQRT_2).abs() < 1e-6);
+    }
+
+    #[test]
     fn bad_input_is_an_error_not_a_panic() {
         let err = parse_object_mjcf("<mujoco><worldbody>", Path::new("a.xml")).unwrap_err();
         assert!(err.to_string().starts_with("invalid xml in a.xml"), "{err}");
         let err = parse_object_mjcf("<robot/>", Path::new("b.xml")).unwrap_err();
         assert!(err.to_string().contains("not <mujoco>"), "{err}");
+        let text =
+            r#"<mujoco><worldbody><body pos="1 2"><site name="s"/></body></worldbody></mujoco>"#;
+        let err = parse_object_mjcf(text, Path::new("d.xml")).unwrap_err();
+        assert!(err.to_string().contains("bad body pose"), "{err}");
         let text = r#"<mujoco><worldbody><site name="s" size="1 x"/></worldbody></mujoco>"#;
         let err = parse_object_mjcf(text, Path::new("c.xml")).unwrap_err();
         assert_eq!(

@@ -224,7 +224,7 @@ pub fn render_show_text(catalog: &Catalog, entry: &CatalogEntry) -> String {
         let w = entry.sites.iter().map(|s| s.name.len()).max().unwrap_or(0);
         for s in &entry.sites {
             let mut line = format!(
-                "    {:<w$}  {:<8} size {}  pos {}  body {}",
+                "    {:<w$}  {:<9} size {}  pos {}  body {}",
                 s.name,
                 s.site_type.as_str(),
                 nums(&s.size),

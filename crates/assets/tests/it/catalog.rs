@@ -161,6 +161,28 @@ fn site_geometry_matches_the_reference() {
             "{cat} {site}"
         );
     }
+    // Object-frame heights order the drawers and shelves (bodies above them are rotated and offset).
+    let z = |cat: &str, site: &str| catalog.get(cat).unwrap().site(site).unwrap().pos_in_object[2];
+    assert!(close(z("wooden_cabinet", "top_region"), 0.186, 1e-3));
+    assert!(close(z("wooden_cabinet", "top_side"), 0.2215, 1e-3));
+    assert!(z("short_cabinet", "top_region") > z("short_cabinet", "middle_region"));
+    assert!(z("short_cabinet", "middle_region") > z("short_cabinet", "bottom_region"));
+    assert!(z("short_fridge", "upper_region") > z("short_fridge", "middle_region"));
+    assert!(z("short_fridge", "middle_region") > z("short_fridge", "lower_region"));
+    assert!(
+        z("wooden_two_layer_shelf", "top_region") > z("wooden_two_layer_shelf", "bottom_region")
+    );
+    for e in catalog.entries() {
+        for s in &e.sites {
+            assert!(
+                s.pos_in_object[2] > -0.05,
+                "{} {} below the object: {:?}",
+                e.name,
+                s.name,
+                s.pos_in_object
+            );
+        }
+    }
     let stove_site = catalog.get("flat_stove").unwrap().site("burner").unwrap();
     assert_eq!(stove_site.site_type, SiteType::Cylinder);
 }
