@@ -32,7 +32,9 @@ enum Command {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    let global = output::Global { no_progress: cli.no_progress };
+    let global = output::Global {
+        no_progress: cli.no_progress,
+    };
     let result = match cli.command {
         Command::Doctor(args) => commands::doctor::run(&global, args),
         Command::Bddl(cmd) => commands::bddl::run(&global, cmd),

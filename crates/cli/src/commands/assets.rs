@@ -1,6 +1,9 @@
 //! `cerebra assets list|show`.
 
-use crate::output::{Global, OutputFormat, Status};
+use anyhow::Context;
+use cerebra_assets::{Catalog, Install};
+
+use crate::output::{Global, OutputFormat, Status, print_json, print_stdout};
 
 /// Asset catalog subcommands.
 #[derive(Debug, clap::Subcommand)]
@@ -11,7 +14,7 @@ pub enum Cmd {
         #[arg(long, value_enum, default_value_t)]
         output_format: OutputFormat,
     },
-    /// Show one category in detail.
+    /// Show one category in detail: file, kind, sites, joints with thresholds, affordances.
     Show {
         /// Category name, e.g. `wooden_cabinet`.
         name: String,
@@ -21,8 +24,33 @@ pub enum Cmd {
     },
 }
 
+/// Loads the catalog from the installed LIBERO assets.
+pub fn load_catalog() -> anyhow::Result<Catalog> {
+    let install = Install::discover()?;
+    install.require()?;
+    Catalog::load(&install).context("could not load the asset catalog")
+}
+
 /// Runs an assets subcommand.
 pub fn run(_global: &Global, cmd: Cmd) -> anyhow::Result<Status> {
-    let _ = cmd;
-    anyhow::bail!("assets commands are not built yet")
+    let catalog = load_catalog()?;
+    match cmd {
+        Cmd::List { output_format } => match output_format {
+            OutputFormat::Json => print_json(&cerebra_assets::list_report(&catalog))?,
+            OutputFormat::Text => print_stdout(&cerebra_assets::render_list_text(&catalog))?,
+        },
+        Cmd::Show {
+            name,
+            output_format,
+        } => {
+            let entry = catalog.lookup(&name.to_lowercase())?;
+            match output_format {
+                OutputFormat::Json => print_json(&cerebra_assets::show_report(&catalog, entry))?,
+                OutputFormat::Text => {
+                    print_stdout(&cerebra_assets::render_show_text(&catalog, entry))?
+                }
+            }
+        }
+    }
+    Ok(Status::Success)
 }
