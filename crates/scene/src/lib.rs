@@ -1,0 +1,22 @@
+//! BDDL problem + LIBERO assets → MJCF text, with LIBERO's merge, naming and qpos layout.
+//!
+//! - [`TaskSpec`] reads what scene building needs from a BDDL file.
+//! - [`compose`] / [`Scene::from_bddl_file`] build the MJCF the way robosuite 1.4 and LIBERO
+//!   merge arena, robot, gripper, mount, objects and fixtures.
+//! - [`init_file`] reads LIBERO's `.init` / `.pruned_init` files without Python.
+//! - [`rng`] reproduces NumPy's legacy `RandomState` (MT19937) for LIBERO's reset draws.
+//!
+//! This crate has no MuJoCo dependency: it produces text; `cerebra-sim` compiles it.
+
+mod compose;
+mod error;
+pub mod init_file;
+mod problem;
+pub mod rng;
+mod task;
+pub mod xml;
+
+pub use compose::{AssetPaths, ObjectInfo, Scene, SiteInfo, cache_home, compose, object_xml};
+pub use error::SceneError;
+pub use problem::{CameraSpec, ProblemClass, WORKSPACE_CATEGORIES};
+pub use task::{RegionSpec, TaskSpec};
