@@ -266,6 +266,15 @@ impl Catalog {
         })
     }
 
+    /// The workspace entry a LIBERO problem class is built on, e.g.
+    /// `LIBERO_Kitchen_Tabletop_Manipulation` → `kitchen_table`; case-insensitive.
+    pub fn workspace_for_problem(&self, problem: &str) -> Option<&CatalogEntry> {
+        let key = problem.trim().to_ascii_lowercase();
+        self.entries
+            .iter()
+            .find(|e| e.problem_classes.iter().any(|p| *p == key))
+    }
+
     /// The absolute path of an entry's file, when it has one.
     pub fn file_path(&self, entry: &CatalogEntry) -> Option<PathBuf> {
         entry.file.as_ref().map(|rel| self.assets_dir.join(rel))

@@ -203,8 +203,8 @@ impl Install {
         }
     }
 
-    /// [`Install::check`], turned into an error ([`Error::Incomplete`] or [`Error::Manifest`]-like text)
-    /// when anything is missing.
+    /// [`Install::check`], turned into [`Error::Incomplete`] (listing every missing item) when anything is
+    /// missing or the manifest does not parse. Its [`Error::hint`] says to run `setup/setup.sh`.
     pub fn require(&self) -> Result<()> {
         self.check().into_result()
     }

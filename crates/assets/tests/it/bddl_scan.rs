@@ -157,3 +157,28 @@ fn every_object_region_is_a_site_of_its_target() {
     }
     assert!(checked >= 400, "only {checked} object regions checked");
 }
+
+#[test]
+fn every_problem_class_has_a_workspace_that_the_file_declares() {
+    let catalog = catalog();
+    for path in install().bddl_files().unwrap() {
+        let text = std::fs::read_to_string(&path).unwrap();
+        let root = parse_sexp(&text);
+        let problem = root
+            .clause("problem")
+            .and_then(|p| p.first()?.atom().map(str::to_owned));
+        let problem = problem.unwrap_or_else(|| panic!("{}: no problem name", path.display()));
+        let workspace = catalog
+            .workspace_for_problem(&problem)
+            .unwrap_or_else(|| panic!("{}: no workspace for {problem}", path.display()));
+        let fixtures = typed_list(root.clause(":fixtures").unwrap_or(&[]));
+        assert!(
+            fixtures
+                .iter()
+                .any(|(_, cat)| catalog.get(cat).map(|e| &e.name) == Some(&workspace.name)),
+            "{}: {problem} is built on {}, which the file does not declare",
+            path.display(),
+            workspace.name
+        );
+    }
+}
