@@ -272,7 +272,7 @@ impl Catalog {
         let key = problem.trim().to_ascii_lowercase();
         self.entries
             .iter()
-            .find(|e| e.problem_classes.iter().any(|p| *p == key))
+            .find(|e| e.problem_classes.contains(&key))
     }
 
     /// The absolute path of an entry's file, when it has one.
