@@ -12,7 +12,7 @@ use clap::{Parser, Subcommand};
 #[command(name = "cerebra", version, about, propagate_version = true)]
 struct Cli {
     /// Hide progress bars (also when stderr is not a terminal or with JSON output).
-    #[arg(long, global = true, env = "CEREBRA_NO_PROGRESS")]
+    #[arg(long, global = true, env = "CEREBRA_NO_PROGRESS", value_parser = clap::builder::BoolishValueParser::new())]
     no_progress: bool,
     #[command(subcommand)]
     command: Command,
