@@ -48,6 +48,7 @@ CEREBRA_HOME = "$root"
 
 [build]
 rustflags = ["-C", "link-arg=-Wl,-rpath,$lib"]
+rustdocflags = ["-C", "link-arg=-Wl,-rpath,$lib"]
 CFG
 )
 if [ ! -f "$cfg" ] || [ "$(cat "$cfg")" != "$want" ]; then
