@@ -2,6 +2,7 @@
 //! runs to the end of the line, and a token is `(`, `)` or a run of characters that are neither
 //! whitespace nor parentheses.
 
+use crate::ast::ClauseKind;
 use crate::{ParseError, Span};
 
 /// Deepest nesting accepted; LIBERO files nest 5 deep, so this only stops pathological input.
@@ -20,6 +21,8 @@ pub(crate) struct List<'a> {
     pub(crate) items: Vec<Sx<'a>>,
     /// From `(` to `)` inclusive.
     pub(crate) span: Span,
+    /// The closing `)`.
+    pub(crate) close: Span,
 }
 
 /// An S-expression.
@@ -83,6 +86,9 @@ pub(crate) fn read(src: &str) -> Result<Vec<Sx<'_>>, ParseError> {
     // Open lists: the span of their `(` and their items so far.
     let mut stack: Vec<(Span, Vec<Sx<'_>>)> = Vec::new();
     let mut top: Vec<Sx<'_>> = Vec::new();
+    // The first clause head (`:objects`, ...) met deeper than directly inside the top-level list,
+    // with the list it sits in: the likely place of a missing `)` if the file ends unbalanced.
+    let mut misplaced: Option<(Span, Word<'_>)> = None;
     while let Some(c) = cur.peek() {
         if c == ';' {
             while let Some(c) = cur.peek() {
@@ -109,6 +115,16 @@ pub(crate) fn read(src: &str) -> Result<Vec<Sx<'_>>, ParseError> {
             let close = cur.here(1);
             cur.bump();
             let Some((open, items)) = stack.pop() else {
+                // With a single stray `)` inside the file, the top-level list closes early at that
+                // `)`, the rest reads as more top-level lists, and the last `)` matches nothing:
+                // point at the early close.
+                if let [Sx::List(first), _, ..] = top.as_slice() {
+                    return Err(ParseError::new("unbalanced-paren", first.close, "unexpected \")\"")
+                        .hint(format!(
+                            "this closes the list opened at line {}, and the file goes on after it; remove it",
+                            first.span.line
+                        )));
+                }
                 return Err(
                     ParseError::new("unbalanced-paren", close, "unexpected \")\"")
                         .hint("this closes nothing; remove it or add the \"(\" it should match"),
@@ -117,6 +133,7 @@ pub(crate) fn read(src: &str) -> Result<Vec<Sx<'_>>, ParseError> {
             let list = Sx::List(List {
                 items,
                 span: Span::new(open.start, close.end, open.line, open.col),
+                close,
             });
             match stack.last_mut() {
                 Some((_, items)) => items.push(list),
@@ -132,11 +149,26 @@ pub(crate) fn read(src: &str) -> Result<Vec<Sx<'_>>, ParseError> {
                 text: &src[start.start..cur.pos],
                 span,
             });
+            if let Sx::Word(w) = word
+                && misplaced.is_none()
+                && stack.len() > 2
+                && stack.last().is_some_and(|(_, items)| items.is_empty())
+                && w.text.starts_with(':')
+                && ClauseKind::from_head(&w.text.to_lowercase()).is_some()
+            {
+                misplaced = Some((stack[stack.len() - 2].0, w));
+            }
             match stack.last_mut() {
                 Some((_, items)) => items.push(word),
                 None => top.push(word),
             }
         }
+    }
+    if let (Some((parent, head)), false) = (misplaced, stack.is_empty()) {
+        return Err(ParseError::new("unbalanced-paren", parent, "unclosed \"(\"").hint(format!(
+            "the clause {:?} at line {} starts inside this list; add the missing \")\" before it",
+            head.text, head.span.line
+        )));
     }
     if let Some((open, _)) = stack.last() {
         let depth = stack.len();
@@ -195,6 +227,19 @@ mod tests {
         let e = read("(a\n  (b (c)").unwrap_err();
         assert_eq!((e.span.line, e.span.col), (2, 3));
         assert_eq!(e.message, "unclosed \"(\"");
+    }
+
+    #[test]
+    fn a_stray_close_points_at_the_early_end() {
+        let e = read("(define (a))\n (b)\n)").unwrap_err();
+        assert_eq!((e.span.line, e.span.col), (1, 12));
+    }
+
+    #[test]
+    fn an_unclosed_clause_is_found_by_the_next_clause_head() {
+        let e = read("(define\n (:objects a - b\n (:init (on a b)))").unwrap_err();
+        assert_eq!((e.span.line, e.span.col), (2, 2));
+        assert!(e.hint.unwrap_or_default().contains("\":init\" at line 3"));
     }
 
     #[test]

@@ -81,5 +81,5 @@ pub use diagnostic::{Diagnostic, ParseError, Severity};
 pub use parser::parse;
 pub use printer::{Case, PrintOptions, print, print_with};
 pub use span::Span;
-pub use validate::{PREDICATES, validate};
+pub use validate::{PREDICATES, did_you_mean, validate};
 pub use vocabulary::{CategoryRole, Vocabulary};

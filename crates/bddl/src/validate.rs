@@ -460,7 +460,16 @@ impl<'a> Validator<'a> {
     }
 }
 
-/// The candidate closest to `word` by edit distance, when it is close enough to be a likely typo.
+/// The candidate closest to `word` by edit distance, when it is close enough to be a likely typo
+/// (at most one edit per three characters); ties go to the alphabetically first. For "did you mean"
+/// hints, e.g. in a [`Vocabulary::suggest`] implementation.
+pub fn did_you_mean<'c>(
+    word: &str,
+    candidates: impl IntoIterator<Item = &'c str>,
+) -> Option<&'c str> {
+    closest(word, candidates)
+}
+
 pub(crate) fn closest<'c>(
     word: &str,
     candidates: impl IntoIterator<Item = &'c str>,
