@@ -19,7 +19,8 @@ P=$VENV/bin/pip
 "$P" install --quiet \
   "numpy==1.26.4" "mujoco==3.2.7" "scipy==1.11.4" "numba==0.59.1" "Pillow==10.3.0" \
   "opencv-python-headless==4.9.0.80" "termcolor==2.4.0" "bddl==1.0.1" "PyYAML==6.0.1" \
-  "gymnasium==0.29.1" "easydict==1.13" "future==1.0.0" "cloudpickle==3.0.0"
+  "gymnasium==0.29.1" "easydict==1.13" "future==1.0.0" "cloudpickle==3.0.0" \
+  "matplotlib==3.8.4"
 # robosuite and LIBERO themselves, without their (heavy, unused) dependency lists.
 "$P" install --quiet --no-deps --no-index --find-links "$WHEELS" "robosuite==1.4.1" "hf-libero==0.1.4"
 SITE=$("$VENV/bin/python" -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')

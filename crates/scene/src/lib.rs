@@ -11,6 +11,7 @@
 mod compose;
 mod error;
 pub mod init_file;
+pub mod placement;
 mod problem;
 pub mod rng;
 mod task;

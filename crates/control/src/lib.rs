@@ -1,0 +1,1 @@
+//! OSC_POSE control.

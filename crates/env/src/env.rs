@@ -1,0 +1,208 @@
+use std::path::Path;
+
+use cerebra_scene::init_file::InitStates;
+use cerebra_scene::placement::reset_draws;
+use cerebra_scene::{AssetPaths, Scene};
+use cerebra_sim::{Model, ObjKind, Sim, SimError};
+use serde::Serialize;
+
+/// Errors of the environment.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum EnvError {
+    /// Scene building failed.
+    #[error(transparent)]
+    Scene(#[from] cerebra_scene::SceneError),
+    /// MuJoCo failed.
+    #[error(transparent)]
+    Sim(#[from] SimError),
+    /// An init row index is out of range.
+    #[error("init row {row} requested, the file has {rows}")]
+    Row {
+        /// Requested.
+        row: usize,
+        /// Available.
+        rows: usize,
+    },
+    /// A predicate names something the scene lacks.
+    #[error("goal atom {0:?} names an unknown object or region")]
+    Atom(String),
+}
+
+/// A composed and compiled task.
+#[derive(Debug, Clone)]
+pub struct Task {
+    /// The scene.
+    pub scene: Scene,
+    /// The compiled model (fixtures at the origin until a reset places them).
+    pub model: Model,
+}
+
+impl Task {
+    /// Composes and compiles a BDDL file.
+    pub fn load(bddl: &Path, assets: &AssetPaths) -> Result<Task, EnvError> {
+        let scene = Scene::from_bddl_file(bddl, assets)?;
+        let model = Model::from_xml_str(&scene.mjcf_text())?;
+        Ok(Task { scene, model })
+    }
+
+    /// LIBERO's benchmark flow up to the state: `seed(seed)`, `reset()` (fixture poses from the
+    /// NumPy stream), then, if given, `set_init_state(row)`; otherwise the sampled object poses.
+    pub fn reset(&self, seed: u32, init_row: Option<&[f64]>) -> Result<Sim, EnvError> {
+        let mut sim = Sim::new(&self.model)?;
+        let draws = reset_draws(&self.scene, seed, 2)?;
+        let mut poses = Vec::new();
+        for (name, p, fixture) in &draws.placed {
+            let Some(body) = body_of(&sim, name) else {
+                continue;
+            };
+            if *fixture {
+                poses.push((body, p.pos, p.quat));
+            }
+        }
+        sim.set_body_poses(&poses)?;
+        // Robot at its initial joints, gripper at its initial opening.
+        let init_q = [
+            0.0,
+            -1.61037389e-01,
+            0.00,
+            -2.44459747e00,
+            0.00,
+            2.22675220e00,
+            std::f64::consts::PI / 4.0,
+        ];
+        {
+            let q = sim.qpos_mut();
+            q[..7].copy_from_slice(&init_q);
+            q[7] = 0.020833;
+            q[8] = -0.020833;
+        }
+        for (name, p, fixture) in &draws.placed {
+            if *fixture {
+                continue;
+            }
+            let j = sim.model().id(ObjKind::Joint, &format!("{name}_joint0"));
+            if let Some(adr) = j.and_then(|j| sim.model().jnt_qposadr(j)) {
+                let q = sim.qpos_mut();
+                q[adr..adr + 3].copy_from_slice(&p.pos);
+                q[adr + 3..adr + 7].copy_from_slice(&p.quat);
+            }
+        }
+        sim.forward();
+        if let Some(row) = init_row {
+            sim.set_flat_state(row)?;
+        }
+        Ok(sim)
+    }
+}
+
+/// Reads row `k` of an init-state file.
+pub fn init_row(path: &Path, k: usize) -> Result<Vec<f64>, EnvError> {
+    let states = InitStates::read(path)?;
+    let rows = states.len();
+    states
+        .rows
+        .into_iter()
+        .nth(k)
+        .ok_or(EnvError::Row { row: k, rows })
+}
+
+/// Body id of an object root (`{name}_main`).
+pub fn body_of(sim: &Sim, name: &str) -> Option<usize> {
+    sim.model().id(ObjKind::Body, &format!("{name}_main"))
+}
+
+/// One evaluated goal atom.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct AtomValue {
+    /// Predicate name.
+    pub pred: String,
+    /// Arguments.
+    pub args: Vec<String>,
+    /// Value.
+    pub value: bool,
+}
+
+/// The goal conjunction.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct GoalValue {
+    /// Every atom (all are evaluated).
+    pub atoms: Vec<AtomValue>,
+    /// Their conjunction.
+    pub success: bool,
+}
+
+/// A pose.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct Pose {
+    /// World position.
+    pub pos: [f64; 3],
+    /// Orientation, wxyz.
+    pub quat_wxyz: [f64; 4],
+}
+
+/// What `cerebra scene probe` prints.
+#[derive(Debug, Clone, Serialize)]
+pub struct Probe {
+    /// nq.
+    pub nq: usize,
+    /// nv.
+    pub nv: usize,
+    /// Objects and fixtures by instance name.
+    pub objects: std::collections::BTreeMap<String, Pose>,
+    /// Grip-site position.
+    pub eef_pos: [f64; 3],
+    /// `robot0_right_hand` orientation, xyzw.
+    pub eef_quat_xyzw: [f64; 4],
+    /// Finger joint positions.
+    pub gripper_qpos: [f64; 2],
+    /// Goal atoms.
+    pub goal: GoalValue,
+}
+
+impl Task {
+    /// Measures the state of `sim`.
+    pub fn probe(&self, sim: &Sim) -> Result<Probe, EnvError> {
+        let mut objects = std::collections::BTreeMap::new();
+        for o in &self.scene.objects {
+            if let Some(b) = body_of(sim, &o.name) {
+                objects.insert(
+                    o.name.clone(),
+                    Pose {
+                        pos: sim.xpos(b).unwrap_or_default(),
+                        quat_wxyz: sim.xquat(b).unwrap_or_default(),
+                    },
+                );
+            }
+        }
+        let site = sim.id(ObjKind::Site, "gripper0_grip_site")?;
+        let hand = sim.id(ObjKind::Body, "robot0_right_hand")?;
+        let q = sim.xquat(hand).unwrap_or_default();
+        let goal = self.evaluate_goal(sim)?;
+        Ok(Probe {
+            nq: sim.model().nq(),
+            nv: sim.model().nv(),
+            objects,
+            eef_pos: sim.site_xpos(site).unwrap_or_default(),
+            eef_quat_xyzw: [q[1], q[2], q[3], q[0]],
+            gripper_qpos: [sim.qpos()[7], sim.qpos()[8]],
+            goal,
+        })
+    }
+
+    /// Evaluates every goal atom with LIBERO's formulas.
+    pub fn evaluate_goal(&self, sim: &Sim) -> Result<GoalValue, EnvError> {
+        let mut atoms = Vec::new();
+        let mut success = true;
+        for atom in &self.scene.spec.goal {
+            let value = crate::predicates::eval_atom(&self.scene, sim, atom)?;
+            success = success && value;
+            atoms.push(AtomValue {
+                pred: atom[0].clone(),
+                args: atom[1..].to_vec(),
+                value,
+            });
+        }
+        Ok(GoalValue { atoms, success })
+    }
+}

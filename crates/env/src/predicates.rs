@@ -1,0 +1,161 @@
+//! LIBERO's physical predicates, evaluated from MuJoCo contacts, poses and joint positions.
+
+use cerebra_scene::{ObjectInfo, Scene};
+use cerebra_sim::{ObjKind, Sim};
+
+use crate::{EnvError, body_of};
+
+enum Thing<'a> {
+    Object(&'a ObjectInfo),
+    /// A site of an object or fixture (with its owner), or a workspace zone (no owner).
+    Site(usize, Option<&'a ObjectInfo>, Vec<String>),
+}
+
+fn resolve<'a>(scene: &'a Scene, sim: &Sim, name: &str) -> Result<Thing<'a>, EnvError> {
+    if let Some(o) = scene.object(name) {
+        return Ok(Thing::Object(o));
+    }
+    let id = sim
+        .model()
+        .id(ObjKind::Site, name)
+        .ok_or_else(|| EnvError::Atom(name.to_string()))?;
+    for o in &scene.objects {
+        if let Some(s) = o.sites.iter().find(|s| s.name == name) {
+            return Ok(Thing::Site(id, Some(o), s.joints.clone()));
+        }
+    }
+    Ok(Thing::Site(id, None, Vec::new()))
+}
+
+fn pos_of(sim: &Sim, o: &ObjectInfo) -> [f64; 3] {
+    body_of(sim, &o.name)
+        .and_then(|b| sim.xpos(b))
+        .unwrap_or_default()
+}
+
+fn geom_ids(sim: &Sim, o: &ObjectInfo) -> Vec<usize> {
+    o.contact_geoms
+        .iter()
+        .filter_map(|g| sim.model().id(ObjKind::Geom, g))
+        .collect()
+}
+
+/// robosuite `check_contact`: any reported contact between a collision geom of each.
+fn contact(sim: &Sim, a: &ObjectInfo, b: &ObjectInfo) -> bool {
+    let ga = geom_ids(sim, a);
+    let gb = geom_ids(sim, b);
+    sim.contacts().iter().any(|c| {
+        (ga.contains(&c.geom1) && gb.contains(&c.geom2))
+            || (ga.contains(&c.geom2) && gb.contains(&c.geom1))
+    })
+}
+
+fn mat_vec(r: &[f64; 9], v: [f64; 3]) -> [f64; 3] {
+    [
+        r[0] * v[0] + r[1] * v[1] + r[2] * v[2],
+        r[3] * v[0] + r[4] * v[1] + r[5] * v[2],
+        r[6] * v[0] + r[7] * v[1] + r[8] * v[2],
+    ]
+}
+
+fn under(sim: &Sim, site: usize, p: [f64; 3]) -> bool {
+    let ps = sim.site_xpos(site).unwrap_or_default();
+    let r = sim.site_xmat(site).unwrap_or_default();
+    let h = sim.model().site_size(site).unwrap_or_default();
+    let d = mat_vec(&r, [p[0] - ps[0], p[1] - ps[1], p[2] - ps[2]]);
+    h[2] - 0.005 < d[2] && d[2] < h[2] + 0.10 && d[0].abs() < h[0] && d[1].abs() < h[1]
+}
+
+fn in_box(sim: &Sim, site: usize, p: [f64; 3]) -> bool {
+    let ps = sim.site_xpos(site).unwrap_or_default();
+    let r = sim.site_xmat(site).unwrap_or_default();
+    let h = sim.model().site_size(site).unwrap_or_default();
+    let e = mat_vec(&r, h).map(f64::abs);
+    let mut lb = [ps[0] - e[0], ps[1] - e[1], ps[2] - e[2]];
+    lb[2] -= 0.01;
+    let ub = [ps[0] + e[0], ps[1] + e[1], ps[2] + e[2]];
+    (0..3).all(|i| p[i] > lb[i] && p[i] < ub[i])
+}
+
+/// Joint test for one articulated category: `(open, close, on, off)` predicates.
+fn joint_test(category: &str, kind: &str, q: f64) -> bool {
+    match (category, kind) {
+        ("microwave", "open") => q < -1.3,
+        ("microwave", "close") => q > -0.005,
+        ("wooden_cabinet" | "white_cabinet", "open") => q < -0.14,
+        ("wooden_cabinet" | "white_cabinet", "close") => q > 0.0,
+        ("short_cabinet", "open") => q > 0.10,
+        ("short_cabinet", "close") => q < 0.0,
+        ("short_fridge", "open") => q > 2.0,
+        ("short_fridge", "close") => q < 0.0,
+        ("flat_stove", "turnon") => q >= 0.5,
+        ("flat_stove", "turnoff") => q < 0.0,
+        _ => false,
+    }
+}
+
+fn joint_values(sim: &Sim, joints: &[String]) -> Vec<f64> {
+    joints
+        .iter()
+        .filter_map(|j| sim.model().id(ObjKind::Joint, j))
+        .filter_map(|j| sim.model().jnt_qposadr(j))
+        .map(|a| sim.qpos()[a])
+        .collect()
+}
+
+/// Evaluates one goal atom `[pred, args…]`.
+pub fn eval_atom(scene: &Scene, sim: &Sim, atom: &[String]) -> Result<bool, EnvError> {
+    let bad = || EnvError::Atom(atom.join(" "));
+    let pred = atom.first().ok_or_else(bad)?.as_str();
+    match (pred, atom.len()) {
+        ("true", _) => Ok(true),
+        ("false", _) => Ok(false),
+        ("on", 3) => {
+            let Thing::Object(a) = resolve(scene, sim, &atom[1])? else {
+                return Err(bad());
+            };
+            let pa = pos_of(sim, a);
+            Ok(match resolve(scene, sim, &atom[2])? {
+                Thing::Object(b) => {
+                    let pb = pos_of(sim, b);
+                    pb[2] <= pa[2]
+                        && contact(sim, b, a)
+                        && ((pa[0] - pb[0]).powi(2) + (pa[1] - pb[1]).powi(2)).sqrt() < 0.03
+                }
+                Thing::Site(s, Some(parent), _) => under(sim, s, pa) && contact(sim, parent, a),
+                Thing::Site(s, None, _) => under(sim, s, pa),
+            })
+        }
+        ("in", 3) => {
+            let Thing::Object(a) = resolve(scene, sim, &atom[1])? else {
+                return Err(bad());
+            };
+            let pa = pos_of(sim, a);
+            match resolve(scene, sim, &atom[2])? {
+                Thing::Site(s, _, _) => Ok(in_box(sim, s, pa)),
+                Thing::Object(_) => Err(bad()),
+            }
+        }
+        ("up", 2) => {
+            let Thing::Object(a) = resolve(scene, sim, &atom[1])? else {
+                return Err(bad());
+            };
+            Ok(pos_of(sim, a)[2] >= 1.0)
+        }
+        ("open" | "close" | "turnon" | "turnoff", 2) => {
+            let (category, joints) = match resolve(scene, sim, &atom[1])? {
+                Thing::Object(o) => (o.category.clone(), o.joints.clone()),
+                Thing::Site(_, Some(o), j) => (o.category.clone(), j),
+                Thing::Site(_, None, _) => return Err(bad()),
+            };
+            let qs = joint_values(sim, &joints);
+            let any = matches!(pred, "open" | "turnon");
+            Ok(if any {
+                qs.iter().any(|&q| joint_test(&category, pred, q))
+            } else {
+                qs.iter().all(|&q| joint_test(&category, pred, q))
+            })
+        }
+        _ => Err(bad()),
+    }
+}

@@ -1,0 +1,158 @@
+//! Fidelity against LIBERO itself: the JSON files in `tests/golden/` were dumped by
+//! `tools/reference/dump.py` from robosuite 1.4.1 + hf-libero 0.1.4 (MuJoCo 3.2.7) after
+//! `seed(0)`, `reset()`, `set_init_state(row)`. Set `CEREBRA_REF_DUMPS` to a folder of such
+//! dumps to compare all of them (the test prints the agreement figures).
+
+use std::path::{Path, PathBuf};
+
+use cerebra_env::{Task, init_row};
+use cerebra_scene::{AssetPaths, cache_home};
+use serde_json::Value;
+
+fn home_or_hint() -> PathBuf {
+    let home = cache_home();
+    assert!(
+        home.join("libero/bddl_files").is_dir(),
+        "LIBERO data missing under {}: run setup/setup.sh first",
+        home.display()
+    );
+    home
+}
+
+#[derive(Default, Debug)]
+struct Tally {
+    states: usize,
+    nq_ok: usize,
+    max_obj_err: f64,
+    max_eef_err: f64,
+    atoms: usize,
+    atoms_ok: usize,
+    fixture_max_err: f64,
+    failures: Vec<String>,
+}
+
+fn arr(v: &Value) -> Vec<f64> {
+    v.as_array()
+        .map(|a| a.iter().filter_map(Value::as_f64).collect())
+        .unwrap_or_default()
+}
+
+fn dist(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).powi(2))
+        .sum::<f64>()
+        .sqrt()
+}
+
+fn compare(path: &Path, home: &Path, t: &mut Tally) {
+    let d: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let suite = d["suite"].as_str().unwrap();
+    let task = d["task"].as_str().unwrap();
+    let row = d["row"].as_u64().unwrap() as usize;
+    let bddl = home
+        .join("libero/bddl_files")
+        .join(suite)
+        .join(format!("{task}.bddl"));
+    let init = home
+        .join("libero/init_files")
+        .join(suite)
+        .join(format!("{task}.pruned_init"));
+    let assets = AssetPaths::under(home);
+    let tk = match Task::load(&bddl, &assets) {
+        Ok(tk) => tk,
+        Err(e) => {
+            t.failures.push(format!("{task}: {e}"));
+            return;
+        }
+    };
+    let row_v = init_row(&init, row).unwrap();
+    let sim = tk.reset(0, Some(&row_v)).unwrap();
+    let p = tk.probe(&sim).unwrap();
+    t.states += 1;
+    if p.nq as u64 == d["nq"].as_u64().unwrap() && p.nv as u64 == d["nv"].as_u64().unwrap() {
+        t.nq_ok += 1;
+    } else {
+        t.failures.push(format!(
+            "{task}: nq/nv {}/{} vs {}/{}",
+            p.nq, p.nv, d["nq"], d["nv"]
+        ));
+    }
+    let l = &d["loaded"];
+    for (name, pose) in l["objects"].as_object().unwrap() {
+        match p.objects.get(name) {
+            Some(mine) => {
+                let e = dist(&mine.pos, &arr(&pose["pos"]));
+                if e > 1e-6 {
+                    t.failures
+                        .push(format!("{task} row {row}: {name} off by {e:.3e} m"));
+                }
+                t.max_obj_err = t.max_obj_err.max(e);
+            }
+            None => t.failures.push(format!("{task}: no object {name}")),
+        }
+    }
+    for (name, fb) in d["fixture_bodies"].as_object().unwrap() {
+        if let Some(mine) = p.objects.get(name) {
+            t.fixture_max_err = t
+                .fixture_max_err
+                .max(dist(&mine.pos, &arr(&fb["body_pos"])));
+        }
+    }
+    t.max_eef_err = t.max_eef_err.max(dist(&p.eef_pos, &arr(&l["eef_pos"])));
+    for (mine, theirs) in p
+        .goal
+        .atoms
+        .iter()
+        .zip(l["goal"]["atoms"].as_array().unwrap())
+    {
+        t.atoms += 1;
+        if Some(mine.value) == theirs["value"].as_bool() {
+            t.atoms_ok += 1;
+        } else {
+            t.failures.push(format!(
+                "{task} row {row}: {} {:?} = {} (LIBERO {})",
+                mine.pred, mine.args, mine.value, theirs["value"]
+            ));
+        }
+    }
+}
+
+fn run(dir: &Path) -> Tally {
+    let home = home_or_hint();
+    let mut t = Tally::default();
+    let mut files: Vec<_> = std::fs::read_dir(dir)
+        .unwrap()
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "json"))
+        .collect();
+    files.sort();
+    for f in files {
+        compare(&f, &home, &mut t);
+    }
+    eprintln!(
+        "states {} | nq/nv equal {} | max object error {:.3e} m | max fixture error {:.3e} m | max eef error {:.3e} m | goal atoms agreeing {}/{}",
+        t.states, t.nq_ok, t.max_obj_err, t.fixture_max_err, t.max_eef_err, t.atoms_ok, t.atoms
+    );
+    for f in t.failures.iter().take(40) {
+        eprintln!("  {f}");
+    }
+    t
+}
+
+#[test]
+fn committed_golden_states_match_libero() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden");
+    let t = run(&dir);
+    assert!(t.states > 0);
+    assert!(t.failures.is_empty(), "{} disagreements", t.failures.len());
+}
+
+#[test]
+fn all_reference_dumps_if_given() {
+    let Some(dir) = std::env::var_os("CEREBRA_REF_DUMPS") else {
+        return;
+    };
+    let t = run(Path::new(&dir));
+    assert!(t.failures.is_empty(), "{} disagreements", t.failures.len());
+}

@@ -1,0 +1,251 @@
+//! LIBERO's reset-time placement: the draws `reset()` makes from NumPy's global generator
+//! after `np.random.seed(s)`, in LIBERO's order, with its rotation conventions and quirks.
+//!
+//! Order: 7 `randn` (robot initialisation noise, magnitude 0 but drawn), the Open/Close/
+//! TurnOn/TurnOff property samplers (LIBERO keeps one copy per model load: a fresh environment
+//! that has been reset once holds two), then the workspace samplers in `(:init)` order.
+//! Fixtures get proper wxyz yaw quaternions; movable objects get LIBERO's xyzw arrays,
+//! which LIBERO writes unchanged into the wxyz free-joint slots (replicated here).
+
+use std::f64::consts::PI;
+
+use crate::rng::RandomState;
+use crate::{ProblemClass, Scene, SceneError};
+
+/// A sampled pose.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Placement {
+    /// World position (for fixtures: `body_pos` relative to the world body).
+    pub pos: [f64; 3],
+    /// Quaternion as written into MuJoCo (wxyz slot order).
+    pub quat: [f64; 4],
+}
+
+/// Rotation rule of a category for the movable-object samplers.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Rotation {
+    /// A range about one axis.
+    Axis(char, f64, f64),
+    /// Several axes, composed in order starting from the identity.
+    Multi(Vec<(char, f64, f64)>),
+}
+
+/// LIBERO's per-class rotation (`self.rotation`, `self.rotation_axis`).
+pub fn rotation_of(category: &str) -> Rotation {
+    let h = PI / 2.0;
+    match category {
+        "alphabet_soup" | "tomato_sauce" => Rotation::Axis('z', h, h),
+        "butter" | "chocolate_pudding" | "cream_cheese" | "popcorn" => {
+            Rotation::Axis('x', 0.0, 0.0)
+        }
+        "ketchup"
+        | "macaroni_and_cheese"
+        | "mayo"
+        | "milk"
+        | "orange_juice"
+        | "salad_dressing"
+        | "new_salad_dressing" => Rotation::Multi(vec![('x', h, h), ('z', h, h)]),
+        "bbq_sauce" | "cherries" | "cookies" | "corn" => Rotation::Axis('x', h, h),
+        "akita_black_bowl"
+        | "white_bowl"
+        | "plate"
+        | "basket"
+        | "chefmate_8_frypan"
+        | "glazed_rim_porcelain_ramekin" => Rotation::Axis('x', h, h),
+        "rack" => Rotation::Axis('x', 0.0, 0.0),
+        "white_storage_box" => Rotation::Axis('y', 0.0, 0.0),
+        "black_book" | "yellow_book" => Rotation::Axis('x', -h, -PI / 4.0),
+        "red_coffee_mug" | "porcelain_mug" | "white_yellow_mug" => Rotation::Axis('x', -h, -h),
+        "flat_stove" => Rotation::Axis('y', 0.0, 0.0),
+        "microwave" | "slide_cabinet" | "window" | "faucet" | "basin_faucet" | "short_cabinet"
+        | "short_fridge" | "wooden_cabinet" | "white_cabinet" => Rotation::Axis('x', PI / 4.0, h),
+        _ => Rotation::Axis('x', 0.0, 0.0),
+    }
+}
+
+fn xyzw_axis(axis: char, a: f64) -> [f64; 4] {
+    let (s, c) = ((a / 2.0).sin(), (a / 2.0).cos());
+    match axis {
+        'x' => [s, 0.0, 0.0, c],
+        'y' => [0.0, s, 0.0, c],
+        _ => [0.0, 0.0, s, c],
+    }
+}
+
+/// robosuite `quat_multiply` on xyzw quaternions.
+fn quat_multiply_xyzw(q1: [f64; 4], q0: [f64; 4]) -> [f64; 4] {
+    let [x0, y0, z0, w0] = q0;
+    let [x1, y1, z1, w1] = q1;
+    [
+        x1 * w0 + y1 * z0 - z1 * y0 + w1 * x0,
+        -x1 * z0 + y1 * w0 + z1 * x0 + w1 * y0,
+        x1 * y0 - y1 * x0 + z1 * w0 + w1 * z0,
+        -x1 * x0 - y1 * y0 - z1 * z0 + w1 * w0,
+    ]
+}
+
+fn uniform_range(rng: &mut RandomState, lo: f64, hi: f64) -> f64 {
+    // np.random.uniform(high=max, low=min)
+    rng.uniform(lo.min(hi), lo.max(hi))
+}
+
+fn sample_object_quat(rng: &mut RandomState, rot: &Rotation) -> [f64; 4] {
+    match rot {
+        Rotation::Axis(axis, lo, hi) => {
+            let a = uniform_range(rng, *lo, *hi);
+            xyzw_axis(*axis, a)
+        }
+        Rotation::Multi(steps) => {
+            let mut q = [0.0, 0.0, 0.0, 1.0];
+            for (axis, lo, hi) in steps {
+                let a = uniform_range(rng, *lo, *hi);
+                q = quat_multiply_xyzw(xyzw_axis(*axis, a), q);
+            }
+            q
+        }
+    }
+}
+
+/// Default joint ranges the property samplers draw from: `(open|close|turnon|turnoff)`.
+fn property_range(category: &str, state: &str) -> Option<(f64, f64)> {
+    Some(match (category, state) {
+        ("microwave", "open") => (-2.094, -1.3),
+        ("microwave", "close") => (-0.005, 0.0),
+        ("wooden_cabinet" | "white_cabinet", "open") => (-0.16, -0.14),
+        ("wooden_cabinet" | "white_cabinet", "close") => (0.0, 0.005),
+        ("short_cabinet", "open") => (0.10, 0.16),
+        ("short_cabinet", "close") => (-0.005, 0.0),
+        ("short_fridge", "open") => (2.0, 2.7),
+        ("short_fridge", "close") => (-0.005, 0.0),
+        ("flat_stove", "turnon") => (0.5, 2.1),
+        ("flat_stove", "turnoff") => (-0.005, 0.0),
+        _ => return None,
+    })
+}
+
+/// Poses of everything the workspace samplers place, by instance name, in placement order.
+#[derive(Debug, Clone, Default)]
+pub struct ResetDraws {
+    /// `(instance, pose, is_fixture)`.
+    pub placed: Vec<(String, Placement, bool)>,
+}
+
+impl ResetDraws {
+    /// The pose of one instance.
+    pub fn get(&self, name: &str) -> Option<&Placement> {
+        self.placed
+            .iter()
+            .find(|(n, _, _)| n == name)
+            .map(|(_, p, _)| p)
+    }
+}
+
+/// Replays LIBERO's `reset()` draws after `np.random.seed(seed)` on an environment whose
+/// model has been loaded `loads` times (2 for a fresh environment after its first reset).
+pub fn reset_draws(scene: &Scene, seed: u32, loads: usize) -> Result<ResetDraws, SceneError> {
+    let mut rng = RandomState::new(seed);
+    for _ in 0..7 {
+        rng.randn();
+    }
+    let spec = &scene.spec;
+    // Property samplers, one copy per model load, each in (:init) order.
+    let mut props = Vec::new();
+    for atom in &spec.init {
+        let pred = atom.first().map(String::as_str).unwrap_or("");
+        if matches!(pred, "open" | "close" | "turnon" | "turnoff") {
+            let Some(target) = atom.get(1) else { continue };
+            // The atom names an object, or a region of a fixture.
+            let owner = scene
+                .objects
+                .iter()
+                .find(|o| &o.name == target || o.sites.iter().any(|s| &s.name == target));
+            if let Some(o) = owner {
+                if let Some(r) = property_range(&o.category, pred) {
+                    props.push(r);
+                }
+            }
+        }
+    }
+    for _ in 0..loads {
+        for &(lo, hi) in &props {
+            uniform_range(&mut rng, lo, hi);
+        }
+    }
+    let class = scene.class;
+    let ws_offset = class.workspace_offset();
+    let boundary = matches!(
+        class,
+        ProblemClass::Tabletop | ProblemClass::Floor | ProblemClass::CoffeeTable
+    );
+    let mut out = ResetDraws::default();
+    // (pos, radius, top_z) of placed things, for the validity test.
+    let mut placed: Vec<([f64; 3], f64, f64)> = Vec::new();
+    for atom in &spec.init {
+        if atom.len() != 3 || atom[0] != "on" {
+            continue;
+        }
+        let (obj_name, region_key) = (&atom[1], &atom[2]);
+        let Some(region) = spec.region(region_key) else {
+            continue;
+        };
+        if scene.object(&region.target).is_some() {
+            continue; // placed later, on a site of an object or fixture
+        }
+        let Some(obj) = scene.object(obj_name) else {
+            continue;
+        };
+        let Some(rect) = region.ranges.first().copied() else {
+            continue;
+        };
+        let r = obj.horizontal_radius;
+        let b = obj.bottom_offset[2];
+        if !obj.movable {
+            let yaw = region.yaw_rotation.last().copied().unwrap_or([0.0, 0.0]);
+            let x = rng.uniform(rect[0], rect[2]) + ws_offset[0];
+            let y = rng.uniform(rect[1], rect[3]) + ws_offset[1];
+            let z = class.z_offset() + ws_offset[2] - b;
+            let a = uniform_range(&mut rng, yaw[0], yaw[1]);
+            let quat = [(a / 2.0).cos(), 0.0, 0.0, (a / 2.0).sin()];
+            placed.push(([x, y, z], r, obj.top_offset[2]));
+            out.placed.push((
+                obj.name.clone(),
+                Placement {
+                    pos: [x, y, z],
+                    quat,
+                },
+                true,
+            ));
+            continue;
+        }
+        let rot = rotation_of(&obj.category);
+        let (bx, by) = if boundary { (r, r) } else { (0.0, 0.0) };
+        let mut done = false;
+        for _ in 0..5000 {
+            let x = rng.uniform(rect[0] + bx, rect[2] - bx) + ws_offset[0];
+            let y = rng.uniform(rect[1] + by, rect[3] - by) + ws_offset[1];
+            let z = 0.01 + ws_offset[2] - b;
+            let valid = placed.iter().all(|(p, ro, top)| {
+                let d = ((x - p[0]).powi(2) + (y - p[1]).powi(2)).sqrt();
+                !(d <= ro + r && z - p[2] <= top - b)
+            });
+            if valid {
+                let quat = sample_object_quat(&mut rng, &rot);
+                placed.push(([x, y, z], r, obj.top_offset[2]));
+                out.placed.push((
+                    obj.name.clone(),
+                    Placement {
+                        pos: [x, y, z],
+                        quat,
+                    },
+                    false,
+                ));
+                done = true;
+                break;
+            }
+        }
+        if !done {
+            return Err(SceneError::Placement(obj.name.clone()));
+        }
+    }
+    Ok(out)
+}
