@@ -183,6 +183,25 @@ impl Skill {
         self.args.get(1).map(String::as_str)
     }
 
+    /// The key transition the skill is meant to make true (`place_in(a, r)` → `in a r`, `stack(a, b)`
+    /// → `on a b`, `push(a, r)` → `on a r`, `lift(a)` → `up a`, ...).
+    pub fn effect(&self) -> crate::Predicate {
+        use crate::Predicate as P;
+        let a = self.object().to_string();
+        let t = self.target().unwrap_or_default().to_string();
+        match self.action {
+            ActionType::Pick => P::Pick(a),
+            ActionType::PlaceIn => P::In(a, t),
+            ActionType::PlaceOn | ActionType::Stack | ActionType::Push | ActionType::Pull => P::On(a, t),
+            ActionType::Open => P::Open(a),
+            ActionType::Close => P::Close(a),
+            ActionType::TurnOn => P::TurnOn(a),
+            ActionType::TurnOff => P::TurnOff(a),
+            ActionType::Pour => P::Pour(a, t),
+            ActionType::Lift => P::Up(a),
+        }
+    }
+
     /// A short English instruction: "place the ketchup in the basket contain region".
     pub fn phrase(&self) -> String {
         use crate::catalog::display_name as d;

@@ -1,0 +1,575 @@
+//! The starter suite: three tasks per type on LIBERO scenes (kitchen with cabinet and stove, kitchen
+//! with microwave, living room with basket), generated here so that `suite/starter/` can be
+//! regenerated and compared (`cerebra task starter --out suite/starter`).
+
+use std::path::Path;
+
+use cerebra_world::{
+    Anchor, Disturbance, MemoryNotes, Mismatch, QaItem, QaQuery, SceneEvent, SceneInfo, Skill, Step,
+    StepGoal, StepMode, TASK_SCHEMA, Task, TaskError, TaskSpec, TaskType, Trigger, Who,
+};
+
+struct SceneDef {
+    problem: &'static str,
+    workspace: &'static str,
+    table: &'static [(&'static str, [f64; 4])],
+    sites: &'static [(&'static str, &'static str)],
+    fixtures: &'static [(&'static str, &'static str)],
+    objects: &'static [(&'static str, &'static str)],
+    /// Default placement: object → region key.
+    place: &'static [(&'static str, &'static str)],
+}
+
+const KITCHEN_CABINET: SceneDef = SceneDef {
+    problem: "LIBERO_Kitchen_Tabletop_Manipulation",
+    workspace: "kitchen_table",
+    table: &[
+        ("wooden_cabinet_init_region", [-0.01, -0.31, 0.01, -0.29]),
+        ("flat_stove_init_region", [0.19, 0.19, 0.21, 0.21]),
+        ("akita_black_bowl_init_region", [-0.125, -0.025, -0.075, 0.025]),
+        ("plate_init_region", [-0.075, 0.075, -0.025, 0.125]),
+        ("butter_init_region", [-0.025, 0.175, 0.025, 0.225]),
+        ("chocolate_pudding_init_region", [-0.025, 0.025, 0.025, 0.075]),
+        ("ketchup_init_region", [0.025, -0.125, 0.075, -0.075]),
+        ("moka_pot_init_region", [0.075, 0.025, 0.125, 0.075]),
+        ("front_region", [0.125, -0.05, 0.175, 0.0]),
+    ],
+    sites: &[
+        ("top_side", "wooden_cabinet_1"),
+        ("top_region", "wooden_cabinet_1"),
+        ("middle_region", "wooden_cabinet_1"),
+        ("bottom_region", "wooden_cabinet_1"),
+        ("cook_region", "flat_stove_1"),
+    ],
+    fixtures: &[
+        ("kitchen_table", "kitchen_table"),
+        ("wooden_cabinet_1", "wooden_cabinet"),
+        ("flat_stove_1", "flat_stove"),
+    ],
+    objects: &[
+        ("akita_black_bowl_1", "akita_black_bowl"),
+        ("plate_1", "plate"),
+        ("butter_1", "butter"),
+        ("chocolate_pudding_1", "chocolate_pudding"),
+        ("ketchup_1", "ketchup"),
+        ("moka_pot_1", "moka_pot"),
+    ],
+    place: &[
+        ("wooden_cabinet_1", "kitchen_table_wooden_cabinet_init_region"),
+        ("flat_stove_1", "kitchen_table_flat_stove_init_region"),
+        ("akita_black_bowl_1", "kitchen_table_akita_black_bowl_init_region"),
+        ("plate_1", "kitchen_table_plate_init_region"),
+        ("butter_1", "kitchen_table_butter_init_region"),
+        ("chocolate_pudding_1", "kitchen_table_chocolate_pudding_init_region"),
+        ("ketchup_1", "kitchen_table_ketchup_init_region"),
+        ("moka_pot_1", "kitchen_table_moka_pot_init_region"),
+    ],
+};
+
+const KITCHEN_MICROWAVE: SceneDef = SceneDef {
+    problem: "LIBERO_Kitchen_Tabletop_Manipulation",
+    workspace: "kitchen_table",
+    table: &[
+        ("microwave_init_region", [-0.01, 0.24, 0.01, 0.26]),
+        ("white_cabinet_init_region", [-0.01, -0.31, 0.01, -0.29]),
+        ("white_bowl_init_region", [-0.125, -0.025, -0.075, 0.025]),
+        ("plate_init_region", [-0.075, 0.075, -0.025, 0.125]),
+        ("porcelain_mug_init_region", [0.025, -0.125, 0.075, -0.075]),
+        ("red_coffee_mug_init_region", [0.075, 0.025, 0.125, 0.075]),
+        ("cream_cheese_init_region", [-0.025, -0.175, 0.025, -0.125]),
+        ("front_region", [0.125, -0.05, 0.175, 0.0]),
+    ],
+    sites: &[
+        ("heating_region", "microwave_1"),
+        ("top_side", "microwave_1"),
+        ("top_side", "white_cabinet_1"),
+        ("top_region", "white_cabinet_1"),
+        ("middle_region", "white_cabinet_1"),
+        ("bottom_region", "white_cabinet_1"),
+    ],
+    fixtures: &[
+        ("kitchen_table", "kitchen_table"),
+        ("microwave_1", "microwave"),
+        ("white_cabinet_1", "white_cabinet"),
+    ],
+    objects: &[
+        ("white_bowl_1", "white_bowl"),
+        ("plate_1", "plate"),
+        ("porcelain_mug_1", "porcelain_mug"),
+        ("red_coffee_mug_1", "red_coffee_mug"),
+        ("cream_cheese_1", "cream_cheese"),
+    ],
+    place: &[
+        ("microwave_1", "kitchen_table_microwave_init_region"),
+        ("white_cabinet_1", "kitchen_table_white_cabinet_init_region"),
+        ("white_bowl_1", "kitchen_table_white_bowl_init_region"),
+        ("plate_1", "kitchen_table_plate_init_region"),
+        ("porcelain_mug_1", "kitchen_table_porcelain_mug_init_region"),
+        ("red_coffee_mug_1", "kitchen_table_red_coffee_mug_init_region"),
+        ("cream_cheese_1", "kitchen_table_cream_cheese_init_region"),
+    ],
+};
+
+const LIVING_BASKET: SceneDef = SceneDef {
+    problem: "LIBERO_Living_Room_Tabletop_Manipulation",
+    workspace: "living_room_table",
+    table: &[
+        ("basket_init_region", [-0.01, 0.24, 0.01, 0.26]),
+        ("white_cabinet_init_region", [-0.01, -0.31, 0.01, -0.29]),
+        ("alphabet_soup_init_region", [-0.125, -0.025, -0.075, 0.025]),
+        ("tomato_sauce_init_region", [-0.075, 0.075, -0.025, 0.125]),
+        ("milk_init_region", [0.025, -0.125, 0.075, -0.075]),
+        ("orange_juice_init_region", [0.075, 0.025, 0.125, 0.075]),
+        ("butter_init_region", [-0.025, -0.175, 0.025, -0.125]),
+        ("front_region", [0.125, -0.05, 0.175, 0.0]),
+    ],
+    sites: &[
+        ("contain_region", "basket_1"),
+        ("top_side", "white_cabinet_1"),
+        ("top_region", "white_cabinet_1"),
+        ("middle_region", "white_cabinet_1"),
+        ("bottom_region", "white_cabinet_1"),
+    ],
+    fixtures: &[
+        ("living_room_table", "living_room_table"),
+        ("white_cabinet_1", "white_cabinet"),
+    ],
+    objects: &[
+        ("alphabet_soup_1", "alphabet_soup"),
+        ("tomato_sauce_1", "tomato_sauce"),
+        ("milk_1", "milk"),
+        ("orange_juice_1", "orange_juice"),
+        ("butter_1", "butter"),
+        ("basket_1", "basket"),
+    ],
+    place: &[
+        ("white_cabinet_1", "living_room_table_white_cabinet_init_region"),
+        ("basket_1", "living_room_table_basket_init_region"),
+        ("alphabet_soup_1", "living_room_table_alphabet_soup_init_region"),
+        ("tomato_sauce_1", "living_room_table_tomato_sauce_init_region"),
+        ("milk_1", "living_room_table_milk_init_region"),
+        ("orange_juice_1", "living_room_table_orange_juice_init_region"),
+        ("butter_1", "living_room_table_butter_init_region"),
+    ],
+};
+
+fn fmt_f(x: f64) -> String {
+    let s = format!("{x}");
+    if s.contains('.') { s } else { format!("{s}.0") }
+}
+
+/// BDDL text for a scene with placement overrides, extra init atoms and a goal.
+fn bddl(def: &SceneDef, language: &str, place: &[(&str, &str)], extra: &[&str], goal: &[&str]) -> String {
+    let mut s = format!(
+        "(define (problem {})\n  (:domain robosuite)\n  (:language {})\n    (:regions\n",
+        def.problem, language
+    );
+    for (name, r) in def.table {
+        s.push_str(&format!(
+            "      ({name}\n          (:target {})\n          (:ranges (\n              ({} {} {} {})\n            )\n          )\n          (:yaw_rotation (\n              (0.0 0.0)\n            )\n          )\n      )\n",
+            def.workspace,
+            fmt_f(r[0]),
+            fmt_f(r[1]),
+            fmt_f(r[2]),
+            fmt_f(r[3])
+        ));
+    }
+    for (name, target) in def.sites {
+        s.push_str(&format!("      ({name}\n          (:target {target})\n      )\n"));
+    }
+    s.push_str("    )\n\n  (:fixtures\n");
+    for (n, c) in def.fixtures {
+        s.push_str(&format!("    {n} - {c}\n"));
+    }
+    s.push_str("  )\n\n  (:objects\n");
+    for (n, c) in def.objects {
+        s.push_str(&format!("    {n} - {c}\n"));
+    }
+    s.push_str("  )\n\n  (:obj_of_interest\n");
+    for (n, _) in place {
+        s.push_str(&format!("    {n}\n"));
+    }
+    s.push_str("  )\n\n  (:init\n");
+    for (obj, default) in def.place {
+        let at = place.iter().find(|(o, _)| o == obj).map(|(_, r)| *r).unwrap_or(default);
+        let verb = if at.contains("_region") && !at.starts_with(def.workspace) { "In" } else { "On" };
+        s.push_str(&format!("    ({verb} {obj} {at})\n"));
+    }
+    for a in extra {
+        s.push_str(&format!("    {a}\n"));
+    }
+    s.push_str("  )\n\n  (:goal\n    (And");
+    for g in goal {
+        s.push_str(&format!(" {g}"));
+    }
+    s.push_str(")\n  )\n\n)\n");
+    s
+}
+
+struct Def {
+    id: &'static str,
+    task_type: TaskType,
+    scene: &'static SceneDef,
+    instruction: &'static str,
+    place: &'static [(&'static str, &'static str)],
+    extra: &'static [&'static str],
+    goal: &'static [&'static str],
+    /// (instruction, skill, explore?)
+    steps: &'static [(&'static str, &'static str, bool)],
+    disturbances: Vec<Disturbance>,
+    memory: MemoryNotes,
+    mismatch: Option<Mismatch>,
+}
+
+fn paper_rd(from: usize) -> Vec<Disturbance> {
+    vec![Disturbance {
+        when: Trigger::EverySegment { from },
+        event: SceneEvent::Displace {
+            who: Who::Either { p_related: 0.5 },
+        },
+    }]
+}
+
+fn memory(hidden: &[&str], targets: &[&str], cues: &[&str]) -> MemoryNotes {
+    MemoryNotes {
+        hidden_objects: hidden.iter().map(|s| s.to_string()).collect(),
+        exploration_targets: targets.iter().map(|s| s.to_string()).collect(),
+        cues: cues.iter().map(|s| s.to_string()).collect(),
+    }
+}
+
+const K_IDEAL_STEPS: &[(&str, &str, bool)] = &[
+    ("open the top drawer of the wooden cabinet", "open(wooden_cabinet_1_top_region)", false),
+    ("pick up the butter from the kitchen table", "pick(butter_1)", false),
+    ("place the butter into the top drawer of the wooden cabinet", "place_in(butter_1, wooden_cabinet_1_top_region)", false),
+    ("close the top drawer of the wooden cabinet", "close(wooden_cabinet_1_top_region)", false),
+    ("turn on the flat stove", "turn_on(flat_stove_1)", false),
+    ("pick up the moka pot from the kitchen table", "pick(moka_pot_1)", false),
+    ("place the moka pot on the cook region of the flat stove", "place_on(moka_pot_1, flat_stove_1_cook_region)", false),
+];
+const K_IDEAL_GOAL: &[&str] = &[
+    "(In butter_1 wooden_cabinet_1_top_region)",
+    "(Close wooden_cabinet_1_top_region)",
+    "(TurnOn flat_stove_1)",
+    "(On moka_pot_1 flat_stove_1_cook_region)",
+];
+const K_IDEAL_TEXT: &str = "put the butter in the top drawer and close it, then turn on the stove and put the moka pot on it";
+
+const M_IDEAL_STEPS: &[(&str, &str, bool)] = &[
+    ("pick up the white bowl from the kitchen table", "pick(white_bowl_1)", false),
+    ("stack the white bowl on the plate", "stack(white_bowl_1, plate_1)", false),
+    ("open the microwave", "open(microwave_1)", false),
+    ("pick up the porcelain mug from the kitchen table", "pick(porcelain_mug_1)", false),
+    ("place the porcelain mug into the heating region of the microwave", "place_in(porcelain_mug_1, microwave_1_heating_region)", false),
+    ("close the microwave", "close(microwave_1)", false),
+];
+const M_IDEAL_GOAL: &[&str] = &[
+    "(On white_bowl_1 plate_1)",
+    "(In porcelain_mug_1 microwave_1_heating_region)",
+    "(Close microwave_1)",
+];
+const M_IDEAL_TEXT: &str = "put the white bowl on the plate, then heat the porcelain mug in the microwave and close it";
+
+const L_IDEAL_STEPS: &[(&str, &str, bool)] = &[
+    ("pick up the alphabet soup from the living room table", "pick(alphabet_soup_1)", false),
+    ("place the alphabet soup into the basket", "place_in(alphabet_soup_1, basket_1_contain_region)", false),
+    ("pick up the tomato sauce from the living room table", "pick(tomato_sauce_1)", false),
+    ("place the tomato sauce into the basket", "place_in(tomato_sauce_1, basket_1_contain_region)", false),
+    ("pick up the milk from the living room table", "pick(milk_1)", false),
+    ("place the milk into the basket", "place_in(milk_1, basket_1_contain_region)", false),
+];
+const L_IDEAL_GOAL: &[&str] = &[
+    "(In alphabet_soup_1 basket_1_contain_region)",
+    "(In tomato_sauce_1 basket_1_contain_region)",
+    "(In milk_1 basket_1_contain_region)",
+];
+const L_IDEAL_TEXT: &str = "pack the alphabet soup, the tomato sauce and the milk into the basket";
+
+fn defs() -> Vec<Def> {
+    let mut v = Vec::new();
+    // The three base tasks appear as Ideal, Random Disturbance, Observation Mismatching and Mix, as
+    // RoboCerebra's evaluator runs RD and OM on the Ideal data.
+    let bases: [(&str, &'static SceneDef, &'static str, &'static [&'static str], &'static [(&str, &str, bool)]); 3] = [
+        ("kitchen_drawer_stove", &KITCHEN_CABINET, K_IDEAL_TEXT, K_IDEAL_GOAL, K_IDEAL_STEPS),
+        ("kitchen_bowl_microwave", &KITCHEN_MICROWAVE, M_IDEAL_TEXT, M_IDEAL_GOAL, M_IDEAL_STEPS),
+        ("living_pack_basket", &LIVING_BASKET, L_IDEAL_TEXT, L_IDEAL_GOAL, L_IDEAL_STEPS),
+    ];
+    for (ty, prefix) in [
+        (TaskType::Ideal, "ideal"),
+        (TaskType::RandomDisturbance, "rd"),
+        (TaskType::ObservationMismatching, "om"),
+        (TaskType::Mix, "mix"),
+    ] {
+        for (name, scene, text, goal, steps) in bases {
+            let id: &'static str = Box::leak(format!("{prefix}_{name}").into_boxed_str());
+            v.push(Def {
+                id,
+                task_type: ty,
+                scene,
+                instruction: text,
+                place: &[],
+                extra: &[],
+                goal,
+                steps,
+                disturbances: match ty {
+                    TaskType::RandomDisturbance => paper_rd(1),
+                    TaskType::Mix => paper_rd(2),
+                    _ => vec![],
+                },
+                memory: MemoryNotes::default(),
+                mismatch: ty.is_mismatch().then_some(Mismatch::StepsDone { count: 1 }),
+            });
+        }
+    }
+    // Memory Exploration: the target is in one of several closed containers.
+    v.push(Def {
+        id: "exp_find_ketchup_cabinet",
+        task_type: TaskType::MemoryExploration,
+        scene: &KITCHEN_CABINET,
+        instruction: "find the ketchup in the wooden cabinet and put it on the plate, leaving the cabinet closed",
+        place: &[("ketchup_1", "wooden_cabinet_1_top_region")],
+        extra: &[],
+        goal: &["(On ketchup_1 plate_1)", "(Close wooden_cabinet_1)"],
+        steps: &[
+            ("open the top drawer of the wooden cabinet to look for the ketchup", "open(wooden_cabinet_1_top_region)", true),
+            ("pick up the ketchup from the top drawer", "pick(ketchup_1)", false),
+            ("stack the ketchup on the plate", "stack(ketchup_1, plate_1)", false),
+            ("close the top drawer of the wooden cabinet", "close(wooden_cabinet_1_top_region)", false),
+        ],
+        disturbances: vec![],
+        memory: memory(
+            &["ketchup_1"],
+            &["wooden_cabinet_1_bottom_region", "wooden_cabinet_1_middle_region", "wooden_cabinet_1_top_region"],
+            &[],
+        ),
+        mismatch: None,
+    });
+    v.push(Def {
+        id: "exp_find_cream_cheese",
+        task_type: TaskType::MemoryExploration,
+        scene: &KITCHEN_MICROWAVE,
+        instruction: "the cream cheese is in the microwave or the white cabinet: find it, put it in the white bowl and close everything",
+        place: &[("cream_cheese_1", "white_cabinet_1_middle_region")],
+        extra: &[],
+        goal: &["(In cream_cheese_1 white_bowl_1)", "(Close white_cabinet_1)", "(Close microwave_1)"],
+        steps: &[
+            ("open the middle drawer of the white cabinet to look for the cream cheese", "open(white_cabinet_1_middle_region)", true),
+            ("pick up the cream cheese from the middle drawer", "pick(cream_cheese_1)", false),
+            ("place the cream cheese into the white bowl", "place_in(cream_cheese_1, white_bowl_1)", false),
+            ("close the middle drawer of the white cabinet", "close(white_cabinet_1_middle_region)", false),
+        ],
+        disturbances: vec![],
+        memory: memory(
+            &["cream_cheese_1"],
+            &["microwave_1", "white_cabinet_1_bottom_region", "white_cabinet_1_middle_region", "white_cabinet_1_top_region"],
+            &[],
+        ),
+        mismatch: None,
+    });
+    v.push(Def {
+        id: "exp_find_butter_pack",
+        task_type: TaskType::MemoryExploration,
+        scene: &LIVING_BASKET,
+        instruction: "find the butter in the white cabinet and pack it with the milk into the basket, leaving the cabinet closed",
+        place: &[("butter_1", "white_cabinet_1_middle_region")],
+        extra: &[],
+        goal: &["(In butter_1 basket_1_contain_region)", "(Close white_cabinet_1)", "(In milk_1 basket_1_contain_region)"],
+        steps: &[
+            ("open the middle drawer of the white cabinet to look for the butter", "open(white_cabinet_1_middle_region)", true),
+            ("pick up the butter from the middle drawer", "pick(butter_1)", false),
+            ("place the butter into the basket", "place_in(butter_1, basket_1_contain_region)", false),
+            ("close the middle drawer of the white cabinet", "close(white_cabinet_1_middle_region)", false),
+            ("pick up the milk from the living room table", "pick(milk_1)", false),
+            ("place the milk into the basket", "place_in(milk_1, basket_1_contain_region)", false),
+        ],
+        disturbances: vec![],
+        memory: memory(
+            &["butter_1"],
+            &["white_cabinet_1_bottom_region", "white_cabinet_1_middle_region", "white_cabinet_1_top_region"],
+            &[],
+        ),
+        mismatch: None,
+    });
+    // Memory Execution: the robot itself sees the object inside a container, closes it, does something
+    // else, and must then act on what it saw (the cue is gone).
+    v.push(Def {
+        id: "exe_pudding_in_drawer",
+        task_type: TaskType::MemoryExecution,
+        scene: &KITCHEN_CABINET,
+        instruction: "put the butter in the middle drawer and close it, stack the black bowl on the plate, then take out the chocolate pudding you saw in that drawer, put it on top of the cabinet and close the drawer",
+        place: &[("chocolate_pudding_1", "wooden_cabinet_1_middle_region")],
+        extra: &[],
+        goal: &[
+            "(In butter_1 wooden_cabinet_1_middle_region)",
+            "(Close wooden_cabinet_1)",
+            "(On akita_black_bowl_1 plate_1)",
+            "(On chocolate_pudding_1 wooden_cabinet_1_top_side)",
+            "(Close wooden_cabinet_1)",
+        ],
+        steps: &[
+            ("open the middle drawer of the wooden cabinet", "open(wooden_cabinet_1_middle_region)", false),
+            ("pick up the butter from the kitchen table", "pick(butter_1)", false),
+            ("place the butter into the middle drawer", "place_in(butter_1, wooden_cabinet_1_middle_region)", false),
+            ("close the middle drawer of the wooden cabinet", "close(wooden_cabinet_1_middle_region)", false),
+            ("pick up the black bowl from the kitchen table", "pick(akita_black_bowl_1)", false),
+            ("stack the black bowl on the plate", "stack(akita_black_bowl_1, plate_1)", false),
+            ("open the middle drawer again, where the chocolate pudding is", "open(wooden_cabinet_1_middle_region)", false),
+            ("pick up the chocolate pudding from the middle drawer", "pick(chocolate_pudding_1)", false),
+            ("place the chocolate pudding on top of the wooden cabinet", "place_on(chocolate_pudding_1, wooden_cabinet_1_top_side)", false),
+            ("close the middle drawer of the wooden cabinet", "close(wooden_cabinet_1_middle_region)", false),
+        ],
+        disturbances: vec![],
+        memory: memory(&["chocolate_pudding_1"], &[], &[]),
+        mismatch: None,
+    });
+    v.push(Def {
+        id: "exe_red_mug_in_microwave",
+        task_type: TaskType::MemoryExecution,
+        scene: &KITCHEN_MICROWAVE,
+        instruction: "heat the porcelain mug in the microwave and close it, stack the white bowl on the plate, then take out the red mug you saw in the microwave, put it at the front of the table and close the microwave",
+        place: &[("red_coffee_mug_1", "microwave_1_heating_region")],
+        extra: &[],
+        goal: &[
+            "(In porcelain_mug_1 microwave_1_heating_region)",
+            "(Close microwave_1)",
+            "(On white_bowl_1 plate_1)",
+            "(On red_coffee_mug_1 kitchen_table_front_region)",
+            "(Close microwave_1)",
+        ],
+        steps: &[
+            ("open the microwave", "open(microwave_1)", false),
+            ("pick up the porcelain mug from the kitchen table", "pick(porcelain_mug_1)", false),
+            ("place the porcelain mug into the heating region of the microwave", "place_in(porcelain_mug_1, microwave_1_heating_region)", false),
+            ("close the microwave", "close(microwave_1)", false),
+            ("pick up the white bowl from the kitchen table", "pick(white_bowl_1)", false),
+            ("stack the white bowl on the plate", "stack(white_bowl_1, plate_1)", false),
+            ("open the microwave again, where the red mug is", "open(microwave_1)", false),
+            ("pick up the red coffee mug from the microwave", "pick(red_coffee_mug_1)", false),
+            ("place the red coffee mug at the front of the kitchen table", "place_on(red_coffee_mug_1, kitchen_table_front_region)", false),
+            ("close the microwave", "close(microwave_1)", false),
+        ],
+        disturbances: vec![],
+        memory: memory(&["red_coffee_mug_1"], &[], &[]),
+        mismatch: None,
+    });
+    v.push(Def {
+        id: "exe_juice_in_drawer",
+        task_type: TaskType::MemoryExecution,
+        scene: &LIVING_BASKET,
+        instruction: "put the butter in the top drawer of the white cabinet and close it, pack the alphabet soup into the basket, then fetch the orange juice you saw in that drawer, pack it too and close the drawer",
+        place: &[("orange_juice_1", "white_cabinet_1_top_region")],
+        extra: &[],
+        goal: &[
+            "(In butter_1 white_cabinet_1_top_region)",
+            "(Close white_cabinet_1)",
+            "(In alphabet_soup_1 basket_1_contain_region)",
+            "(In orange_juice_1 basket_1_contain_region)",
+            "(Close white_cabinet_1)",
+        ],
+        steps: &[
+            ("open the top drawer of the white cabinet", "open(white_cabinet_1_top_region)", false),
+            ("pick up the butter from the living room table", "pick(butter_1)", false),
+            ("place the butter into the top drawer", "place_in(butter_1, white_cabinet_1_top_region)", false),
+            ("close the top drawer of the white cabinet", "close(white_cabinet_1_top_region)", false),
+            ("pick up the alphabet soup from the living room table", "pick(alphabet_soup_1)", false),
+            ("place the alphabet soup into the basket", "place_in(alphabet_soup_1, basket_1_contain_region)", false),
+            ("open the top drawer again, where the orange juice is", "open(white_cabinet_1_top_region)", false),
+            ("pick up the orange juice from the top drawer", "pick(orange_juice_1)", false),
+            ("place the orange juice into the basket", "place_in(orange_juice_1, basket_1_contain_region)", false),
+            ("close the top drawer of the white cabinet", "close(white_cabinet_1_top_region)", false),
+        ],
+        disturbances: vec![],
+        memory: memory(&["orange_juice_1"], &[], &[]),
+        mismatch: None,
+    });
+    v
+}
+
+fn build(def: Def) -> Result<Task, TaskError> {
+    let text = bddl(def.scene, def.instruction, def.place, def.extra, def.goal);
+    let scene = cerebra_world::Scene::parse(&text)
+        .map_err(|e| TaskError::new(def.id, format!("generated BDDL: {e}")))?;
+    let info = SceneInfo::new(&scene);
+    let mut steps = Vec::new();
+    let hidden = def.memory.hidden_objects.clone();
+    for (i, (instr, skill, explore)) in def.steps.iter().enumerate() {
+        let skill = Skill::parse(skill).map_err(|e| TaskError::new(def.id, e.to_string()))?;
+        let pred = skill.effect();
+        let subject = pred.subject().unwrap_or_default().to_string();
+        let object = info.parts.get(&subject).cloned().unwrap_or(subject);
+        let mut related: Vec<String> = skill
+            .args
+            .iter()
+            .filter(|a| info.is_object(a))
+            .cloned()
+            .collect();
+        // A step that opens a container to reach a hidden object involves that object.
+        if skill.action == cerebra_world::ActionType::Open
+            && let Some(next) = def.steps.get(i + 1)
+            && let Some(h) = hidden.iter().find(|h| next.1.contains(h.as_str()))
+        {
+            related.push(h.clone());
+        }
+        steps.push(Step {
+            instruction: instr.to_string(),
+            goals: vec![StepGoal { object, pred }],
+            skill,
+            related_objects: related,
+            mode: if *explore { StepMode::Explore } else { StepMode::Execute },
+        });
+    }
+    let n = steps.len() as u64;
+    let videoqa = steps
+        .first()
+        .map(|s| QaItem {
+            question: format!("Did the robot {}?", s.skill.phrase()),
+            query: QaQuery::Happened {
+                pred: s.goals[0].pred.clone(),
+            },
+        })
+        .into_iter()
+        .collect();
+    let spec = TaskSpec {
+        schema: TASK_SCHEMA.into(),
+        id: def.id.to_string(),
+        task_type: def.task_type,
+        instruction: def.instruction.to_string(),
+        scene: "scene.bddl".into(),
+        steps,
+        disturbances: def.disturbances,
+        memory: def.memory,
+        mismatch: def.mismatch,
+        videoqa,
+        anchors: (0..n).map(|s| Anchor { start: 150 * s, end: 150 * (s + 1) }).collect(),
+    };
+    let dir = Path::new(def.task_type.dir_name()).join(def.id);
+    Task::from_parts(spec, text, &dir)
+}
+
+/// The starter tasks, each checked by the symbolic verification loop.
+///
+/// # Errors
+/// [`TaskError`] if a generated task fails its own check (a bug in this module).
+pub fn starter_tasks() -> Result<Vec<Task>, TaskError> {
+    let mut out = Vec::new();
+    for def in defs() {
+        let t = build(def)?;
+        if let Some(e) = t.check().into_iter().next() {
+            return Err(e);
+        }
+        out.push(t);
+    }
+    Ok(out)
+}
+
+/// Writes the starter suite under `root/<Type>/<id>/`.
+///
+/// # Errors
+/// Generation or I/O errors, as text.
+pub fn write_starter(root: &Path) -> Result<usize, String> {
+    let tasks = starter_tasks().map_err(|e| e.to_string())?;
+    for t in &tasks {
+        t.save(&root.join(&t.dir)).map_err(|e| e.to_string())?;
+    }
+    Ok(tasks.len())
+}

@@ -1,0 +1,1 @@
+//! LLM planner (placeholder).
