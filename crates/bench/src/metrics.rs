@@ -1,0 +1,215 @@
+//! Metrics over episode records, per task type and overall, as the paper defines them.
+//!
+//! Rates are percentages, as the paper prints them. Definitions (one episode = one trial of a task):
+//!
+//! - **SR** (Eq. 1): per episode, `credited / (total − excluded)`, the fraction of the task's key
+//!   transitions (goal predicates) the agent completed; averaged over the trials of a task, then
+//!   over tasks, so every task weighs the same. `excluded` are Observation Mismatching's skipped steps.
+//! - **SR_pooled**: `Σ credited / Σ (total − excluded)` over episodes, the ratio RoboCerebra's
+//!   released evaluator prints (`subtask_rate`); labelled separately.
+//! - **SR_ci95**: Wilson 95 % interval of the pooled transition ratio.
+//! - **success**: the share of episodes that completed every counted transition and end with every
+//!   lasting final condition true (whole-task success), with its Wilson interval.
+//! - **Acc_P**: plan match accuracy, the mean over episodes of `matches / K`, where `matches` counts
+//!   positions `i < K` at which the planner's `i`-th subgoal equals the `i`-th canonical step exactly
+//!   (after normalising case and spaces). Under anchor switching the `i`-th subgoal is the first one
+//!   issued in segment `i`.
+//! - **Len**: the mean number of subgoals emitted per episode; **η** = SR / Len (percent per subgoal).
+//! - **Acc_C**: VideoQA action-completion accuracy, `Σ correct / Σ asked` over the binary questions
+//!   generated from each episode's predicate log (plus authored ones), answered by the planner.
+//! - **SR_Exp**: SR over Memory Exploration episodes; **SR_Exp_only**: the share of those episodes in
+//!   which every hidden object was found (seen); **η_Exp** = SR_Exp / Len over the same episodes.
+//! - **SR_Exe**: SR over Memory Execution episodes.
+//! - **Acc_Dec**: over both memory types, the share of subgoals whose explore/execute mode matched
+//!   the oracle: explore exactly when the current step involves a hidden object not yet seen.
+//! - **failures**: episodes that are not a whole-task success, attributed to the planner (wrong,
+//!   missing or refused subgoals, planner errors), the executor (System 1 failed a valid subgoal) or
+//!   the input (the task could not run), by the first fault met.
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+use crate::episode::{Culprit, EpisodeRecord};
+use cerebra_world::TaskType;
+
+/// Wilson score interval at 95 % for `k` successes in `n` trials, in percent. `[0, 0]` when `n = 0`.
+pub fn wilson95(k: f64, n: f64) -> [f64; 2] {
+    if n <= 0.0 {
+        return [0.0, 0.0];
+    }
+    let z = 1.959_963_984_540_054_f64;
+    let p = k / n;
+    let d = 1.0 + z * z / n;
+    let c = (p + z * z / (2.0 * n)) / d;
+    let h = z * ((p * (1.0 - p) / n) + z * z / (4.0 * n * n)).sqrt() / d;
+    [round2(100.0 * (c - h).max(0.0)), round2(100.0 * (c + h).min(1.0))]
+}
+
+fn round2(x: f64) -> f64 {
+    (x * 100.0).round() / 100.0
+}
+
+/// Failure counts by culprit.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Failures {
+    /// Attributed to the planner.
+    pub planner: usize,
+    /// Attributed to System 1.
+    pub executor: usize,
+    /// Broken input.
+    pub input: usize,
+}
+
+/// The metrics of a group of episodes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[allow(non_snake_case)]
+pub struct Rates {
+    /// Episodes in the group.
+    pub episodes: usize,
+    /// Tasks in the group.
+    pub tasks: usize,
+    /// SR (Eq. 1), percent.
+    pub SR: f64,
+    /// Wilson 95 % interval of the pooled transition ratio, percent.
+    pub SR_ci95: [f64; 2],
+    /// The released evaluator's pooled ratio, percent.
+    pub SR_pooled: f64,
+    /// Whole-task success, percent.
+    pub success: f64,
+    /// Wilson 95 % interval of success, percent.
+    pub success_ci95: [f64; 2],
+    /// Plan match accuracy, percent.
+    pub Acc_P: f64,
+    /// Mean subgoals per episode.
+    pub Len: f64,
+    /// SR / Len.
+    pub eta: f64,
+    /// VideoQA accuracy, percent (`null` without questions).
+    pub Acc_C: Option<f64>,
+    /// Failure attribution.
+    pub failures: Failures,
+}
+
+/// The memory metrics.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[allow(non_snake_case)]
+pub struct MemoryRates {
+    /// SR over Memory Exploration.
+    pub SR_Exp: Option<f64>,
+    /// Share of Memory Exploration episodes that found every hidden object.
+    pub SR_Exp_only: Option<f64>,
+    /// SR_Exp / Len over Memory Exploration.
+    pub eta_Exp: Option<f64>,
+    /// SR over Memory Execution.
+    pub SR_Exe: Option<f64>,
+    /// Explore/execute decision accuracy over the memory types.
+    pub Acc_Dec: Option<f64>,
+    /// Mean exploration subgoals per Memory Exploration episode.
+    pub explore_actions: Option<f64>,
+}
+
+/// Computes the metrics of a group of records.
+pub fn rates(records: &[&EpisodeRecord]) -> Rates {
+    let n = records.len();
+    let mut by_task: BTreeMap<&str, Vec<f64>> = BTreeMap::new();
+    for r in records {
+        by_task.entry(&r.key.task).or_default().push(r.sr());
+    }
+    let sr = if by_task.is_empty() {
+        0.0
+    } else {
+        by_task.values().map(|v| v.iter().sum::<f64>() / v.len() as f64).sum::<f64>() / by_task.len() as f64
+    };
+    let credited: f64 = records.iter().map(|r| r.credited as f64).sum();
+    let counted: f64 = records.iter().map(|r| r.total.saturating_sub(r.excluded) as f64).sum();
+    let succ = records.iter().filter(|r| r.success).count() as f64;
+    let mean = |f: &dyn Fn(&EpisodeRecord) -> f64| {
+        if n == 0 { 0.0 } else { records.iter().map(|r| f(r)).sum::<f64>() / n as f64 }
+    };
+    let acc_p = mean(&|r| {
+        if r.canonical.is_empty() { 0.0 } else { r.plan_matches as f64 / r.canonical.len() as f64 }
+    });
+    let len = mean(&|r| r.len as f64);
+    let qa_c: usize = records.iter().map(|r| r.qa_correct).sum();
+    let qa_t: usize = records.iter().map(|r| r.qa_total).sum();
+    let mut failures = Failures::default();
+    for r in records {
+        match r.culprit {
+            Some(Culprit::Planner) => failures.planner += 1,
+            Some(Culprit::Executor) => failures.executor += 1,
+            Some(Culprit::Input) => failures.input += 1,
+            None => {}
+        }
+    }
+    let sr100 = 100.0 * sr;
+    Rates {
+        episodes: n,
+        tasks: by_task.len(),
+        SR: round2(sr100),
+        SR_ci95: wilson95(credited, counted),
+        SR_pooled: round2(if counted > 0.0 { 100.0 * credited / counted } else { 0.0 }),
+        success: round2(if n > 0 { 100.0 * succ / n as f64 } else { 0.0 }),
+        success_ci95: wilson95(succ, n as f64),
+        Acc_P: round2(100.0 * acc_p),
+        Len: round2(len),
+        eta: round2(if len > 0.0 { sr100 / len } else { 0.0 }),
+        Acc_C: (qa_t > 0).then(|| round2(100.0 * qa_c as f64 / qa_t as f64)),
+        failures,
+    }
+}
+
+/// Computes the memory metrics.
+pub fn memory_rates(records: &[&EpisodeRecord]) -> MemoryRates {
+    let exp: Vec<&EpisodeRecord> = records
+        .iter()
+        .copied()
+        .filter(|r| r.key.task_type == TaskType::MemoryExploration)
+        .collect();
+    let exe: Vec<&EpisodeRecord> = records
+        .iter()
+        .copied()
+        .filter(|r| r.key.task_type == TaskType::MemoryExecution)
+        .collect();
+    let mem: Vec<&EpisodeRecord> = records.iter().copied().filter(|r| r.key.task_type.is_memory()).collect();
+    let re = (!exp.is_empty()).then(|| rates(&exp));
+    let dc: usize = mem.iter().map(|r| r.decisions_correct).sum();
+    let dt: usize = mem.iter().map(|r| r.decisions_total).sum();
+    MemoryRates {
+        SR_Exp: re.as_ref().map(|r| r.SR),
+        SR_Exp_only: (!exp.is_empty())
+            .then(|| round2(100.0 * exp.iter().filter(|r| r.found_hidden).count() as f64 / exp.len() as f64)),
+        eta_Exp: re.as_ref().map(|r| r.eta),
+        SR_Exe: (!exe.is_empty()).then(|| rates(&exe).SR),
+        Acc_Dec: (dt > 0).then(|| round2(100.0 * dc as f64 / dt as f64)),
+        explore_actions: (!exp.is_empty())
+            .then(|| round2(exp.iter().map(|r| r.explore_actions as f64).sum::<f64>() / exp.len() as f64)),
+    }
+}
+
+/// Metrics per task type (keys are the type directory names, in RoboCerebra's order).
+pub fn by_type(records: &[EpisodeRecord]) -> BTreeMap<String, Rates> {
+    let mut out = BTreeMap::new();
+    for t in TaskType::ALL {
+        let g: Vec<&EpisodeRecord> = records.iter().filter(|r| r.key.task_type == t).collect();
+        if !g.is_empty() {
+            out.insert(t.dir_name().to_string(), rates(&g));
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wilson_matches_known_values() {
+        // 8 of 10: the Wilson interval is about [49.0, 94.3].
+        let [lo, hi] = wilson95(8.0, 10.0);
+        assert!((lo - 49.02).abs() < 0.05 && (hi - 94.33).abs() < 0.05, "{lo} {hi}");
+        assert_eq!(wilson95(0.0, 0.0), [0.0, 0.0]);
+        let [lo, hi] = wilson95(10.0, 10.0);
+        assert!(hi == 100.0 && lo > 69.0 && lo < 73.0, "{lo}");
+    }
+}
