@@ -81,6 +81,8 @@ pub struct Number {
 
 impl Number {
     /// A number built in code; its text is the shortest decimal that reads back as `value`.
+    /// `value` should be finite: the parser rejects `inf` and `NaN`, so such a number does not
+    /// round-trip.
     pub fn new(value: f64) -> Self {
         Number {
             value,

@@ -31,6 +31,7 @@ impl fmt::Display for Severity {
 /// `  hint: ...`. [`Diagnostic::render`] adds the file name and, given the source, the offending line
 /// with a caret under the column.
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[non_exhaustive]
 pub struct Diagnostic {
     /// Error or warning.
     pub severity: Severity,
@@ -126,6 +127,7 @@ impl fmt::Display for Diagnostic {
 /// with a file name and hint.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{}:{}: {message}", span.line, span.col)]
+#[non_exhaustive]
 pub struct ParseError {
     /// A stable, kebab-case identifier of the error, as in [`Diagnostic::code`].
     pub code: &'static str,

@@ -13,6 +13,13 @@
 //! BDDL is case-insensitive: LIBERO lower-cases the whole file. Every [`Ident`] holds the lower-cased
 //! `name` (used for all comparisons) and the `raw` text (written back by the printer).
 //!
+//! The tree: a [`Problem`] holds its name, `:domain`, `:requirements`, [`Language`], [`Region`]s
+//! (with [`Rect`] ranges, [`YawRange`]s and an [`Rgba`]), `:fixtures` and `:objects` as typed-list
+//! [`Declaration`]s, `:obj_of_interest`, `:init` [`Atom`]s, a [`Goal`], and any [`UnknownClause`]s
+//! (kept so that files round-trip). Helpers give what scene builders need: [`Problem::problem_class`],
+//! [`Problem::workspace`], [`Problem::region_key`], and [`Problem::fixtures`] / [`Problem::objects`],
+//! which yield [`Instance`]s in file order (the order that fixes MuJoCo's qpos layout).
+//!
 //! ```
 //! use cerebra_bddl::{parse, print, validate, CategoryRole, Vocabulary};
 //!

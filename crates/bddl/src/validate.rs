@@ -118,6 +118,23 @@ impl<'a> Validator<'a> {
                 Some("LIBERO files declare (:domain robosuite) after the problem name".into()),
             ),
         }
+        for clause in &p.unknown {
+            if clause.head.name == ":scene_properties" && !clause.body.is_empty() {
+                self.error(
+                    "scene-properties",
+                    clause.head.span,
+                    "unsupported non-empty clause \":scene_properties\"".into(),
+                    Some("LIBERO's reader for it refers to an undefined variable and raises; remove the clause".into()),
+                );
+            } else {
+                self.warning(
+                    "unknown-clause",
+                    clause.head.span,
+                    format!("unknown clause {:?}", clause.head.raw),
+                    Some("LIBERO ignores it".into()),
+                );
+            }
+        }
         if p.goal.is_none() {
             self.warning(
                 "missing-goal",
@@ -599,6 +616,21 @@ mod tests {
         );
         let src = GOOD.replace("(:domain robosuite)", "");
         assert_eq!(check(&src), ["1:1: warning: missing (:domain robosuite)"]);
+    }
+
+    #[test]
+    fn unknown_clauses() {
+        let src = GOOD.replace(
+            "(:domain robosuite)",
+            "(:domain robosuite) (:Extra 1) (:scene_properties (:floor x))",
+        );
+        assert_eq!(
+            check(&src),
+            [
+                "2:24: warning: unknown clause \":Extra\"",
+                "2:35: error: unsupported non-empty clause \":scene_properties\""
+            ]
+        );
     }
 
     #[test]
