@@ -133,13 +133,15 @@ pub struct EpisodeRecord {
     /// Whole-task success: every counted transition credited and every lasting final condition true
     /// at the end.
     pub success: bool,
-    /// Subgoals the planner emitted, in order (anchor switching: the first one of each segment, `""`
-    /// where a segment got none).
+    /// Subgoals the planner emitted, in order (anchor switching: the first one of each segment from
+    /// the first step not skipped, `""` where a segment got none).
     pub plan: Vec<String>,
     /// The canonical steps.
     pub canonical: Vec<String>,
-    /// Positions where `plan` equals `canonical`.
+    /// Positions where `plan` equals `canonical` (Observation Mismatching's skipped steps excluded).
     pub plan_matches: usize,
+    /// Canonical steps compared for plan accuracy (steps minus skipped ones).
+    pub plan_steps: usize,
     /// All subgoals emitted (Len).
     pub len: usize,
     /// VideoQA questions answered correctly.
@@ -172,17 +174,18 @@ impl EpisodeRecord {
     }
 
     /// A failed record for an episode that could not run.
-    pub fn input_error(key: EpisodeKey, task: &Task, reason: String) -> EpisodeRecord {
+    pub fn input_error(key: EpisodeKey, task: Option<&Task>, reason: String) -> EpisodeRecord {
         EpisodeRecord {
             key,
             credited: 0,
-            total: task.goal_entries().iter().map(|e| e.items.len()).sum(),
+            total: task.map_or(0, |t| t.goal_entries().iter().map(|e| e.items.len()).sum()),
             excluded: 0,
             forced: 0,
             success: false,
             plan: vec![],
-            canonical: task.spec.steps.iter().map(|s| s.skill.to_string()).collect(),
+            canonical: task.map_or_else(Vec::new, |t| t.spec.steps.iter().map(|s| s.skill.to_string()).collect()),
             plan_matches: 0,
+            plan_steps: task.map_or(0, |t| t.spec.steps.len()),
             len: 0,
             qa_correct: 0,
             qa_total: 0,
@@ -640,10 +643,10 @@ pub fn run_episode(
     run.settle(true);
     // Plan accuracy: segment-aligned under anchors, position-aligned when free-running.
     let plan_out: Vec<String> = match cfg.switching {
-        Switching::Anchor => (0..k).map(|s| run.seg_first.get(&s).cloned().unwrap_or_default()).collect(),
+        Switching::Anchor => (skip..k).map(|s| run.seg_first.get(&s).cloned().unwrap_or_default()).collect(),
         Switching::Free => run.emitted.clone(),
     };
-    let plan_matches = canonical
+    let plan_matches = canonical[skip..]
         .iter()
         .enumerate()
         .filter(|(i, c)| plan_out.get(*i).is_some_and(|p| norm(p) == norm(c)))
@@ -684,6 +687,7 @@ pub fn run_episode(
         plan: plan_out,
         canonical,
         plan_matches,
+        plan_steps: k - skip,
         len: run.emitted.len(),
         qa_correct,
         qa_total,

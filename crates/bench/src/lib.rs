@@ -1,5 +1,21 @@
 //! The benchmark harness: episodes on the symbolic backend, the six task types, protocols and
-//! switching modes, metrics, the resumable journal, shards and reports.
+//! switching modes, metrics, the resumable journal, shards, merging and reports.
+//!
+//! # Overview
+//! - [`episode`]: one episode ([`episode::run_episode`]): GT-plan, Planner and HPE protocols under
+//!   anchor (paper) or free-running switching, task-type semantics, disturbances, VideoQA.
+//! - [`metrics`]: SR (Eq. 1), pooled SR, success, Acc_P, Len, η, Acc_C, the memory metrics, Wilson
+//!   intervals, failure attribution.
+//! - [`run`]: job lists, seeds, shards, parallel execution and merging; [`journal`]: the
+//!   append-only episode journal that makes runs resumable.
+//! - [`report`]: the `cerebra.results/1` object and markdown/LaTeX/CSV tables.
+//! - [`starter`]: the built-in starter suite; [`speed`]: throughput benchmarks.
 
 pub mod episode;
+pub mod journal;
+pub mod metrics;
+pub mod progress;
+pub mod report;
+pub mod run;
+pub mod speed;
 pub mod starter;

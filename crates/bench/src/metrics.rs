@@ -13,7 +13,8 @@
 //! - **Acc_P**: plan match accuracy, the mean over episodes of `matches / K`, where `matches` counts
 //!   positions `i < K` at which the planner's `i`-th subgoal equals the `i`-th canonical step exactly
 //!   (after normalising case and spaces). Under anchor switching the `i`-th subgoal is the first one
-//!   issued in segment `i`.
+//!   issued in segment `i`. Steps an Observation Mismatching scene has already done are left out of
+//!   both sequences (a planner that re-issues them is misaligned when free-running).
 //! - **Len**: the mean number of subgoals emitted per episode; **η** = SR / Len (percent per subgoal).
 //! - **Acc_C**: VideoQA action-completion accuracy, `Σ correct / Σ asked` over the binary questions
 //!   generated from each episode's predicate log (plus authored ones), answered by the planner.
@@ -128,7 +129,7 @@ pub fn rates(records: &[&EpisodeRecord]) -> Rates {
         if n == 0 { 0.0 } else { records.iter().map(|r| f(r)).sum::<f64>() / n as f64 }
     };
     let acc_p = mean(&|r| {
-        if r.canonical.is_empty() { 0.0 } else { r.plan_matches as f64 / r.canonical.len() as f64 }
+        if r.plan_steps == 0 { 0.0 } else { r.plan_matches as f64 / r.plan_steps as f64 }
     });
     let len = mean(&|r| r.len as f64);
     let qa_c: usize = records.iter().map(|r| r.qa_correct).sum();

@@ -28,6 +28,16 @@ enum Command {
     /// Browse the LIBERO asset catalog.
     #[command(subcommand)]
     Assets(commands::assets::Cmd),
+    /// Task specs and RoboCerebraBench case folders: check, import, export, the starter suite.
+    #[command(subcommand)]
+    Task(commands::task::Cmd),
+    /// Evaluate a System 2 planner (parallel, resumable, shardable); prints results tables or JSON.
+    Eval(commands::eval::Args),
+    /// Merge shard journals of one evaluation into one result.
+    Merge(commands::merge::Args),
+    /// Throughput benchmarks.
+    #[command(subcommand)]
+    Bench(commands::bench::Cmd),
 }
 
 fn main() -> ExitCode {
@@ -39,6 +49,10 @@ fn main() -> ExitCode {
         Command::Doctor(args) => commands::doctor::run(&global, args),
         Command::Bddl(cmd) => commands::bddl::run(&global, cmd),
         Command::Assets(cmd) => commands::assets::run(&global, cmd),
+        Command::Task(cmd) => commands::task::run(&global, cmd),
+        Command::Eval(args) => commands::eval::run(&global, args),
+        Command::Merge(args) => commands::merge::run(&global, args),
+        Command::Bench(cmd) => commands::bench::run(&global, cmd),
     };
     output::exit(result)
 }

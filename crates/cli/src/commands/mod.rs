@@ -2,4 +2,8 @@
 
 pub mod assets;
 pub mod bddl;
+pub mod bench;
 pub mod doctor;
+pub mod eval;
+pub mod merge;
+pub mod task;

@@ -1,0 +1,166 @@
+//! Results: the `cerebra.results/1` JSON object and paste-ready tables (markdown, LaTeX, CSV).
+//!
+//! # JSON (`cerebra.results/1`)
+//! ```text
+//! {"schema": "cerebra.results/1",
+//!  "config": {...the resolved run configuration...},
+//!  "by_type": {"<type>": {"episodes", "tasks", "SR", "SR_ci95", "SR_pooled", "success",
+//!              "success_ci95", "Acc_P", "Len", "eta", "Acc_C", "failures": {"planner", "executor", "input"}}},
+//!  "overall": {...same fields...},
+//!  "memory": {"SR_Exp", "SR_Exp_only", "eta_Exp", "SR_Exe", "Acc_Dec", "explore_actions"},
+//!  "usage": {...planner requests, tokens, latency...},
+//!  "missing": <jobs without a record>}
+//! ```
+//! Rates are percentages rounded to two decimals, as the paper prints them; `Len` is in subgoals
+//! and `eta` in percent per subgoal. Metric definitions are in [`crate::metrics`]. This list may grow.
+
+use std::collections::BTreeMap;
+
+use cerebra_planners::Usage;
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+
+use crate::episode::EpisodeRecord;
+use crate::metrics::{MemoryRates, Rates, by_type, memory_rates, rates};
+
+/// The results schema tag.
+pub const RESULTS_SCHEMA: &str = "cerebra.results/1";
+
+/// The results object.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Results {
+    /// Always [`RESULTS_SCHEMA`].
+    pub schema: String,
+    /// The resolved configuration.
+    pub config: Value,
+    /// Per task type.
+    pub by_type: BTreeMap<String, Rates>,
+    /// Over all episodes.
+    pub overall: Rates,
+    /// Memory metrics.
+    pub memory: MemoryRates,
+    /// Summed planner usage.
+    pub usage: Usage,
+    /// Jobs of the configuration that have no record yet.
+    pub missing: usize,
+}
+
+impl Results {
+    /// Computes the results of `records`.
+    pub fn new(config: Value, records: &[EpisodeRecord], missing: usize) -> Results {
+        let all: Vec<&EpisodeRecord> = records.iter().collect();
+        let mut usage = Usage::default();
+        for r in records {
+            usage.add(&r.usage);
+        }
+        Results {
+            schema: RESULTS_SCHEMA.into(),
+            config,
+            by_type: by_type(records),
+            overall: rates(&all),
+            memory: memory_rates(&all),
+            usage,
+            missing,
+        }
+    }
+
+    fn rows(&self) -> Vec<(String, &Rates)> {
+        let mut v: Vec<(String, &Rates)> = self.by_type.iter().map(|(k, r)| (k.replace('_', " "), r)).collect();
+        v.push(("Overall".into(), &self.overall));
+        v
+    }
+
+    /// A markdown report: the per-type table and the memory table.
+    pub fn markdown(&self) -> String {
+        let mut s = String::from(
+            "| Task type | Episodes | SR | SR 95% CI | SR (pooled) | Success | Acc_P | Len | η | Acc_C | Fail: planner | Fail: executor |\n\
+             |---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+        );
+        for (name, r) in self.rows() {
+            s.push_str(&format!(
+                "| {name} | {} | {:.2} | [{:.2}, {:.2}] | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {} | {} | {} |\n",
+                r.episodes,
+                r.SR,
+                r.SR_ci95[0],
+                r.SR_ci95[1],
+                r.SR_pooled,
+                r.success,
+                r.Acc_P,
+                r.Len,
+                r.eta,
+                opt(r.Acc_C),
+                r.failures.planner,
+                r.failures.executor
+            ));
+        }
+        let m = &self.memory;
+        s.push_str("\n| SR_Exp | SR_Exp-only | η_Exp | SR_Exe | Acc_Dec |\n|---:|---:|---:|---:|---:|\n");
+        s.push_str(&format!(
+            "| {} | {} | {} | {} | {} |\n",
+            opt(m.SR_Exp),
+            opt(m.SR_Exp_only),
+            opt(m.eta_Exp),
+            opt(m.SR_Exe),
+            opt(m.Acc_Dec)
+        ));
+        s
+    }
+
+    /// A LaTeX `tabular` in the paper's layout: one row per task type with SR and the plan metrics.
+    pub fn latex(&self) -> String {
+        let mut s = String::from(
+            "\\begin{tabular}{lrrrrrrr}\n\\toprule\nTask type & SR & 95\\% CI & Success & Acc$_P$ & Len & $\\eta$ & Acc$_C$ \\\\\n\\midrule\n",
+        );
+        for (name, r) in self.rows() {
+            s.push_str(&format!(
+                "{name} & {:.2} & [{:.2}, {:.2}] & {:.2} & {:.2} & {:.2} & {:.2} & {} \\\\\n",
+                r.SR, r.SR_ci95[0], r.SR_ci95[1], r.success, r.Acc_P, r.Len, r.eta, opt(r.Acc_C)
+            ));
+        }
+        let m = &self.memory;
+        s.push_str(&format!(
+            "\\midrule\n\\multicolumn{{8}}{{l}}{{SR$_{{Exp}}$ {} \\quad SR$_{{Exp\\text{{-}}only}}$ {} \\quad $\\eta_{{Exp}}$ {} \\quad SR$_{{Exe}}$ {} \\quad Acc$_{{Dec}}$ {}}} \\\\\n",
+            opt(m.SR_Exp),
+            opt(m.SR_Exp_only),
+            opt(m.eta_Exp),
+            opt(m.SR_Exe),
+            opt(m.Acc_Dec)
+        ));
+        s.push_str("\\bottomrule\n\\end{tabular}\n");
+        s
+    }
+
+    /// CSV, one row per task type plus `Overall`.
+    pub fn csv(&self) -> String {
+        let mut s = String::from(
+            "task_type,episodes,tasks,SR,SR_ci95_lo,SR_ci95_hi,SR_pooled,success,success_ci95_lo,success_ci95_hi,Acc_P,Len,eta,Acc_C,fail_planner,fail_executor,fail_input\n",
+        );
+        for (name, r) in self.rows() {
+            s.push_str(&format!(
+                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+                name.replace(' ', "_"),
+                r.episodes,
+                r.tasks,
+                r.SR,
+                r.SR_ci95[0],
+                r.SR_ci95[1],
+                r.SR_pooled,
+                r.success,
+                r.success_ci95[0],
+                r.success_ci95[1],
+                r.Acc_P,
+                r.Len,
+                r.eta,
+                r.Acc_C.map(|x| x.to_string()).unwrap_or_default(),
+                r.failures.planner,
+                r.failures.executor,
+                r.failures.input
+            ));
+        }
+        s
+    }
+}
+
+fn opt(x: Option<f64>) -> String {
+    x.map(|v| format!("{v:.2}")).unwrap_or_else(|| "–".into())
+}

@@ -1,0 +1,408 @@
+//! Evaluation runs: the job list, seeds, shards, parallel execution with the journal, and merging.
+//!
+//! Jobs are the sorted product of tasks × trials. The episode seed comes from the run seed, the task
+//! id and the trial (never from shard or thread order), so an episode reproduces on any machine, in
+//! any shard, serially or in parallel.
+
+use std::collections::{BTreeMap, HashMap};
+use std::panic::AssertUnwindSafe;
+use std::path::Path;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+use cerebra_planners::llm::{LlmConfig, LlmPlanner, fnv128_hex};
+use cerebra_planners::{GtPlanner, Planner, PlannerError, RandomPlanner, SymbolicPlanner, TruncatedPlanner};
+use cerebra_world::{Task, TaskType, WorldState};
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+
+use crate::episode::{EpisodeConfig, EpisodeKey, EpisodeRecord, gt_steps, run_episode};
+use crate::journal::{self, Journal, JournalError};
+
+/// Which planner to run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum PlannerChoice {
+    /// The canonical steps.
+    Gt,
+    /// The built-in symbolic planner (`memory: false` is the memory-less ablation).
+    Symbolic {
+        /// Keep out-of-sight facts.
+        memory: bool,
+    },
+    /// The GT plan cut in half.
+    Truncated,
+    /// Random subgoals.
+    Random,
+    /// An OpenAI-compatible model.
+    Llm(LlmConfig),
+}
+
+impl PlannerChoice {
+    /// Builds a planner for one episode.
+    ///
+    /// # Errors
+    /// [`PlannerError::Config`].
+    pub fn make(&self, task: &Task, seed: u64) -> Result<Box<dyn Planner>, PlannerError> {
+        Ok(match self {
+            PlannerChoice::Gt => Box::new(GtPlanner::new(gt_steps(task))),
+            PlannerChoice::Symbolic { memory } => Box::new(SymbolicPlanner::new(*memory)),
+            PlannerChoice::Truncated => Box::new(TruncatedPlanner::new(gt_steps(task))),
+            PlannerChoice::Random => Box::new(RandomPlanner::new(seed ^ 0x9e37_79b9_7f4a_7c15, task.spec.steps.len())),
+            PlannerChoice::Llm(cfg) => Box::new(LlmPlanner::new(cfg.clone())?),
+        })
+    }
+
+    /// A short label.
+    pub fn label(&self) -> String {
+        match self {
+            PlannerChoice::Gt => "gt".into(),
+            PlannerChoice::Symbolic { memory: true } => "symbolic".into(),
+            PlannerChoice::Symbolic { memory: false } => "symbolic-nomem".into(),
+            PlannerChoice::Truncated => "truncated".into(),
+            PlannerChoice::Random => "random".into(),
+            PlannerChoice::Llm(c) => format!("llm:{}", c.model),
+        }
+    }
+}
+
+/// A task as the run configuration records it.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct TaskRef {
+    /// Task id.
+    pub id: String,
+    /// Task type.
+    pub task_type: TaskType,
+    /// Digest of `task.json` and the BDDL text.
+    pub digest: String,
+}
+
+impl TaskRef {
+    /// The reference of a loaded task.
+    pub fn of(t: &Task) -> TaskRef {
+        let spec = serde_json::to_string(&t.spec).unwrap_or_default();
+        TaskRef {
+            id: t.spec.id.clone(),
+            task_type: t.spec.task_type,
+            digest: fnv128_hex(format!("{spec}\n{}", t.bddl).as_bytes()),
+        }
+    }
+}
+
+/// The resolved configuration of a run: everything that determines its results.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunConfig {
+    /// `symbolic`.
+    pub backend: String,
+    /// The planner.
+    pub planner: PlannerChoice,
+    /// Episode settings.
+    pub episode: EpisodeConfig,
+    /// Trials per task.
+    pub trials: u32,
+    /// The run seed.
+    pub seed: u64,
+    /// The tasks, in order.
+    pub tasks: Vec<TaskRef>,
+    /// The harness version.
+    pub version: String,
+}
+
+impl RunConfig {
+    /// The canonical JSON.
+    pub fn to_json(&self) -> Value {
+        serde_json::to_value(self).unwrap_or(Value::Null)
+    }
+
+    /// The config hash guarding journals and merges.
+    pub fn hash(&self) -> String {
+        fnv128_hex(self.to_json().to_string().as_bytes())
+    }
+
+    /// The job list: tasks × trials, in task order.
+    pub fn jobs(&self) -> Vec<EpisodeKey> {
+        let mut out = Vec::new();
+        for t in &self.tasks {
+            for trial in 0..self.trials {
+                out.push(EpisodeKey {
+                    task: t.id.clone(),
+                    task_type: t.task_type,
+                    trial,
+                    seed: episode_seed(self.seed, &t.id, trial),
+                });
+            }
+        }
+        out
+    }
+}
+
+/// The seed of one episode.
+pub fn episode_seed(run_seed: u64, task: &str, trial: u32) -> u64 {
+    let h = fnv128_hex(format!("{run_seed}/{task}/{trial}").as_bytes());
+    u64::from_str_radix(&h[..16], 16).unwrap_or(run_seed)
+}
+
+/// One shard of a job list: job `j` belongs to shard `j mod count`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Shard {
+    /// 0-based index.
+    pub index: usize,
+    /// Number of shards.
+    pub count: usize,
+}
+
+impl Shard {
+    /// Parses `i/n`.
+    ///
+    /// # Errors
+    /// A message when it is not `i/n` with `i < n`.
+    pub fn parse(s: &str) -> Result<Shard, String> {
+        let (i, n) = s.split_once('/').ok_or(format!("'{s}': expected i/n, e.g. 0/4"))?;
+        let index: usize = i.trim().parse().map_err(|_| format!("'{s}': bad shard index"))?;
+        let count: usize = n.trim().parse().map_err(|_| format!("'{s}': bad shard count"))?;
+        if count == 0 || index >= count {
+            return Err(format!("'{s}': need 0 <= i < n"));
+        }
+        Ok(Shard { index, count })
+    }
+
+    /// The shard from a Slurm array (`SLURM_ARRAY_TASK_ID`/`SLURM_ARRAY_TASK_COUNT`) or a Kubernetes
+    /// indexed job (`JOB_COMPLETION_INDEX` with `CEREBRA_SHARD_COUNT`), when set.
+    pub fn from_env() -> Option<Shard> {
+        let get = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<usize>().ok());
+        let (i, n) = match (get("SLURM_ARRAY_TASK_ID"), get("SLURM_ARRAY_TASK_COUNT")) {
+            (Some(i), Some(n)) => (i, n),
+            _ => (get("JOB_COMPLETION_INDEX")?, get("CEREBRA_SHARD_COUNT")?),
+        };
+        (i < n).then_some(Shard { index: i, count: n })
+    }
+
+    /// The jobs of this shard.
+    pub fn select(&self, jobs: Vec<EpisodeKey>) -> Vec<EpisodeKey> {
+        jobs.into_iter()
+            .enumerate()
+            .filter(|(j, _)| j % self.count == self.index)
+            .map(|(_, k)| k)
+            .collect()
+    }
+}
+
+/// Receives progress.
+pub trait Progress: Sync {
+    /// The run starts: `total` jobs, `done` of them already in the journal.
+    fn start(&self, total: usize, done: usize) {
+        let _ = (total, done);
+    }
+    /// One episode finished.
+    fn episode(&self, r: &EpisodeRecord) {
+        let _ = r;
+    }
+    /// The run ended.
+    fn finish(&self) {}
+}
+
+/// No progress reporting.
+#[derive(Debug, Default)]
+pub struct Silent;
+impl Progress for Silent {}
+
+/// Options of [`execute`].
+#[derive(Debug, Default)]
+pub struct ExecOptions<'a> {
+    /// Worker threads (0 = the machine's cores).
+    pub threads: usize,
+    /// Stop after this many new episodes (for tests that simulate an interruption).
+    pub stop_after: Option<usize>,
+    /// Set to stop early (a signal handler, say).
+    pub stop: Option<&'a AtomicBool>,
+    /// Tasks that could not be loaded, by id, with the error: their episodes are recorded as failed
+    /// with that reason.
+    pub load_errors: BTreeMap<String, String>,
+}
+
+/// Runs the jobs not yet in `done`, in parallel, appending each finished episode to the journal.
+/// Returns the records of every job in `jobs` that has one, in job order.
+///
+/// # Errors
+/// [`JournalError`] when the journal cannot be written (finished episodes are kept).
+pub fn execute(
+    tasks: &[Task],
+    cfg: &RunConfig,
+    jobs: &[EpisodeKey],
+    done: &BTreeMap<EpisodeKey, EpisodeRecord>,
+    journal: Option<&Journal>,
+    progress: &dyn Progress,
+    opts: &ExecOptions,
+) -> Result<Vec<EpisodeRecord>, JournalError> {
+    let by_id: HashMap<&str, &Task> = tasks.iter().map(|t| (t.spec.id.as_str(), t)).collect();
+    let anchors: HashMap<&str, Result<Vec<WorldState>, String>> =
+        tasks.iter().map(|t| (t.spec.id.as_str(), t.anchors())).collect();
+    let pending: Vec<&EpisodeKey> = jobs.iter().filter(|k| !done.contains_key(*k)).collect();
+    progress.start(jobs.len(), jobs.len() - pending.len());
+    let threads = if opts.threads == 0 {
+        std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1)
+    } else {
+        opts.threads
+    }
+    .min(pending.len().max(1));
+    let next = AtomicUsize::new(0);
+    let finished = AtomicUsize::new(0);
+    let results: Mutex<BTreeMap<EpisodeKey, EpisodeRecord>> = Mutex::new(BTreeMap::new());
+    let failure: Mutex<Option<JournalError>> = Mutex::new(None);
+    std::thread::scope(|s| {
+        for _ in 0..threads {
+            s.spawn(|| {
+                loop {
+                    if opts.stop.is_some_and(|f| f.load(Ordering::SeqCst)) {
+                        break;
+                    }
+                    if failure.lock().map(|f| f.is_some()).unwrap_or(true) {
+                        break;
+                    }
+                    let i = next.fetch_add(1, Ordering::SeqCst);
+                    if opts.stop_after.is_some_and(|n| i >= n) {
+                        break;
+                    }
+                    let Some(key) = pending.get(i) else { break };
+                    let r = match opts.load_errors.get(&key.task) {
+                        Some(e) => EpisodeRecord::input_error((*key).clone(), None, e.clone()),
+                        None => run_one(&by_id, &anchors, cfg, (*key).clone()),
+                    };
+                    if let Some(j) = journal
+                        && let Err(e) = j.append(&r)
+                    {
+                        if let Ok(mut f) = failure.lock() {
+                            f.get_or_insert(e);
+                        }
+                        break;
+                    }
+                    progress.episode(&r);
+                    finished.fetch_add(1, Ordering::SeqCst);
+                    if let Ok(mut m) = results.lock() {
+                        m.insert(r.key.clone(), r);
+                    }
+                }
+            });
+        }
+    });
+    progress.finish();
+    if let Some(e) = failure.into_inner().ok().flatten() {
+        return Err(e);
+    }
+    let new = results.into_inner().unwrap_or_default();
+    Ok(jobs
+        .iter()
+        .filter_map(|k| new.get(k).or_else(|| done.get(k)).cloned())
+        .collect())
+}
+
+fn run_one(
+    by_id: &HashMap<&str, &Task>,
+    anchors: &HashMap<&str, Result<Vec<WorldState>, String>>,
+    cfg: &RunConfig,
+    key: EpisodeKey,
+) -> EpisodeRecord {
+    let Some(task) = by_id.get(key.task.as_str()) else {
+        let why = format!("task '{}' is not loaded", key.task);
+        return EpisodeRecord::input_error(key, None, why);
+    };
+    let anchors = match anchors.get(key.task.as_str()) {
+        Some(Ok(a)) => a,
+        Some(Err(e)) => {
+            return EpisodeRecord::input_error(key, Some(task), format!("{}: the canonical plan fails: {e}", task.dir.display()));
+        }
+        None => return EpisodeRecord::input_error(key, Some(task), "no anchors".into()),
+    };
+    let mut planner = match cfg.planner.make(task, key.seed) {
+        Ok(p) => p,
+        Err(e) => return EpisodeRecord::input_error(key, Some(task), format!("planner: {e}")),
+    };
+    let k2 = key.clone();
+    std::panic::catch_unwind(AssertUnwindSafe(|| run_episode(task, anchors, planner.as_mut(), &cfg.episode, k2)))
+        .unwrap_or_else(|_| EpisodeRecord::input_error(key, Some(task), "internal error: the episode panicked".into()))
+}
+
+/// Merged shards.
+#[derive(Debug, Clone)]
+pub struct Merged {
+    /// The common configuration.
+    pub config: RunConfig,
+    /// Records of every job found, in job order.
+    pub records: Vec<EpisodeRecord>,
+    /// Jobs with no record.
+    pub missing: Vec<EpisodeKey>,
+    /// Records that belong to no job of the configuration.
+    pub extra: usize,
+}
+
+/// A merge problem.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum MergeError {
+    /// A journal could not be read.
+    #[error(transparent)]
+    Journal(#[from] JournalError),
+    /// Two journals come from different configurations.
+    #[error("{path}: configuration {found} differs from {expected} (of {first}); shards of different runs cannot be merged")]
+    Mixed {
+        /// The offending journal.
+        path: String,
+        /// Its hash.
+        found: String,
+        /// The first journal's hash.
+        expected: String,
+        /// The first journal.
+        first: String,
+    },
+    /// The header's configuration is not readable.
+    #[error("{0}: the journal header holds no readable run configuration")]
+    Header(String),
+    /// Nothing to merge.
+    #[error("no journals given")]
+    Empty,
+}
+
+/// Merges shard journals of one run: same configuration required, duplicates collapse by key.
+///
+/// # Errors
+/// [`MergeError`].
+pub fn merge(paths: &[&Path]) -> Result<Merged, MergeError> {
+    let first = paths.first().ok_or(MergeError::Empty)?;
+    let mut all: BTreeMap<EpisodeKey, EpisodeRecord> = BTreeMap::new();
+    let mut hash = String::new();
+    let mut config: Option<RunConfig> = None;
+    for p in paths {
+        let c = journal::read(p)?;
+        if config.is_none() {
+            hash = c.config_hash.clone();
+            config = Some(
+                serde_json::from_value(c.config.clone()).map_err(|_| MergeError::Header(p.display().to_string()))?,
+            );
+        } else if c.config_hash != hash {
+            return Err(MergeError::Mixed {
+                path: p.display().to_string(),
+                found: c.config_hash,
+                expected: hash,
+                first: first.display().to_string(),
+            });
+        }
+        all.extend(c.episodes);
+    }
+    let config = config.ok_or(MergeError::Empty)?;
+    let jobs = config.jobs();
+    let mut records = Vec::new();
+    let mut missing = Vec::new();
+    for k in &jobs {
+        match all.remove(k) {
+            Some(r) => records.push(r),
+            None => missing.push(k.clone()),
+        }
+    }
+    Ok(Merged {
+        config,
+        records,
+        missing,
+        extra: all.len(),
+    })
+}

@@ -1,0 +1,320 @@
+//! `cerebra eval`: evaluate a System 2 planner on the symbolic backend.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use cerebra_bench::episode::{EpisodeConfig, Protocol, Switching};
+use cerebra_bench::journal::Journal;
+use cerebra_bench::progress::Bar;
+use cerebra_bench::report::Results;
+use cerebra_bench::run::{ExecOptions, PlannerChoice, RunConfig, Shard, TaskRef, execute};
+use cerebra_planners::llm::{LlmConfig, Secret};
+use cerebra_world::{Task, TaskType};
+
+use crate::output::{Global, OutputFormat, Status, print_json, print_stdout};
+
+/// Which planner.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum PlannerArg {
+    /// The canonical steps (GT plan).
+    Gt,
+    /// The built-in symbolic planner with a memory bank.
+    Symbolic,
+    /// The symbolic planner without memory (ablation).
+    SymbolicNomem,
+    /// The GT plan cut in half (a deliberately poor planner).
+    Truncated,
+    /// Random subgoals (a deliberately poor planner).
+    Random,
+    /// An OpenAI-compatible model server.
+    Llm,
+}
+
+/// Backends.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum BackendArg {
+    /// The discrete symbolic world.
+    Symbolic,
+}
+
+/// Protocols.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ProtocolArg {
+    /// Closed loop: monitor, update memory, replan.
+    Hpe,
+    /// Plan once, then execute.
+    Planner,
+    /// The task's canonical steps straight to System 1.
+    GtPlan,
+}
+
+/// Switching modes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum SwitchingArg {
+    /// Paper mode: fixed segments from anchor states.
+    Anchor,
+    /// Closed-loop mode: no resets.
+    Free,
+}
+
+/// Table formats for text output.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum TableArg {
+    /// Markdown.
+    #[default]
+    Markdown,
+    /// LaTeX tabular.
+    Latex,
+    /// CSV.
+    Csv,
+}
+
+/// Arguments of `cerebra eval`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Backend.
+    #[arg(long, value_enum, default_value = "symbolic")]
+    pub backend: BackendArg,
+    /// Planner.
+    #[arg(long, value_enum, default_value = "symbolic")]
+    pub planner: PlannerArg,
+    /// Task folders, case folders, or folders containing them (default: suite/starter if present,
+    /// else the built-in starter suite).
+    #[arg(long, num_args = 1..)]
+    pub tasks: Vec<PathBuf>,
+    /// Only these task types (e.g. Ideal, Memory_Exploration, rd).
+    #[arg(long = "type", num_args = 1..)]
+    pub types: Vec<String>,
+    /// Trials per task.
+    #[arg(long, default_value_t = 5)]
+    pub trials: u32,
+    /// Run seed.
+    #[arg(long, default_value_t = 7)]
+    pub seed: u64,
+    /// Protocol.
+    #[arg(long, value_enum, default_value = "hpe")]
+    pub protocol: ProtocolArg,
+    /// Step switching.
+    #[arg(long, value_enum, default_value = "anchor")]
+    pub switching: SwitchingArg,
+    /// Ticks (subgoals) per segment.
+    #[arg(long, default_value_t = 6)]
+    pub segment_ticks: usize,
+    /// Probability that System 1 fails a valid subgoal.
+    #[arg(long, default_value_t = 0.0)]
+    pub executor_failure: f64,
+    /// Worker threads (0 = all cores).
+    #[arg(long, default_value_t = 0)]
+    pub threads: usize,
+    /// The episode journal (append-only; a rerun resumes). Default: cerebra-runs/<config hash>.jsonl.
+    #[arg(long)]
+    pub journal: Option<PathBuf>,
+    /// Do not keep a journal.
+    #[arg(long, conflicts_with = "journal")]
+    pub no_journal: bool,
+    /// Run one shard `i/n` of the job list (default from SLURM_ARRAY_TASK_ID/COUNT or
+    /// JOB_COMPLETION_INDEX with CEREBRA_SHARD_COUNT).
+    #[arg(long)]
+    pub shard: Option<String>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t)]
+    pub output_format: OutputFormat,
+    /// Table format for text output.
+    #[arg(long, value_enum, default_value_t)]
+    pub table: TableArg,
+    /// LLM: base URL of the OpenAI-compatible server.
+    #[arg(long, env = "OPENAI_BASE_URL", default_value = "http://127.0.0.1:8000/v1")]
+    pub llm_base_url: String,
+    /// LLM: model name.
+    #[arg(long, env = "OPENAI_MODEL", default_value = "gpt-4o")]
+    pub llm_model: String,
+    /// LLM: API key (prefer the environment variable; it is never printed or stored).
+    #[arg(long, env = "OPENAI_API_KEY", hide_env_values = true)]
+    pub llm_api_key: Option<String>,
+    /// LLM: do not send images (blind planner).
+    #[arg(long)]
+    pub blind: bool,
+    /// LLM: per-request timeout in milliseconds.
+    #[arg(long, default_value_t = 60_000)]
+    pub llm_timeout_ms: u64,
+    /// LLM: retries after transient failures.
+    #[arg(long, default_value_t = 3)]
+    pub llm_retries: u32,
+    /// LLM: first backoff in milliseconds.
+    #[arg(long, default_value_t = 500)]
+    pub llm_backoff_ms: u64,
+    /// LLM: response cache directory.
+    #[arg(long)]
+    pub llm_cache: Option<PathBuf>,
+    /// LLM: do not request `response_format: json_object`.
+    #[arg(long)]
+    pub no_json_mode: bool,
+}
+
+/// Loads tasks; those that fail to load are returned with their error.
+pub fn load_tasks(dirs: &[PathBuf], types: &[String]) -> anyhow::Result<(Vec<Task>, BTreeMap<String, (TaskType, String)>)> {
+    let wanted: Vec<TaskType> = types
+        .iter()
+        .map(|t| TaskType::parse(t).ok_or_else(|| anyhow::anyhow!("unknown task type '{t}'")))
+        .collect::<Result<_, _>>()?;
+    let keep = |t: TaskType| wanted.is_empty() || wanted.contains(&t);
+    let mut tasks = Vec::new();
+    let mut errors = BTreeMap::new();
+    let dirs: Vec<PathBuf> = if dirs.is_empty() && Path::new("suite/starter").is_dir() {
+        vec![PathBuf::from("suite/starter")]
+    } else {
+        dirs.to_vec()
+    };
+    if dirs.is_empty() {
+        tasks = cerebra_bench::starter::starter_tasks()?;
+    }
+    for d in &dirs {
+        let found = cerebra_world::discover(d);
+        if found.is_empty() {
+            anyhow::bail!("{}: no task folders (task.json) or case folders (goal.json + *.bddl) found", d.display());
+        }
+        for f in found {
+            match cerebra_world::load_any(&f) {
+                Ok(t) => tasks.push(t),
+                Err(e) => {
+                    let id = f.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+                    let ty = f
+                        .parent()
+                        .and_then(|p| p.file_name())
+                        .and_then(|n| TaskType::parse(&n.to_string_lossy()))
+                        .unwrap_or(TaskType::Ideal);
+                    eprintln!("warning: {e} (its episodes are recorded as failed)");
+                    errors.insert(id, (ty, e.to_string()));
+                }
+            }
+        }
+    }
+    tasks.retain(|t| keep(t.spec.task_type));
+    errors.retain(|_, (t, _)| keep(*t));
+    Ok((tasks, errors))
+}
+
+/// Runs `cerebra eval`.
+pub fn run(global: &Global, a: Args) -> anyhow::Result<Status> {
+    let BackendArg::Symbolic = a.backend;
+    let (tasks, errors) = load_tasks(&a.tasks, &a.types)?;
+    if tasks.is_empty() && errors.is_empty() {
+        anyhow::bail!("no tasks to evaluate");
+    }
+    let planner = match a.planner {
+        PlannerArg::Gt => PlannerChoice::Gt,
+        PlannerArg::Symbolic => PlannerChoice::Symbolic { memory: true },
+        PlannerArg::SymbolicNomem => PlannerChoice::Symbolic { memory: false },
+        PlannerArg::Truncated => PlannerChoice::Truncated,
+        PlannerArg::Random => PlannerChoice::Random,
+        PlannerArg::Llm => PlannerChoice::Llm(LlmConfig {
+            base_url: a.llm_base_url.clone(),
+            model: a.llm_model.clone(),
+            api_key: Secret(a.llm_api_key.clone().filter(|k| !k.is_empty())),
+            vision: !a.blind,
+            timeout_ms: a.llm_timeout_ms,
+            retries: a.llm_retries,
+            backoff_ms: a.llm_backoff_ms,
+            cache_dir: a.llm_cache.clone(),
+            json_mode: !a.no_json_mode,
+            ..LlmConfig::default()
+        }),
+    };
+    let mut refs: Vec<TaskRef> = tasks.iter().map(TaskRef::of).collect();
+    for (id, (ty, e)) in &errors {
+        refs.push(TaskRef {
+            id: id.clone(),
+            task_type: *ty,
+            digest: format!("unloadable: {e}"),
+        });
+    }
+    let cfg = RunConfig {
+        backend: "symbolic".into(),
+        planner,
+        episode: EpisodeConfig {
+            protocol: match a.protocol {
+                ProtocolArg::Hpe => Protocol::Hpe,
+                ProtocolArg::Planner => Protocol::Planner,
+                ProtocolArg::GtPlan => Protocol::GtPlan,
+            },
+            switching: match a.switching {
+                SwitchingArg::Anchor => Switching::Anchor,
+                SwitchingArg::Free => Switching::Free,
+            },
+            segment_ticks: a.segment_ticks.max(1),
+            executor_failure: a.executor_failure.clamp(0.0, 1.0),
+            ..EpisodeConfig::default()
+        },
+        trials: a.trials,
+        seed: a.seed,
+        tasks: refs,
+        version: env!("CARGO_PKG_VERSION").into(),
+    };
+    let shard = match &a.shard {
+        Some(s) => Some(Shard::parse(s).map_err(anyhow::Error::msg)?),
+        None => Shard::from_env(),
+    };
+    let all_jobs = cfg.jobs();
+    let jobs = match shard {
+        Some(s) => s.select(all_jobs.clone()),
+        None => all_jobs.clone(),
+    };
+    let hash = cfg.hash();
+    let journal_path = if a.no_journal {
+        None
+    } else {
+        Some(a.journal.clone().unwrap_or_else(|| {
+            let suffix = shard.map(|s| format!(".shard-{}-of-{}", s.index, s.count)).unwrap_or_default();
+            PathBuf::from("cerebra-runs").join(format!("{}{suffix}.jsonl", &hash[..16]))
+        }))
+    };
+    let (journal, done) = match &journal_path {
+        Some(p) => {
+            let (j, d) = Journal::open(p, &hash, &cfg.to_json(), shard.map(|s| format!("{}/{}", s.index, s.count)))?;
+            (Some(j), d)
+        }
+        None => (None, BTreeMap::new()),
+    };
+    if let Some(p) = &journal_path {
+        eprintln!("journal: {} ({} of {} episodes already recorded)", p.display(), jobs.iter().filter(|k| done.contains_key(*k)).count(), jobs.len());
+    }
+    let bar = Bar::new(global.no_progress || a.output_format == OutputFormat::Json);
+    let opts = ExecOptions {
+        threads: a.threads,
+        load_errors: errors.iter().map(|(k, (_, e))| (k.clone(), e.clone())).collect(),
+        ..ExecOptions::default()
+    };
+    let records = execute(&tasks, &cfg, &jobs, &done, journal.as_ref(), &bar, &opts)?;
+    let results = Results::new(cfg.to_json(), &records, jobs.len() - records.len());
+    print_results(&results, a.output_format, a.table, &cfg.planner.label())?;
+    Ok(Status::Success)
+}
+
+/// Prints results in the chosen format.
+pub fn print_results(r: &Results, format: OutputFormat, table: TableArg, label: &str) -> anyhow::Result<()> {
+    match format {
+        OutputFormat::Json => print_json(r),
+        OutputFormat::Text => {
+            let body = match table {
+                TableArg::Markdown => r.markdown(),
+                TableArg::Latex => r.latex(),
+                TableArg::Csv => r.csv(),
+            };
+            let head = if table == TableArg::Markdown {
+                format!(
+                    "planner {label}: {} episodes, SR {:.2} (pooled {:.2}), success {:.2}; {} requests, {} prompt + {} completion tokens\n\n",
+                    r.overall.episodes,
+                    r.overall.SR,
+                    r.overall.SR_pooled,
+                    r.overall.success,
+                    r.usage.requests,
+                    r.usage.prompt_tokens,
+                    r.usage.completion_tokens
+                )
+            } else {
+                String::new()
+            };
+            print_stdout(&format!("{head}{body}"))
+        }
+    }
+}
