@@ -53,6 +53,7 @@ pub fn validate(problem: &Problem, vocabulary: &dyn Vocabulary) -> Vec<Diagnosti
         v.atom(atom, ":goal");
     }
     v.obj_of_interest();
+    v.placements();
     let mut out = v.out;
     out.sort_by_key(|d| d.span.start);
     out
@@ -470,6 +471,59 @@ impl<'a> Validator<'a> {
         }
     }
 
+    /// `(On X _)` / `(In X _)` in `:init` place X: X must be an instance, placed once; every
+    /// instance but the workspace should be placed.
+    fn placements(&mut self) {
+        let p = self.problem;
+        let mut placed: HashMap<&str, Span> = HashMap::new();
+        for atom in &p.init {
+            if !matches!(atom.predicate.name.as_str(), "on" | "in") {
+                continue;
+            }
+            let Some(x) = atom.args.first() else { continue };
+            if !self.instances.contains_key(x.name.as_str()) {
+                if self.regions.contains_key(&x.name) {
+                    self.error(
+                        "place-region",
+                        x.span,
+                        format!(":init places region {:?}, which is not an instance", x.raw),
+                        Some(format!(
+                            "the first argument of {:?} in :init is the object or fixture to place",
+                            atom.predicate.raw
+                        )),
+                    );
+                }
+                continue;
+            }
+            if let Some(first) = placed.insert(&x.name, x.span) {
+                self.warning(
+                    "placed-twice",
+                    x.span,
+                    format!("{:?} is placed twice in :init", x.raw),
+                    Some(format!(
+                        "LIBERO adds a sampler for each placement; the first is at line {}",
+                        first.line
+                    )),
+                );
+            }
+        }
+        for i in p.instances() {
+            let role = self.instances.get(i.name.name.as_str()).and_then(|e| e.1);
+            if role == Some(CategoryRole::Workspace) || placed.contains_key(i.name.name.as_str()) {
+                continue;
+            }
+            self.warning(
+                "unplaced",
+                i.name.span,
+                format!("{:?} is never placed in :init", i.name.raw),
+                Some(format!(
+                    "LIBERO leaves it at the world origin; add (On {} <region>) to :init",
+                    i.name.raw
+                )),
+            );
+        }
+    }
+
     fn obj_of_interest(&mut self) {
         for name in &self.problem.obj_of_interest {
             self.resolve(name, ":obj_of_interest");
@@ -565,7 +619,7 @@ mod tests {
   (:fixtures main_table - table wooden_cabinet_1 - wooden_cabinet)
   (:objects plate_1 - plate)
   (:obj_of_interest plate_1 wooden_cabinet_1_top_region)
-  (:init (On plate_1 main_table_plate_region) (Open wooden_cabinet_1_top_region))
+  (:init (On plate_1 main_table_plate_region) (Open wooden_cabinet_1_top_region) (On wooden_cabinet_1 main_table_plate_region))
   (:goal (And (In plate_1 wooden_cabinet_1_top_region))))";
 
     fn check(src: &str) -> Vec<String> {
@@ -581,9 +635,17 @@ mod tests {
             .collect()
     }
 
+    fn check_errors(src: &str) -> Vec<String> {
+        check(src)
+            .into_iter()
+            .filter(|d| d.contains(": error: "))
+            .collect()
+    }
+
     fn hints(src: &str) -> Vec<Option<String>> {
         validate(&parse(src).unwrap(), &Vocab)
             .into_iter()
+            .filter(|d| d.is_error())
             .map(|d| d.hint)
             .collect()
     }
@@ -640,20 +702,23 @@ mod tests {
             "plate_1 - plate plate_1 - akita_black_bowl)",
         );
         assert_eq!(
-            check(&src),
+            check_errors(&src),
             ["7:29: error: duplicate instance name \"plate_1\""]
         );
         let src = GOOD.replace("plate_1 - plate)", "plate_1 - plate bowl_1 - plates)");
-        assert_eq!(check(&src), ["7:38: error: unknown category \"plates\""]);
+        assert_eq!(
+            check_errors(&src),
+            ["7:38: error: unknown category \"plates\""]
+        );
         assert_eq!(hints(&src), [Some("did you mean \"plate\"?".into())]);
         let src = GOOD.replace("plate_1 - plate)", "plate_1 - plate plate_2 - plate)");
         assert_eq!(
-            check(&src),
+            check_errors(&src),
             ["7:39: error: category \"plate\" is declared in two groups"]
         );
         let src = GOOD.replace("plate_1 - plate)", "plate_1 - plate stray)");
         assert_eq!(
-            check(&src),
+            check_errors(&src),
             ["7:29: error: object \"stray\" has no category"]
         );
     }
@@ -725,6 +790,33 @@ mod tests {
         assert_eq!(
             check(&src),
             ["8:21: error: unknown instance or region \"plate_9\""]
+        );
+    }
+
+    #[test]
+    fn placement_checks() {
+        let src = GOOD.replace("(:init (On plate_1 main_table_plate_region)", "(:init");
+        assert_eq!(
+            check(&src),
+            ["7:13: warning: \"plate_1\" is never placed in :init"]
+        );
+        let src = GOOD.replace(
+            "(:init (On plate_1 main_table_plate_region)",
+            "(:init (On plate_1 main_table_plate_region) (On plate_1 main_table_plate_region)",
+        );
+        assert_eq!(
+            check(&src),
+            ["9:51: warning: \"plate_1\" is placed twice in :init"]
+        );
+        let src = GOOD.replace(
+            "(Open wooden_cabinet_1_top_region)",
+            "(Open wooden_cabinet_1_top_region) (On wooden_cabinet_1_top_region plate_1)",
+        );
+        assert_eq!(
+            check(&src),
+            [
+                "9:86: error: :init places region \"wooden_cabinet_1_top_region\", which is not an instance"
+            ]
         );
     }
 
