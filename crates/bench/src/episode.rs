@@ -150,7 +150,8 @@ pub struct EpisodeRecord {
     pub qa_total: usize,
     /// Subgoals the planner marked as exploration.
     pub explore_actions: usize,
-    /// Every hidden object of the task was seen at some point.
+    /// Every hidden object of the task became visible through the planner's own subgoals (not
+    /// through an anchor teleport).
     pub found_hidden: bool,
     /// Explore/execute decisions judged correct (memory types).
     pub decisions_correct: usize,
@@ -245,6 +246,7 @@ struct Run<'a> {
     explore_actions: usize,
     decisions: (usize, usize),
     seen: BTreeSet<String>,
+    found: BTreeSet<String>,
     log_atoms: Vec<Predicate>,
     first_true: Vec<Option<usize>>,
     true_at_start: Vec<bool>,
@@ -359,6 +361,11 @@ impl Run<'_> {
             }
             (Ok(()), false) => {
                 self.state = probe;
+                for h in &self.task.spec.memory.hidden_objects {
+                    if self.state.visible(&self.task.info, h) {
+                        self.found.insert(h.clone());
+                    }
+                }
                 (true, None)
             }
         };
@@ -469,6 +476,7 @@ pub fn run_episode(
         explore_actions: 0,
         decisions: (0, 0),
         seen: BTreeSet::new(),
+        found: BTreeSet::new(),
         log_atoms,
         first_true: vec![None; n_atoms],
         true_at_start: vec![false; n_atoms],
@@ -660,7 +668,7 @@ pub fn run_episode(
         .filter(|p| p.is_lasting())
         .all(|p| run.state.eval(&task.info, p));
     let success = run.credited + excluded >= total && lasting_ok;
-    let found_hidden = task.spec.memory.hidden_objects.iter().all(|h| run.seen.contains(h));
+    let found_hidden = task.spec.memory.hidden_objects.iter().all(|h| run.found.contains(h));
     let culprit = if success {
         None
     } else {

@@ -7,7 +7,8 @@
 //!   over tasks, so every task weighs the same. `excluded` are Observation Mismatching's skipped steps.
 //! - **SR_pooled**: `Σ credited / Σ (total − excluded)` over episodes, the ratio RoboCerebra's
 //!   released evaluator prints (`subtask_rate`); labelled separately.
-//! - **SR_ci95**: Wilson 95 % interval of the pooled transition ratio.
+//! - **SR_ci95**: Wilson 95 % interval around SR, taking the group's counted transitions as the
+//!   number of trials.
 //! - **success**: the share of episodes that completed every counted transition and end with every
 //!   lasting final condition true (whole-task success), with its Wilson interval.
 //! - **Acc_P**: plan match accuracy, the mean over episodes of `matches / K`, where `matches` counts
@@ -72,7 +73,7 @@ pub struct Rates {
     pub tasks: usize,
     /// SR (Eq. 1), percent.
     pub SR: f64,
-    /// Wilson 95 % interval of the pooled transition ratio, percent.
+    /// Wilson 95 % interval around SR (counted transitions as trials), percent.
     pub SR_ci95: [f64; 2],
     /// The released evaluator's pooled ratio, percent.
     pub SR_pooled: f64,
@@ -148,7 +149,7 @@ pub fn rates(records: &[&EpisodeRecord]) -> Rates {
         episodes: n,
         tasks: by_task.len(),
         SR: round2(sr100),
-        SR_ci95: wilson95(credited, counted),
+        SR_ci95: wilson95(sr * counted, counted),
         SR_pooled: round2(if counted > 0.0 { 100.0 * credited / counted } else { 0.0 }),
         success: round2(if n > 0 { 100.0 * succ / n as f64 } else { 0.0 }),
         success_ci95: wilson95(succ, n as f64),

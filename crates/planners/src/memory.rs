@@ -15,7 +15,8 @@ pub struct MemoryBank {
     pub remember: bool,
     /// Last known location of each object, with the tick it was seen.
     pub seen: BTreeMap<String, (Loc, usize)>,
-    /// Parts seen open at least once (their contents are known).
+    /// Parts seen open at least once (their contents are known); without `remember`, only the parts
+    /// open now.
     pub explored: BTreeSet<String>,
     /// The current plan (subgoal texts), as the planner last wrote it.
     pub plan: Vec<String>,
@@ -38,6 +39,9 @@ impl MemoryBank {
     /// now in view but no longer shows it is forgotten (it moved); out-of-sight objects are kept only
     /// when `remember` is set.
     pub fn update(&mut self, info: &SceneInfo, view: &View, tick: usize) {
+        if !self.remember {
+            self.explored.clear();
+        }
         for (p, open) in &view.open {
             if *open {
                 self.explored.insert(p.clone());

@@ -54,9 +54,12 @@ pub fn next_action(
             return Some(a);
         }
     }
+    // Repair only what is seen to be wrong: a goal about an object whose whereabouts are unknown
+    // (out of sight and not remembered) is not assumed broken.
     goals
         .iter()
         .filter(|g| !b.eval(info, g))
+        .filter(|g| g.args().iter().all(|a| !info.is_object(a) || b.objects.contains_key(*a)))
         .find_map(|g| achieve(info, b, g, explored))
 }
 
