@@ -477,10 +477,16 @@ impl<'a> Validator<'a> {
         let p = self.problem;
         let mut placed: HashMap<&str, Span> = HashMap::new();
         for atom in &p.init {
-            if !matches!(atom.predicate.name.as_str(), "on" | "in") {
+            let pred = atom.predicate.name.as_str();
+            let Some(x) = atom.args.first() else { continue };
+            if !PREDICATES.iter().any(|(name, _)| *name == pred) && atom.args.len() == 2 {
+                // A misspelt placement, already reported: do not also call its object unplaced.
+                placed.entry(&x.name).or_insert(x.span);
                 continue;
             }
-            let Some(x) = atom.args.first() else { continue };
+            if !matches!(pred, "on" | "in") {
+                continue;
+            }
             if !self.instances.contains_key(x.name.as_str()) {
                 if self.regions.contains_key(&x.name) {
                     self.error(
