@@ -28,6 +28,9 @@ enum Command {
     /// Browse the LIBERO asset catalog.
     #[command(subcommand)]
     Assets(commands::assets::Cmd),
+    /// Build a LIBERO task's MuJoCo scene: probe a state, render a camera, export the MJCF.
+    #[command(subcommand)]
+    Scene(commands::scene::Cmd),
     /// Task specs and RoboCerebraBench case folders: check, import, export, the starter suite.
     #[command(subcommand)]
     Task(commands::task::Cmd),
@@ -49,6 +52,7 @@ fn main() -> ExitCode {
         Command::Doctor(args) => commands::doctor::run(&global, args),
         Command::Bddl(cmd) => commands::bddl::run(&global, cmd),
         Command::Assets(cmd) => commands::assets::run(&global, cmd),
+        Command::Scene(cmd) => commands::scene::run(&global, cmd),
         Command::Task(cmd) => commands::task::run(&global, cmd),
         Command::Eval(args) => commands::eval::run(&global, args),
         Command::Merge(args) => commands::merge::run(&global, args),

@@ -94,6 +94,21 @@ impl Task {
         }
         Ok(sim)
     }
+
+    /// Like [`Task::reset`], also returning the controller LIBERO creates at reset (goal and
+    /// nullspace target from the robot's initial joints, before the init row is loaded).
+    pub fn reset_with_controller(
+        &self,
+        seed: u32,
+        init_row: Option<&[f64]>,
+    ) -> Result<(Sim, crate::Controller), EnvError> {
+        let mut sim = self.reset(seed, None)?;
+        let ctl = crate::Controller::new(&mut sim)?;
+        if let Some(row) = init_row {
+            sim.set_flat_state(row)?;
+        }
+        Ok((sim, ctl))
+    }
 }
 
 /// Reads row `k` of an init-state file.

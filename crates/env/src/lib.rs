@@ -1,6 +1,8 @@
 //! A LIBERO-compatible environment on MuJoCo: compose and compile a BDDL task, reset it as
 //! LIBERO does (seeded fixture placement, init rows), evaluate LIBERO's goal predicates.
 
+mod control_loop;
 mod env;
+pub use control_loop::{Controller, RobotIds, SUBSTEPS};
 pub mod predicates;
 pub use env::*;

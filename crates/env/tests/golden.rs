@@ -28,6 +28,13 @@ struct Tally {
     atoms: usize,
     atoms_ok: usize,
     fixture_max_err: f64,
+    act_states: usize,
+    act_eef_max: f64,
+    act_obj_max: f64,
+    act_obj_worst: String,
+    act_atoms: usize,
+    act_atoms_ok: usize,
+    act_over: Vec<String>,
     failures: Vec<String>,
 }
 
@@ -67,7 +74,7 @@ fn compare(path: &Path, home: &Path, t: &mut Tally) {
         }
     };
     let row_v = init_row(&init, row).unwrap();
-    let sim = tk.reset(0, Some(&row_v)).unwrap();
+    let (mut sim, mut ctl) = tk.reset_with_controller(0, Some(&row_v)).unwrap();
     let p = tk.probe(&sim).unwrap();
     t.states += 1;
     if p.nq as u64 == d["nq"].as_u64().unwrap() && p.nv as u64 == d["nv"].as_u64().unwrap() {
@@ -116,6 +123,55 @@ fn compare(path: &Path, home: &Path, t: &mut Tally) {
             ));
         }
     }
+    // After the fixed action sequence.
+    let actions: Vec<Vec<f64>> = serde_json::from_str(
+        &std::fs::read_to_string(
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tools/reference/actions.json"),
+        )
+        .unwrap(),
+    )
+    .unwrap();
+    for a in &actions {
+        let a7 = [a[0], a[1], a[2], a[3], a[4], a[5], a[6]];
+        ctl.step(&mut sim, &a7);
+    }
+    let q = tk.probe(&sim).unwrap();
+    let l = &d["after_actions"];
+    t.act_states += 1;
+    let eef = dist(&q.eef_pos, &arr(&l["eef_pos"]));
+    t.act_eef_max = t.act_eef_max.max(eef);
+    let mut worst = 0.0f64;
+    for (name, pose) in l["objects"].as_object().unwrap() {
+        if let Some(mine) = q.objects.get(name) {
+            let e = dist(&mine.pos, &arr(&pose["pos"]));
+            worst = worst.max(e);
+            if e > t.act_obj_max {
+                t.act_obj_max = e;
+                t.act_obj_worst = format!("{task} row {row} {name}");
+            }
+        }
+    }
+    if eef > 1e-3 || worst > 5e-3 {
+        t.act_over.push(format!(
+            "{task} row {row}: eef {eef:.2e} m, worst object {worst:.2e} m"
+        ));
+    }
+    for (mine, theirs) in q
+        .goal
+        .atoms
+        .iter()
+        .zip(l["goal"]["atoms"].as_array().unwrap())
+    {
+        t.act_atoms += 1;
+        if Some(mine.value) == theirs["value"].as_bool() {
+            t.act_atoms_ok += 1;
+        } else {
+            t.act_over.push(format!(
+                "{task} row {row}: after actions {} {:?} = {}",
+                mine.pred, mine.args, mine.value
+            ));
+        }
+    }
 }
 
 fn run(dir: &Path) -> Tally {
@@ -134,6 +190,20 @@ fn run(dir: &Path) -> Tally {
         "states {} | nq/nv equal {} | max object error {:.3e} m | max fixture error {:.3e} m | max eef error {:.3e} m | goal atoms agreeing {}/{}",
         t.states, t.nq_ok, t.max_obj_err, t.fixture_max_err, t.max_eef_err, t.atoms_ok, t.atoms
     );
+    eprintln!(
+        "after {} actions: states {} | max eef error {:.3e} m | max object error {:.3e} m ({}) | goal atoms agreeing {}/{} | over 1 mm / 5 mm: {}",
+        20,
+        t.act_states,
+        t.act_eef_max,
+        t.act_obj_max,
+        t.act_obj_worst,
+        t.act_atoms_ok,
+        t.act_atoms,
+        t.act_over.len()
+    );
+    for f in t.act_over.iter().take(20) {
+        eprintln!("  over: {f}");
+    }
     for f in t.failures.iter().take(40) {
         eprintln!("  {f}");
     }

@@ -644,12 +644,22 @@ fn robot(class: ProblemClass, assets: &AssetPaths) -> Result<Element, SceneError
     if let Some(wb) = robot.child_mut("worldbody") {
         recolor_collision(wb, [0.0, 0.5, 0.0, 1.0], None);
     }
-    // Joint damping (MountedPanda / OnTheGroundPanda).
+    // robosuite RobotModel: damping 0.1, armature 5/(i+1), frictionloss 0.1 on the arm joints;
+    // then MountedPanda / OnTheGroundPanda set damping (0.1 ×5, 0.01 ×2).
     let damping = [0.1, 0.1, 0.1, 0.1, 0.1, 0.01, 0.01];
     let mut j = 0;
     robot.child_mut("worldbody").into_iter().for_each(|wb| {
         wb.walk_mut(&mut |e| {
             if e.tag == "joint" && j < damping.len() {
+                if e.get("frictionloss").is_none() {
+                    e.set("frictionloss", format!("{:?}", 0.1));
+                }
+                if e.get("damping").is_none() {
+                    e.set("damping", format!("{:?}", 0.1));
+                }
+                if e.get("armature").is_none() {
+                    e.set("armature", format!("{:?}", 5.0 / (j as f64 + 1.0)));
+                }
                 e.set("damping", format!("{:?}", damping[j]));
                 j += 1;
             }

@@ -2,7 +2,7 @@
 
 use std::time::Instant;
 
-use mujoco_rs::prelude::{MjModel, MjvCamera};
+use mujoco_rs::prelude::{MjModel, MjvCamera, MjvOption};
 use mujoco_rs::renderer::MjRenderer;
 
 use crate::{Model, ObjKind, Sim, SimError};
@@ -85,7 +85,11 @@ impl Renderer {
             vis.global.offwidth = vis.global.offwidth.max(width as i32);
             vis.global.offheight = vis.global.offheight.max(height as i32);
         }
+        // robosuite's offscreen view: collision geoms (group 0) hidden, visual geoms shown.
+        let mut opts = MjvOption::default();
+        opts.geomgroup[0] = 0;
         let inner = MjRenderer::builder()
+            .opts(opts)
             .width(width as u32)
             .height(height as u32)
             .rgb(true)
@@ -137,6 +141,14 @@ impl Renderer {
     /// LIBERO's observations are bottom row first; see [`flip_rows`].
     pub fn rgb(&self) -> &[u8] {
         self.inner.rgb_flat().unwrap_or(&[])
+    }
+
+    /// Writes the last RGB image as a PNG (image order, top row first).
+    pub fn save_png(&self, path: &std::path::Path) -> Result<(), SimError> {
+        self.inner.save_rgb(path).map_err(|e| SimError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })
     }
 
     /// The last depth image in metres, `height × width`, top row first (empty if depth is off).

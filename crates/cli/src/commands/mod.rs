@@ -6,4 +6,5 @@ pub mod bench;
 pub mod doctor;
 pub mod eval;
 pub mod merge;
+pub mod scene;
 pub mod task;

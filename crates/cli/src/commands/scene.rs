@@ -1,0 +1,169 @@
+//! `cerebra scene probe|render|export-mjcf`: build a LIBERO task's scene and look at it.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, bail};
+use cerebra_env::{Task, init_row};
+use cerebra_scene::{AssetPaths, cache_home};
+use cerebra_sim::{ObjKind, RenderSettings, Renderer, Sim};
+
+use crate::output::{Global, OutputFormat, Status, print_json, print_stdout};
+
+/// How to put the scene into a state.
+#[derive(Debug, Clone, clap::Args)]
+pub struct StateArgs {
+    /// A LIBERO `.init` / `.pruned_init` file (default: the task's own `.pruned_init`).
+    #[arg(long)]
+    init: Option<PathBuf>,
+    /// Row of the init file to load; without it, the objects stay where the reset sampled them.
+    #[arg(long)]
+    row: Option<usize>,
+    /// Seed of the reset draws (`env.seed(S)`; fixture poses come from it).
+    #[arg(long, default_value_t = 0)]
+    seed: u32,
+}
+
+/// Scene subcommands.
+#[derive(Debug, clap::Subcommand)]
+pub enum Cmd {
+    /// Load a state and print poses, the end effector, the gripper and the goal atoms.
+    Probe {
+        /// The BDDL task file.
+        bddl: PathBuf,
+        #[command(flatten)]
+        state: StateArgs,
+        /// A JSON list of 7-D actions to run after loading (needs the OSC controller).
+        #[arg(long)]
+        actions: Option<PathBuf>,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t)]
+        output_format: OutputFormat,
+    },
+    /// Render one camera to a PNG (image order, top row first).
+    Render {
+        /// The BDDL task file.
+        bddl: PathBuf,
+        #[command(flatten)]
+        state: StateArgs,
+        /// Camera name (agentview, robot0_eye_in_hand, frontview, birdview, …).
+        #[arg(long, default_value = "agentview")]
+        camera: String,
+        /// Image width and height in pixels.
+        #[arg(long, default_value_t = 256)]
+        size: usize,
+        /// Render as LIBERO does (shadows, 4× multisampling) instead of the fast setting.
+        #[arg(long)]
+        libero_quality: bool,
+        /// Output PNG.
+        #[arg(short, long)]
+        output: PathBuf,
+    },
+    /// Print the composed MJCF.
+    ExportMjcf {
+        /// The BDDL task file.
+        bddl: PathBuf,
+    },
+}
+
+fn load(bddl: &Path) -> anyhow::Result<Task> {
+    let home = cache_home();
+    if !home.join("libero/assets").is_dir() {
+        bail!(
+            "LIBERO assets not found under {}; run setup/setup.sh",
+            home.display()
+        );
+    }
+    Task::load(bddl, &AssetPaths::under(&home))
+        .with_context(|| format!("could not build the scene of {}", bddl.display()))
+}
+
+fn default_init(bddl: &Path) -> Option<PathBuf> {
+    let suite = bddl.parent()?.file_name()?;
+    let stem = bddl.file_stem()?.to_str()?;
+    Some(
+        cache_home()
+            .join("libero/init_files")
+            .join(suite)
+            .join(format!("{stem}.pruned_init")),
+    )
+}
+
+fn state(task: &Task, bddl: &Path, s: &StateArgs) -> anyhow::Result<Sim> {
+    let row = match s.row {
+        None => None,
+        Some(k) => {
+            let file = s
+                .init
+                .clone()
+                .or_else(|| default_init(bddl))
+                .context("no init file given")?;
+            Some(init_row(&file, k).with_context(|| format!("could not read {}", file.display()))?)
+        }
+    };
+    Ok(task.reset(s.seed, row.as_deref())?)
+}
+
+/// Runs a scene subcommand.
+pub fn run(_global: &Global, cmd: Cmd) -> anyhow::Result<Status> {
+    match cmd {
+        Cmd::Probe {
+            bddl,
+            state: s,
+            actions,
+            output_format,
+        } => {
+            let task = load(&bddl)?;
+            let sim = state(&task, &bddl, &s)?;
+            if actions.is_some() {
+                bail!(
+                    "--actions needs the OSC_POSE controller, which is not wired into the environment yet"
+                );
+            }
+            let p = task.probe(&sim)?;
+            match output_format {
+                OutputFormat::Json => print_json(&p)?,
+                OutputFormat::Text => {
+                    let mut t = format!(
+                        "nq {} nv {}\neef {:?} quat_xyzw {:?} gripper {:?}\n",
+                        p.nq, p.nv, p.eef_pos, p.eef_quat_xyzw, p.gripper_qpos
+                    );
+                    for (n, o) in &p.objects {
+                        t += &format!("{n:40} pos {:?} quat {:?}\n", o.pos, o.quat_wxyz);
+                    }
+                    for a in &p.goal.atoms {
+                        t += &format!("{} {} = {}\n", a.pred, a.args.join(" "), a.value);
+                    }
+                    t += &format!("success {}\n", p.goal.success);
+                    print_stdout(&t)?;
+                }
+            }
+            Ok(Status::Success)
+        }
+        Cmd::Render {
+            bddl,
+            state: s,
+            camera,
+            size,
+            libero_quality,
+            output,
+        } => {
+            let task = load(&bddl)?;
+            let mut sim = state(&task, &bddl, &s)?;
+            let cam = sim.model().require(ObjKind::Camera, &camera)?;
+            let settings = if libero_quality {
+                RenderSettings::libero()
+            } else {
+                RenderSettings::fast()
+            };
+            let mut r = Renderer::new(sim.model(), size, size, settings, false)?;
+            r.render(&mut sim, cam)?;
+            r.save_png(&output)?;
+            Ok(Status::Success)
+        }
+        Cmd::ExportMjcf { bddl } => {
+            let task = load(&bddl)?;
+            print_stdout(&task.scene.mjcf_text())?;
+            Ok(Status::Success)
+        }
+    }
+}
