@@ -30,8 +30,8 @@ use std::collections::{BTreeMap, BTreeSet};
 
 use cerebra_planners::{Brief, Decision, Feedback, Mode, Observation, Planner, Usage};
 use cerebra_world::{
-    Loc, Monitor, Predicate, QaQuery, SceneEvent, Skill, StepMode, Task, TaskType, Trigger, View, Who,
-    WorldState, apply_fixed_event,
+    Loc, Monitor, Predicate, QaQuery, SceneEvent, Skill, StepMode, Task, TaskType, Trigger, View,
+    Who, WorldState, apply_fixed_event,
 };
 use rand_chacha::ChaCha8Rng;
 use rand_chacha::rand_core::{Rng, SeedableRng};
@@ -171,7 +171,11 @@ impl EpisodeRecord {
     /// This episode's SR (Eq. 1): credited transitions over counted transitions, in [0, 1].
     pub fn sr(&self) -> f64 {
         let d = self.total.saturating_sub(self.excluded);
-        if d == 0 { 0.0 } else { self.credited as f64 / d as f64 }
+        if d == 0 {
+            0.0
+        } else {
+            self.credited as f64 / d as f64
+        }
     }
 
     /// A failed record for an episode that could not run.
@@ -184,7 +188,9 @@ impl EpisodeRecord {
             forced: 0,
             success: false,
             plan: vec![],
-            canonical: task.map_or_else(Vec::new, |t| t.spec.steps.iter().map(|s| s.skill.to_string()).collect()),
+            canonical: task.map_or_else(Vec::new, |t| {
+                t.spec.steps.iter().map(|s| s.skill.to_string()).collect()
+            }),
             plan_matches: 0,
             plan_steps: task.map_or(0, |t| t.spec.steps.len()),
             len: 0,
@@ -270,7 +276,9 @@ impl Run<'_> {
         Observation {
             tick: self.tick,
             segment,
-            step_instruction: segment.and_then(|s| self.task.spec.steps.get(s)).map(|s| s.instruction.clone()),
+            step_instruction: segment
+                .and_then(|s| self.task.spec.steps.get(s))
+                .map(|s| s.instruction.clone()),
             view: self.view(),
             last: self.last.clone(),
             image: None,
@@ -278,7 +286,10 @@ impl Run<'_> {
     }
 
     fn planner_error(&mut self, e: String) -> bool {
-        self.note_fault(Culprit::Planner, format!("tick {}: planner error: {e}", self.tick));
+        self.note_fault(
+            Culprit::Planner,
+            format!("tick {}: planner error: {e}", self.tick),
+        );
         self.errors += 1;
         self.errors >= self.cfg.max_planner_errors
     }
@@ -308,7 +319,11 @@ impl Run<'_> {
     /// first with an incomplete transition) involves has not been seen yet in this episode.
     fn expected_mode(&self) -> Mode {
         let hidden = &self.task.spec.memory.hidden_objects;
-        let Some(s) = self.monitor.current_step().and_then(|c| self.task.spec.steps.get(c)) else {
+        let Some(s) = self
+            .monitor
+            .current_step()
+            .and_then(|c| self.task.spec.steps.get(c))
+        else {
             return Mode::Execute;
         };
         let needed = hidden.iter().any(|h| {
@@ -347,16 +362,23 @@ impl Run<'_> {
             }
         }
         self.tick += 1;
-        let noise = self.cfg.executor_failure > 0.0 && unit(&mut self.rng) < self.cfg.executor_failure;
+        let noise =
+            self.cfg.executor_failure > 0.0 && unit(&mut self.rng) < self.cfg.executor_failure;
         let mut probe = self.state.clone();
         let result = probe.apply(&self.task.info, &skill);
         let (ok, error) = match (result, noise) {
             (Err(e), _) => {
-                self.note_fault(Culprit::Planner, format!("tick {}: {skill} refused: {e}", self.tick));
+                self.note_fault(
+                    Culprit::Planner,
+                    format!("tick {}: {skill} refused: {e}", self.tick),
+                );
                 (false, Some(e.to_string()))
             }
             (Ok(()), true) => {
-                self.note_fault(Culprit::Executor, format!("tick {}: System 1 failed {skill}", self.tick));
+                self.note_fault(
+                    Culprit::Executor,
+                    format!("tick {}: System 1 failed {skill}", self.tick),
+                );
                 (false, Some("System 1 did not complete the subgoal".into()))
             }
             (Ok(()), false) => {
@@ -408,9 +430,17 @@ impl Run<'_> {
                 && !info.regions.values().any(|r| r.target == o)
         };
         let who: Option<String> = match event {
-            SceneEvent::Displace { who: Who::Object { name } } => Some(name.clone()),
-            SceneEvent::Displace { who: Who::Either { p_related } } => {
-                let related = self.task.related_object(step).filter(|o| movable(&self.state, o)).map(str::to_string);
+            SceneEvent::Displace {
+                who: Who::Object { name },
+            } => Some(name.clone()),
+            SceneEvent::Displace {
+                who: Who::Either { p_related },
+            } => {
+                let related = self
+                    .task
+                    .related_object(step)
+                    .filter(|o| movable(&self.state, o))
+                    .map(str::to_string);
                 let pool: Vec<String> = self
                     .task
                     .unrelated_objects()
@@ -420,7 +450,9 @@ impl Run<'_> {
                 let u = unit(&mut self.rng);
                 match related {
                     Some(r) if u < *p_related || pool.is_empty() => Some(r),
-                    _ if !pool.is_empty() => Some(pool[(self.rng.next_u64() % pool.len() as u64) as usize].clone()),
+                    _ if !pool.is_empty() => {
+                        Some(pool[(self.rng.next_u64() % pool.len() as u64) as usize].clone())
+                    }
                     _ => None,
                 }
             }
@@ -441,7 +473,11 @@ impl Run<'_> {
         if choices.is_empty() {
             return;
         }
-        let pick = if self.toggle % 2 == 0 { 0 } else { choices.len() - 1 };
+        let pick = if self.toggle.is_multiple_of(2) {
+            0
+        } else {
+            choices.len() - 1
+        };
         let offset = (self.rng.next_u64() % choices.len() as u64) as usize;
         let to = choices[(pick + offset) % choices.len()];
         self.toggle += 1;
@@ -466,7 +502,11 @@ pub fn run_episode(
         task,
         cfg,
         rng: ChaCha8Rng::seed_from_u64(key.seed),
-        state: if skip > 0 { anchors[skip].clone() } else { task.start_state() },
+        state: if skip > 0 {
+            anchors[skip].clone()
+        } else {
+            task.start_state()
+        },
         monitor: Monitor::new(task.goal_entries()),
         credited: 0,
         forced: 0,
@@ -486,7 +526,11 @@ pub fn run_episode(
         toggle: 0,
         errors: 0,
     };
-    let excluded = if skip > 0 { run.monitor.force_before(skip) } else { 0 };
+    let excluded = if skip > 0 {
+        run.monitor.force_before(skip)
+    } else {
+        0
+    };
     for s in 0..skip {
         run.fired.insert((0, s));
     }
@@ -503,7 +547,12 @@ pub fn run_episode(
         cues: task.spec.memory.cues.clone(),
         anchored: cfg.switching == Switching::Anchor,
     };
-    let canonical: Vec<String> = task.spec.steps.iter().map(|s| s.skill.to_string()).collect();
+    let canonical: Vec<String> = task
+        .spec
+        .steps
+        .iter()
+        .map(|s| s.skill.to_string())
+        .collect();
     if let Err(e) = planner.begin(&brief) {
         run.note_fault(Culprit::Planner, format!("planner could not start: {e}"));
     } else {
@@ -511,7 +560,16 @@ pub fn run_episode(
             .spec
             .steps
             .iter()
-            .map(|s| Decision::act(s.skill.clone(), if s.mode == StepMode::Explore { Mode::Explore } else { Mode::Execute }))
+            .map(|s| {
+                Decision::act(
+                    s.skill.clone(),
+                    if s.mode == StepMode::Explore {
+                        Mode::Explore
+                    } else {
+                        Mode::Execute
+                    },
+                )
+            })
             .collect();
         let mut plan: Option<Vec<Decision>> = match cfg.protocol {
             Protocol::GtPlan => Some(gt),
@@ -529,6 +587,7 @@ pub fn run_episode(
         };
         match cfg.switching {
             Switching::Anchor => {
+                #[allow(clippy::needless_range_loop)]
                 for s in 0..k {
                     let teleport = s > 0 && !(skip > 0 && s == skip) && s >= skip;
                     if s < skip {
@@ -651,7 +710,9 @@ pub fn run_episode(
     run.settle(true);
     // Plan accuracy: segment-aligned under anchors, position-aligned when free-running.
     let plan_out: Vec<String> = match cfg.switching {
-        Switching::Anchor => (skip..k).map(|s| run.seg_first.get(&s).cloned().unwrap_or_default()).collect(),
+        Switching::Anchor => (skip..k)
+            .map(|s| run.seg_first.get(&s).cloned().unwrap_or_default())
+            .collect(),
         Switching::Free => run.emitted.clone(),
     };
     let plan_matches = canonical[skip..]
@@ -668,7 +729,12 @@ pub fn run_episode(
         .filter(|p| p.is_lasting())
         .all(|p| run.state.eval(&task.info, p));
     let success = run.credited + excluded >= total && lasting_ok;
-    let found_hidden = task.spec.memory.hidden_objects.iter().all(|h| run.found.contains(h));
+    let found_hidden = task
+        .spec
+        .memory
+        .hidden_objects
+        .iter()
+        .all(|h| run.found.contains(h));
     let culprit = if success {
         None
     } else {
@@ -711,7 +777,10 @@ pub fn run_episode(
 }
 
 fn norm(s: &str) -> String {
-    s.chars().filter(|c| !c.is_whitespace()).collect::<String>().to_lowercase()
+    s.chars()
+        .filter(|c| !c.is_whitespace())
+        .collect::<String>()
+        .to_lowercase()
 }
 
 /// Generates binary questions from the predicate log (atoms that became true during the episode are
@@ -742,7 +811,10 @@ fn videoqa(run: &mut Run, planner: &mut dyn Planner) -> (usize, usize) {
     for &i in ys.iter().chain(&ns) {
         let p = run.log_atoms[i].clone();
         items.push((
-            format!("During the episode, was it ever the case that {}?", p.phrase()),
+            format!(
+                "During the episode, was it ever the case that {}?",
+                p.phrase()
+            ),
             QaQuery::Happened { pred: p },
             run.first_true[i].is_some(),
         ));
@@ -764,13 +836,17 @@ fn videoqa(run: &mut Run, planner: &mut dyn Planner) -> (usize, usize) {
     }
     for q in &run.task.spec.videoqa {
         let truth = match &q.query {
-            QaQuery::Happened { pred } => run
-                .log_atoms
-                .iter()
-                .position(|a| a == pred)
-                .map_or_else(|| run.state.eval(&run.task.info, pred), |i| run.first_true[i].is_some()),
+            QaQuery::Happened { pred } => run.log_atoms.iter().position(|a| a == pred).map_or_else(
+                || run.state.eval(&run.task.info, pred),
+                |i| run.first_true[i].is_some(),
+            ),
             QaQuery::Before { first, second } => {
-                let f = |p: &Predicate| run.log_atoms.iter().position(|a| a == p).and_then(|i| run.first_true[i]);
+                let f = |p: &Predicate| {
+                    run.log_atoms
+                        .iter()
+                        .position(|a| a == p)
+                        .and_then(|i| run.first_true[i])
+                };
                 matches!((f(first), f(second)), (Some(x), Some(y)) if x < y)
             }
             QaQuery::AtEnd { pred } => run.state.eval(&run.task.info, pred),

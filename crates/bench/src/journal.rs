@@ -47,7 +47,9 @@ pub enum JournalError {
         message: String,
     },
     /// The journal was written with another configuration.
-    #[error("{path}: written with configuration {found}, this run has {expected}; use another --journal or the same settings")]
+    #[error(
+        "{path}: written with configuration {found}, this run has {expected}; use another --journal or the same settings"
+    )]
     ConfigMismatch {
         /// The journal.
         path: PathBuf,
@@ -94,7 +96,10 @@ pub fn read(path: &Path) -> Result<JournalContents, JournalError> {
         source: e,
     };
     let f = File::open(path).map_err(io)?;
-    let lines: Vec<String> = BufReader::new(f).lines().collect::<Result<_, _>>().map_err(io)?;
+    let lines: Vec<String> = BufReader::new(f)
+        .lines()
+        .collect::<Result<_, _>>()
+        .map_err(io)?;
     let mut out = JournalContents {
         config_hash: String::new(),
         config: Value::Null,
@@ -107,7 +112,12 @@ pub fn read(path: &Path) -> Result<JournalContents, JournalError> {
             continue;
         }
         match serde_json::from_str::<Line>(l) {
-            Ok(Line::Header { schema, config_hash, config, .. }) => {
+            Ok(Line::Header {
+                schema,
+                config_hash,
+                config,
+                ..
+            }) => {
                 if schema != JOURNAL_SCHEMA {
                     return Err(JournalError::Corrupt {
                         path: path.to_path_buf(),
@@ -158,7 +168,10 @@ impl Journal {
             source: e,
         };
         let mut done = BTreeMap::new();
-        let exists = path.is_file() && std::fs::metadata(path).map(|m| m.len() > 0).unwrap_or(false);
+        let exists = path.is_file()
+            && std::fs::metadata(path)
+                .map(|m| m.len() > 0)
+                .unwrap_or(false);
         if exists {
             let c = read(path)?;
             if c.config_hash != config_hash {
@@ -180,7 +193,11 @@ impl Journal {
         } else if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
             std::fs::create_dir_all(dir).map_err(io)?;
         }
-        let mut file = OpenOptions::new().create(true).append(true).open(path).map_err(io)?;
+        let mut file = OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(path)
+            .map_err(io)?;
         if !exists {
             let h = Line::Header {
                 schema: JOURNAL_SCHEMA.into(),

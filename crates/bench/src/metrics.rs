@@ -45,7 +45,10 @@ pub fn wilson95(k: f64, n: f64) -> [f64; 2] {
     let d = 1.0 + z * z / n;
     let c = (p + z * z / (2.0 * n)) / d;
     let h = z * ((p * (1.0 - p) / n) + z * z / (4.0 * n * n)).sqrt() / d;
-    [round2(100.0 * (c - h).max(0.0)), round2(100.0 * (c + h).min(1.0))]
+    [
+        round2(100.0 * (c - h).max(0.0)),
+        round2(100.0 * (c + h).min(1.0)),
+    ]
 }
 
 fn round2(x: f64) -> f64 {
@@ -121,16 +124,31 @@ pub fn rates(records: &[&EpisodeRecord]) -> Rates {
     let sr = if by_task.is_empty() {
         0.0
     } else {
-        by_task.values().map(|v| v.iter().sum::<f64>() / v.len() as f64).sum::<f64>() / by_task.len() as f64
+        by_task
+            .values()
+            .map(|v| v.iter().sum::<f64>() / v.len() as f64)
+            .sum::<f64>()
+            / by_task.len() as f64
     };
     let credited: f64 = records.iter().map(|r| r.credited as f64).sum();
-    let counted: f64 = records.iter().map(|r| r.total.saturating_sub(r.excluded) as f64).sum();
+    let counted: f64 = records
+        .iter()
+        .map(|r| r.total.saturating_sub(r.excluded) as f64)
+        .sum();
     let succ = records.iter().filter(|r| r.success).count() as f64;
     let mean = |f: &dyn Fn(&EpisodeRecord) -> f64| {
-        if n == 0 { 0.0 } else { records.iter().map(|r| f(r)).sum::<f64>() / n as f64 }
+        if n == 0 {
+            0.0
+        } else {
+            records.iter().map(|r| f(r)).sum::<f64>() / n as f64
+        }
     };
     let acc_p = mean(&|r| {
-        if r.plan_steps == 0 { 0.0 } else { r.plan_matches as f64 / r.plan_steps as f64 }
+        if r.plan_steps == 0 {
+            0.0
+        } else {
+            r.plan_matches as f64 / r.plan_steps as f64
+        }
     });
     let len = mean(&|r| r.len as f64);
     let qa_c: usize = records.iter().map(|r| r.qa_correct).sum();
@@ -150,7 +168,11 @@ pub fn rates(records: &[&EpisodeRecord]) -> Rates {
         tasks: by_task.len(),
         SR: round2(sr100),
         SR_ci95: wilson95(sr * counted, counted),
-        SR_pooled: round2(if counted > 0.0 { 100.0 * credited / counted } else { 0.0 }),
+        SR_pooled: round2(if counted > 0.0 {
+            100.0 * credited / counted
+        } else {
+            0.0
+        }),
         success: round2(if n > 0 { 100.0 * succ / n as f64 } else { 0.0 }),
         success_ci95: wilson95(succ, n as f64),
         Acc_P: round2(100.0 * acc_p),
@@ -173,19 +195,25 @@ pub fn memory_rates(records: &[&EpisodeRecord]) -> MemoryRates {
         .copied()
         .filter(|r| r.key.task_type == TaskType::MemoryExecution)
         .collect();
-    let mem: Vec<&EpisodeRecord> = records.iter().copied().filter(|r| r.key.task_type.is_memory()).collect();
+    let mem: Vec<&EpisodeRecord> = records
+        .iter()
+        .copied()
+        .filter(|r| r.key.task_type.is_memory())
+        .collect();
     let re = (!exp.is_empty()).then(|| rates(&exp));
     let dc: usize = mem.iter().map(|r| r.decisions_correct).sum();
     let dt: usize = mem.iter().map(|r| r.decisions_total).sum();
     MemoryRates {
         SR_Exp: re.as_ref().map(|r| r.SR),
-        SR_Exp_only: (!exp.is_empty())
-            .then(|| round2(100.0 * exp.iter().filter(|r| r.found_hidden).count() as f64 / exp.len() as f64)),
+        SR_Exp_only: (!exp.is_empty()).then(|| {
+            round2(100.0 * exp.iter().filter(|r| r.found_hidden).count() as f64 / exp.len() as f64)
+        }),
         eta_Exp: re.as_ref().map(|r| r.eta),
         SR_Exe: (!exe.is_empty()).then(|| rates(&exe).SR),
         Acc_Dec: (dt > 0).then(|| round2(100.0 * dc as f64 / dt as f64)),
-        explore_actions: (!exp.is_empty())
-            .then(|| round2(exp.iter().map(|r| r.explore_actions as f64).sum::<f64>() / exp.len() as f64)),
+        explore_actions: (!exp.is_empty()).then(|| {
+            round2(exp.iter().map(|r| r.explore_actions as f64).sum::<f64>() / exp.len() as f64)
+        }),
     }
 }
 
@@ -209,7 +237,10 @@ mod tests {
     fn wilson_matches_known_values() {
         // 8 of 10: the Wilson interval is about [49.0, 94.3].
         let [lo, hi] = wilson95(8.0, 10.0);
-        assert!((lo - 49.02).abs() < 0.05 && (hi - 94.33).abs() < 0.05, "{lo} {hi}");
+        assert!(
+            (lo - 49.02).abs() < 0.05 && (hi - 94.33).abs() < 0.05,
+            "{lo} {hi}"
+        );
         assert_eq!(wilson95(0.0, 0.0), [0.0, 0.0]);
         let [lo, hi] = wilson95(10.0, 10.0);
         assert!(hi == 100.0 && lo > 69.0 && lo < 73.0, "{lo}");

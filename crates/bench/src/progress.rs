@@ -26,8 +26,10 @@ impl Bar {
             },
         );
         bar.set_style(
-            ProgressStyle::with_template("{spinner} [{elapsed_precise}] {bar:32} {pos}/{len} episodes  {msg}")
-                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+            ProgressStyle::with_template(
+                "{spinner} [{elapsed_precise}] {bar:32} {pos}/{len} episodes  {msg}",
+            )
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
         );
         Bar {
             bar,
@@ -41,7 +43,8 @@ impl Progress for Bar {
         self.bar.set_length(total as u64);
         self.bar.set_position(done as u64);
         if done > 0 {
-            self.bar.set_message(format!("resumed: {done} already in the journal"));
+            self.bar
+                .set_message(format!("resumed: {done} already in the journal"));
         }
     }
 
@@ -49,7 +52,8 @@ impl Progress for Bar {
         if let Ok(mut s) = self.sr_lock() {
             s.0 += r.sr();
             s.1 += 1;
-            self.bar.set_message(format!("SR {:.1}%", 100.0 * s.0 / s.1 as f64));
+            self.bar
+                .set_message(format!("SR {:.1}%", 100.0 * s.0 / s.1 as f64));
         }
         self.bar.inc(1);
     }

@@ -65,7 +65,11 @@ impl Results {
     }
 
     fn rows(&self) -> Vec<(String, &Rates)> {
-        let mut v: Vec<(String, &Rates)> = self.by_type.iter().map(|(k, r)| (k.replace('_', " "), r)).collect();
+        let mut v: Vec<(String, &Rates)> = self
+            .by_type
+            .iter()
+            .map(|(k, r)| (k.replace('_', " "), r))
+            .collect();
         v.push(("Overall".into(), &self.overall));
         v
     }
@@ -94,7 +98,9 @@ impl Results {
             ));
         }
         let m = &self.memory;
-        s.push_str("\n| SR_Exp | SR_Exp-only | η_Exp | SR_Exe | Acc_Dec |\n|---:|---:|---:|---:|---:|\n");
+        s.push_str(
+            "\n| SR_Exp | SR_Exp-only | η_Exp | SR_Exe | Acc_Dec |\n|---:|---:|---:|---:|---:|\n",
+        );
         s.push_str(&format!(
             "| {} | {} | {} | {} | {} |\n",
             opt(m.SR_Exp),
@@ -114,7 +120,14 @@ impl Results {
         for (name, r) in self.rows() {
             s.push_str(&format!(
                 "{name} & {:.2} & [{:.2}, {:.2}] & {:.2} & {:.2} & {:.2} & {:.2} & {} \\\\\n",
-                r.SR, r.SR_ci95[0], r.SR_ci95[1], r.success, r.Acc_P, r.Len, r.eta, opt(r.Acc_C)
+                r.SR,
+                r.SR_ci95[0],
+                r.SR_ci95[1],
+                r.success,
+                r.Acc_P,
+                r.Len,
+                r.eta,
+                opt(r.Acc_C)
             ));
         }
         let m = &self.memory;

@@ -11,7 +11,9 @@ use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use cerebra_planners::llm::{LlmConfig, LlmPlanner, fnv128_hex};
-use cerebra_planners::{GtPlanner, Planner, PlannerError, RandomPlanner, SymbolicPlanner, TruncatedPlanner};
+use cerebra_planners::{
+    GtPlanner, Planner, PlannerError, RandomPlanner, SymbolicPlanner, TruncatedPlanner,
+};
 use cerebra_world::{Task, TaskType, WorldState};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
@@ -48,7 +50,10 @@ impl PlannerChoice {
             PlannerChoice::Gt => Box::new(GtPlanner::new(gt_steps(task))),
             PlannerChoice::Symbolic { memory } => Box::new(SymbolicPlanner::new(*memory)),
             PlannerChoice::Truncated => Box::new(TruncatedPlanner::new(gt_steps(task))),
-            PlannerChoice::Random => Box::new(RandomPlanner::new(seed ^ 0x9e37_79b9_7f4a_7c15, task.spec.steps.len())),
+            PlannerChoice::Random => Box::new(RandomPlanner::new(
+                seed ^ 0x9e37_79b9_7f4a_7c15,
+                task.spec.steps.len(),
+            )),
             PlannerChoice::Llm(cfg) => Box::new(LlmPlanner::new(cfg.clone())?),
         })
     }
@@ -158,9 +163,17 @@ impl Shard {
     /// # Errors
     /// A message when it is not `i/n` with `i < n`.
     pub fn parse(s: &str) -> Result<Shard, String> {
-        let (i, n) = s.split_once('/').ok_or(format!("'{s}': expected i/n, e.g. 0/4"))?;
-        let index: usize = i.trim().parse().map_err(|_| format!("'{s}': bad shard index"))?;
-        let count: usize = n.trim().parse().map_err(|_| format!("'{s}': bad shard count"))?;
+        let (i, n) = s
+            .split_once('/')
+            .ok_or(format!("'{s}': expected i/n, e.g. 0/4"))?;
+        let index: usize = i
+            .trim()
+            .parse()
+            .map_err(|_| format!("'{s}': bad shard index"))?;
+        let count: usize = n
+            .trim()
+            .parse()
+            .map_err(|_| format!("'{s}': bad shard count"))?;
         if count == 0 || index >= count {
             return Err(format!("'{s}': need 0 <= i < n"));
         }
@@ -236,12 +249,16 @@ pub fn execute(
     opts: &ExecOptions,
 ) -> Result<Vec<EpisodeRecord>, JournalError> {
     let by_id: HashMap<&str, &Task> = tasks.iter().map(|t| (t.spec.id.as_str(), t)).collect();
-    let anchors: HashMap<&str, Result<Vec<WorldState>, String>> =
-        tasks.iter().map(|t| (t.spec.id.as_str(), t.anchors())).collect();
+    let anchors: HashMap<&str, Result<Vec<WorldState>, String>> = tasks
+        .iter()
+        .map(|t| (t.spec.id.as_str(), t.anchors()))
+        .collect();
     let pending: Vec<&EpisodeKey> = jobs.iter().filter(|k| !done.contains_key(*k)).collect();
     progress.start(jobs.len(), jobs.len() - pending.len());
     let threads = if opts.threads == 0 {
-        std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1)
+        std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1)
     } else {
         opts.threads
     }
@@ -310,7 +327,11 @@ fn run_one(
     let anchors = match anchors.get(key.task.as_str()) {
         Some(Ok(a)) => a,
         Some(Err(e)) => {
-            return EpisodeRecord::input_error(key, Some(task), format!("{}: the canonical plan fails: {e}", task.dir.display()));
+            return EpisodeRecord::input_error(
+                key,
+                Some(task),
+                format!("{}: the canonical plan fails: {e}", task.dir.display()),
+            );
         }
         None => return EpisodeRecord::input_error(key, Some(task), "no anchors".into()),
     };
@@ -319,8 +340,16 @@ fn run_one(
         Err(e) => return EpisodeRecord::input_error(key, Some(task), format!("planner: {e}")),
     };
     let k2 = key.clone();
-    std::panic::catch_unwind(AssertUnwindSafe(|| run_episode(task, anchors, planner.as_mut(), &cfg.episode, k2)))
-        .unwrap_or_else(|_| EpisodeRecord::input_error(key, Some(task), "internal error: the episode panicked".into()))
+    std::panic::catch_unwind(AssertUnwindSafe(|| {
+        run_episode(task, anchors, planner.as_mut(), &cfg.episode, k2)
+    }))
+    .unwrap_or_else(|_| {
+        EpisodeRecord::input_error(
+            key,
+            Some(task),
+            "internal error: the episode panicked".into(),
+        )
+    })
 }
 
 /// Merged shards.
@@ -344,7 +373,9 @@ pub enum MergeError {
     #[error(transparent)]
     Journal(#[from] JournalError),
     /// Two journals come from different configurations.
-    #[error("{path}: configuration {found} differs from {expected} (of {first}); shards of different runs cannot be merged")]
+    #[error(
+        "{path}: configuration {found} differs from {expected} (of {first}); shards of different runs cannot be merged"
+    )]
     Mixed {
         /// The offending journal.
         path: String,
@@ -377,7 +408,8 @@ pub fn merge(paths: &[&Path]) -> Result<Merged, MergeError> {
         if config.is_none() {
             hash = c.config_hash.clone();
             config = Some(
-                serde_json::from_value(c.config.clone()).map_err(|_| MergeError::Header(p.display().to_string()))?,
+                serde_json::from_value(c.config.clone())
+                    .map_err(|_| MergeError::Header(p.display().to_string()))?,
             );
         } else if c.config_hash != hash {
             return Err(MergeError::Mixed {

@@ -35,7 +35,10 @@ pub struct SpeedReport {
 
 /// Runs the benchmark for about `seconds` per figure.
 pub fn bench_symbolic(tasks: &[Task], seconds: f64) -> SpeedReport {
-    let plans: Vec<_> = tasks.iter().map(|t| (t, t.start_state(), t.goal_entries())).collect();
+    let plans: Vec<_> = tasks
+        .iter()
+        .map(|t| (t, t.start_state(), t.goal_entries()))
+        .collect();
     let start = Instant::now();
     let mut steps = 0u64;
     let mut sink = 0usize;
@@ -51,7 +54,10 @@ pub fn bench_symbolic(tasks: &[Task], seconds: f64) -> SpeedReport {
         }
     }
     let skill_steps_per_s = steps as f64 / start.elapsed().as_secs_f64();
-    let anchors: Vec<_> = tasks.iter().map(|t| t.anchors().unwrap_or_default()).collect();
+    let anchors: Vec<_> = tasks
+        .iter()
+        .map(|t| t.anchors().unwrap_or_default())
+        .collect();
     let cfg = EpisodeConfig::default();
     let start = Instant::now();
     let mut episodes = 0u64;
@@ -72,8 +78,12 @@ pub fn bench_symbolic(tasks: &[Task], seconds: f64) -> SpeedReport {
         }
     }
     let episodes_per_s = episodes as f64 / start.elapsed().as_secs_f64();
-    let threads = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
-    let trials = ((episodes_per_s * seconds * threads as f64) / tasks.len().max(1) as f64).ceil().max(1.0) as u32;
+    let threads = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1);
+    let trials = ((episodes_per_s * seconds * threads as f64) / tasks.len().max(1) as f64)
+        .ceil()
+        .max(1.0) as u32;
     let rc = RunConfig {
         backend: "symbolic".into(),
         planner: PlannerChoice::Symbolic { memory: true },
@@ -85,9 +95,17 @@ pub fn bench_symbolic(tasks: &[Task], seconds: f64) -> SpeedReport {
     };
     let jobs = rc.jobs();
     let start = Instant::now();
-    let done = execute(tasks, &rc, &jobs, &Default::default(), None, &Silent, &ExecOptions::default())
-        .map(|r| r.len())
-        .unwrap_or(0);
+    let done = execute(
+        tasks,
+        &rc,
+        &jobs,
+        &Default::default(),
+        None,
+        &Silent,
+        &ExecOptions::default(),
+    )
+    .map(|r| r.len())
+    .unwrap_or(0);
     let episodes_per_s_parallel = done as f64 / start.elapsed().as_secs_f64();
     std::hint::black_box(sink);
     SpeedReport {

@@ -5,8 +5,8 @@
 use std::path::Path;
 
 use cerebra_world::{
-    Anchor, Disturbance, MemoryNotes, Mismatch, QaItem, QaQuery, SceneEvent, SceneInfo, Skill, Step,
-    StepGoal, StepMode, TASK_SCHEMA, Task, TaskError, TaskSpec, TaskType, Trigger, Who,
+    Anchor, Disturbance, MemoryNotes, Mismatch, QaItem, QaQuery, SceneEvent, SceneInfo, Skill,
+    Step, StepGoal, StepMode, TASK_SCHEMA, Task, TaskError, TaskSpec, TaskType, Trigger, Who,
 };
 
 struct SceneDef {
@@ -26,10 +26,16 @@ const KITCHEN_CABINET: SceneDef = SceneDef {
     table: &[
         ("wooden_cabinet_init_region", [-0.01, -0.31, 0.01, -0.29]),
         ("flat_stove_init_region", [0.19, 0.19, 0.21, 0.21]),
-        ("akita_black_bowl_init_region", [-0.125, -0.025, -0.075, 0.025]),
+        (
+            "akita_black_bowl_init_region",
+            [-0.125, -0.025, -0.075, 0.025],
+        ),
         ("plate_init_region", [-0.075, 0.075, -0.025, 0.125]),
         ("butter_init_region", [-0.025, 0.175, 0.025, 0.225]),
-        ("chocolate_pudding_init_region", [-0.025, 0.025, 0.025, 0.075]),
+        (
+            "chocolate_pudding_init_region",
+            [-0.025, 0.025, 0.025, 0.075],
+        ),
         ("ketchup_init_region", [0.025, -0.125, 0.075, -0.075]),
         ("moka_pot_init_region", [0.075, 0.025, 0.125, 0.075]),
         ("front_region", [0.125, -0.05, 0.175, 0.0]),
@@ -55,12 +61,21 @@ const KITCHEN_CABINET: SceneDef = SceneDef {
         ("moka_pot_1", "moka_pot"),
     ],
     place: &[
-        ("wooden_cabinet_1", "kitchen_table_wooden_cabinet_init_region"),
+        (
+            "wooden_cabinet_1",
+            "kitchen_table_wooden_cabinet_init_region",
+        ),
         ("flat_stove_1", "kitchen_table_flat_stove_init_region"),
-        ("akita_black_bowl_1", "kitchen_table_akita_black_bowl_init_region"),
+        (
+            "akita_black_bowl_1",
+            "kitchen_table_akita_black_bowl_init_region",
+        ),
         ("plate_1", "kitchen_table_plate_init_region"),
         ("butter_1", "kitchen_table_butter_init_region"),
-        ("chocolate_pudding_1", "kitchen_table_chocolate_pudding_init_region"),
+        (
+            "chocolate_pudding_1",
+            "kitchen_table_chocolate_pudding_init_region",
+        ),
         ("ketchup_1", "kitchen_table_ketchup_init_region"),
         ("moka_pot_1", "kitchen_table_moka_pot_init_region"),
     ],
@@ -105,7 +120,10 @@ const KITCHEN_MICROWAVE: SceneDef = SceneDef {
         ("white_bowl_1", "kitchen_table_white_bowl_init_region"),
         ("plate_1", "kitchen_table_plate_init_region"),
         ("porcelain_mug_1", "kitchen_table_porcelain_mug_init_region"),
-        ("red_coffee_mug_1", "kitchen_table_red_coffee_mug_init_region"),
+        (
+            "red_coffee_mug_1",
+            "kitchen_table_red_coffee_mug_init_region",
+        ),
         ("cream_cheese_1", "kitchen_table_cream_cheese_init_region"),
     ],
 };
@@ -143,12 +161,24 @@ const LIVING_BASKET: SceneDef = SceneDef {
         ("basket_1", "basket"),
     ],
     place: &[
-        ("white_cabinet_1", "living_room_table_white_cabinet_init_region"),
+        (
+            "white_cabinet_1",
+            "living_room_table_white_cabinet_init_region",
+        ),
         ("basket_1", "living_room_table_basket_init_region"),
-        ("alphabet_soup_1", "living_room_table_alphabet_soup_init_region"),
-        ("tomato_sauce_1", "living_room_table_tomato_sauce_init_region"),
+        (
+            "alphabet_soup_1",
+            "living_room_table_alphabet_soup_init_region",
+        ),
+        (
+            "tomato_sauce_1",
+            "living_room_table_tomato_sauce_init_region",
+        ),
         ("milk_1", "living_room_table_milk_init_region"),
-        ("orange_juice_1", "living_room_table_orange_juice_init_region"),
+        (
+            "orange_juice_1",
+            "living_room_table_orange_juice_init_region",
+        ),
         ("butter_1", "living_room_table_butter_init_region"),
     ],
 };
@@ -159,7 +189,13 @@ fn fmt_f(x: f64) -> String {
 }
 
 /// BDDL text for a scene with placement overrides, extra init atoms and a goal.
-fn bddl(def: &SceneDef, language: &str, place: &[(&str, &str)], extra: &[&str], goal: &[&str]) -> String {
+fn bddl(
+    def: &SceneDef,
+    language: &str,
+    place: &[(&str, &str)],
+    extra: &[&str],
+    goal: &[&str],
+) -> String {
     let mut s = format!(
         "(define (problem {})\n  (:domain robosuite)\n  (:language {})\n    (:regions\n",
         def.problem, language
@@ -175,7 +211,9 @@ fn bddl(def: &SceneDef, language: &str, place: &[(&str, &str)], extra: &[&str], 
         ));
     }
     for (name, target) in def.sites {
-        s.push_str(&format!("      ({name}\n          (:target {target})\n      )\n"));
+        s.push_str(&format!(
+            "      ({name}\n          (:target {target})\n      )\n"
+        ));
     }
     s.push_str("    )\n\n  (:fixtures\n");
     for (n, c) in def.fixtures {
@@ -191,8 +229,16 @@ fn bddl(def: &SceneDef, language: &str, place: &[(&str, &str)], extra: &[&str], 
     }
     s.push_str("  )\n\n  (:init\n");
     for (obj, default) in def.place {
-        let at = place.iter().find(|(o, _)| o == obj).map(|(_, r)| *r).unwrap_or(default);
-        let verb = if at.contains("_region") && !at.starts_with(def.workspace) { "In" } else { "On" };
+        let at = place
+            .iter()
+            .find(|(o, _)| o == obj)
+            .map(|(_, r)| *r)
+            .unwrap_or(default);
+        let verb = if at.contains("_region") && !at.starts_with(def.workspace) {
+            "In"
+        } else {
+            "On"
+        };
         s.push_str(&format!("    ({verb} {obj} {at})\n"));
     }
     for a in extra {
@@ -239,13 +285,37 @@ fn memory(hidden: &[&str], targets: &[&str], cues: &[&str]) -> MemoryNotes {
 }
 
 const K_IDEAL_STEPS: &[(&str, &str, bool)] = &[
-    ("open the top drawer of the wooden cabinet", "open(wooden_cabinet_1_top_region)", false),
-    ("pick up the butter from the kitchen table", "pick(butter_1)", false),
-    ("place the butter into the top drawer of the wooden cabinet", "place_in(butter_1, wooden_cabinet_1_top_region)", false),
-    ("close the top drawer of the wooden cabinet", "close(wooden_cabinet_1_top_region)", false),
+    (
+        "open the top drawer of the wooden cabinet",
+        "open(wooden_cabinet_1_top_region)",
+        false,
+    ),
+    (
+        "pick up the butter from the kitchen table",
+        "pick(butter_1)",
+        false,
+    ),
+    (
+        "place the butter into the top drawer of the wooden cabinet",
+        "place_in(butter_1, wooden_cabinet_1_top_region)",
+        false,
+    ),
+    (
+        "close the top drawer of the wooden cabinet",
+        "close(wooden_cabinet_1_top_region)",
+        false,
+    ),
     ("turn on the flat stove", "turn_on(flat_stove_1)", false),
-    ("pick up the moka pot from the kitchen table", "pick(moka_pot_1)", false),
-    ("place the moka pot on the cook region of the flat stove", "place_on(moka_pot_1, flat_stove_1_cook_region)", false),
+    (
+        "pick up the moka pot from the kitchen table",
+        "pick(moka_pot_1)",
+        false,
+    ),
+    (
+        "place the moka pot on the cook region of the flat stove",
+        "place_on(moka_pot_1, flat_stove_1_cook_region)",
+        false,
+    ),
 ];
 const K_IDEAL_GOAL: &[&str] = &[
     "(In butter_1 wooden_cabinet_1_top_region)",
@@ -256,11 +326,27 @@ const K_IDEAL_GOAL: &[&str] = &[
 const K_IDEAL_TEXT: &str = "put the butter in the top drawer and close it, then turn on the stove and put the moka pot on it";
 
 const M_IDEAL_STEPS: &[(&str, &str, bool)] = &[
-    ("pick up the white bowl from the kitchen table", "pick(white_bowl_1)", false),
-    ("stack the white bowl on the plate", "stack(white_bowl_1, plate_1)", false),
+    (
+        "pick up the white bowl from the kitchen table",
+        "pick(white_bowl_1)",
+        false,
+    ),
+    (
+        "stack the white bowl on the plate",
+        "stack(white_bowl_1, plate_1)",
+        false,
+    ),
     ("open the microwave", "open(microwave_1)", false),
-    ("pick up the porcelain mug from the kitchen table", "pick(porcelain_mug_1)", false),
-    ("place the porcelain mug into the heating region of the microwave", "place_in(porcelain_mug_1, microwave_1_heating_region)", false),
+    (
+        "pick up the porcelain mug from the kitchen table",
+        "pick(porcelain_mug_1)",
+        false,
+    ),
+    (
+        "place the porcelain mug into the heating region of the microwave",
+        "place_in(porcelain_mug_1, microwave_1_heating_region)",
+        false,
+    ),
     ("close the microwave", "close(microwave_1)", false),
 ];
 const M_IDEAL_GOAL: &[&str] = &[
@@ -268,15 +354,40 @@ const M_IDEAL_GOAL: &[&str] = &[
     "(In porcelain_mug_1 microwave_1_heating_region)",
     "(Close microwave_1)",
 ];
-const M_IDEAL_TEXT: &str = "put the white bowl on the plate, then heat the porcelain mug in the microwave and close it";
+const M_IDEAL_TEXT: &str =
+    "put the white bowl on the plate, then heat the porcelain mug in the microwave and close it";
 
 const L_IDEAL_STEPS: &[(&str, &str, bool)] = &[
-    ("pick up the alphabet soup from the living room table", "pick(alphabet_soup_1)", false),
-    ("place the alphabet soup into the basket", "place_in(alphabet_soup_1, basket_1_contain_region)", false),
-    ("pick up the tomato sauce from the living room table", "pick(tomato_sauce_1)", false),
-    ("place the tomato sauce into the basket", "place_in(tomato_sauce_1, basket_1_contain_region)", false),
-    ("pick up the milk from the living room table", "pick(milk_1)", false),
-    ("place the milk into the basket", "place_in(milk_1, basket_1_contain_region)", false),
+    (
+        "pick up the alphabet soup from the living room table",
+        "pick(alphabet_soup_1)",
+        false,
+    ),
+    (
+        "place the alphabet soup into the basket",
+        "place_in(alphabet_soup_1, basket_1_contain_region)",
+        false,
+    ),
+    (
+        "pick up the tomato sauce from the living room table",
+        "pick(tomato_sauce_1)",
+        false,
+    ),
+    (
+        "place the tomato sauce into the basket",
+        "place_in(tomato_sauce_1, basket_1_contain_region)",
+        false,
+    ),
+    (
+        "pick up the milk from the living room table",
+        "pick(milk_1)",
+        false,
+    ),
+    (
+        "place the milk into the basket",
+        "place_in(milk_1, basket_1_contain_region)",
+        false,
+    ),
 ];
 const L_IDEAL_GOAL: &[&str] = &[
     "(In alphabet_soup_1 basket_1_contain_region)",
@@ -285,14 +396,41 @@ const L_IDEAL_GOAL: &[&str] = &[
 ];
 const L_IDEAL_TEXT: &str = "pack the alphabet soup, the tomato sauce and the milk into the basket";
 
+/// A base task: name, scene, instruction, final goal, steps.
+type Base = (
+    &'static str,
+    &'static SceneDef,
+    &'static str,
+    &'static [&'static str],
+    &'static [(&'static str, &'static str, bool)],
+);
+
 fn defs() -> Vec<Def> {
     let mut v = Vec::new();
     // The three base tasks appear as Ideal, Random Disturbance, Observation Mismatching and Mix, as
     // RoboCerebra's evaluator runs RD and OM on the Ideal data.
-    let bases: [(&str, &'static SceneDef, &'static str, &'static [&'static str], &'static [(&str, &str, bool)]); 3] = [
-        ("kitchen_drawer_stove", &KITCHEN_CABINET, K_IDEAL_TEXT, K_IDEAL_GOAL, K_IDEAL_STEPS),
-        ("kitchen_bowl_microwave", &KITCHEN_MICROWAVE, M_IDEAL_TEXT, M_IDEAL_GOAL, M_IDEAL_STEPS),
-        ("living_pack_basket", &LIVING_BASKET, L_IDEAL_TEXT, L_IDEAL_GOAL, L_IDEAL_STEPS),
+    let bases: [Base; 3] = [
+        (
+            "kitchen_drawer_stove",
+            &KITCHEN_CABINET,
+            K_IDEAL_TEXT,
+            K_IDEAL_GOAL,
+            K_IDEAL_STEPS,
+        ),
+        (
+            "kitchen_bowl_microwave",
+            &KITCHEN_MICROWAVE,
+            M_IDEAL_TEXT,
+            M_IDEAL_GOAL,
+            M_IDEAL_STEPS,
+        ),
+        (
+            "living_pack_basket",
+            &LIVING_BASKET,
+            L_IDEAL_TEXT,
+            L_IDEAL_GOAL,
+            L_IDEAL_STEPS,
+        ),
     ];
     for (ty, prefix) in [
         (TaskType::Ideal, "ideal"),
@@ -515,7 +653,11 @@ fn build(def: Def) -> Result<Task, TaskError> {
             goals: vec![StepGoal { object, pred }],
             skill,
             related_objects: related,
-            mode: if *explore { StepMode::Explore } else { StepMode::Execute },
+            mode: if *explore {
+                StepMode::Explore
+            } else {
+                StepMode::Execute
+            },
         });
     }
     let n = steps.len() as u64;
@@ -540,7 +682,12 @@ fn build(def: Def) -> Result<Task, TaskError> {
         memory: def.memory,
         mismatch: def.mismatch,
         videoqa,
-        anchors: (0..n).map(|s| Anchor { start: 150 * s, end: 150 * (s + 1) }).collect(),
+        anchors: (0..n)
+            .map(|s| Anchor {
+                start: 150 * s,
+                end: 150 * (s + 1),
+            })
+            .collect(),
     };
     let dir = Path::new(def.task_type.dir_name()).join(def.id);
     Task::from_parts(spec, text, &dir)

@@ -10,15 +10,22 @@ use cerebra_bench::episode::{EpisodeConfig, EpisodeRecord, Protocol, Switching};
 use cerebra_bench::journal::{Journal, JournalError};
 use cerebra_bench::metrics::{by_type, memory_rates};
 use cerebra_bench::report::Results;
-use cerebra_bench::run::{ExecOptions, PlannerChoice, RunConfig, Shard, Silent, TaskRef, execute, merge};
+use cerebra_bench::run::{
+    ExecOptions, PlannerChoice, RunConfig, Shard, Silent, TaskRef, execute, merge,
+};
 use cerebra_bench::starter::{starter_tasks, write_starter};
+use cerebra_planners::llm::LlmConfig;
 use cerebra_planners::mock_server::{MockServer, Reply};
 use cerebra_planners::{Brief, Feedback, Observation, Planner, SymbolicPlanner};
-use cerebra_planners::llm::LlmConfig;
 use cerebra_world::{Loc, Skill, Task, TaskType, View};
 use serde_json::{Value, json};
 
-fn config(tasks: &[Task], planner: PlannerChoice, episode: EpisodeConfig, trials: u32) -> RunConfig {
+fn config(
+    tasks: &[Task],
+    planner: PlannerChoice,
+    episode: EpisodeConfig,
+    trials: u32,
+) -> RunConfig {
     RunConfig {
         backend: "symbolic".into(),
         planner,
@@ -31,8 +38,20 @@ fn config(tasks: &[Task], planner: PlannerChoice, episode: EpisodeConfig, trials
 }
 
 fn run(tasks: &[Task], cfg: &RunConfig, threads: usize) -> Vec<EpisodeRecord> {
-    let opts = ExecOptions { threads, ..ExecOptions::default() };
-    execute(tasks, cfg, &cfg.jobs(), &BTreeMap::new(), None, &Silent, &opts).unwrap()
+    let opts = ExecOptions {
+        threads,
+        ..ExecOptions::default()
+    };
+    execute(
+        tasks,
+        cfg,
+        &cfg.jobs(),
+        &BTreeMap::new(),
+        None,
+        &Silent,
+        &opts,
+    )
+    .unwrap()
 }
 
 fn scratch(name: &str) -> PathBuf {
@@ -46,7 +65,11 @@ fn all_modes() -> Vec<EpisodeConfig> {
     let mut v = Vec::new();
     for protocol in [Protocol::GtPlan, Protocol::Planner, Protocol::Hpe] {
         for switching in [Switching::Anchor, Switching::Free] {
-            v.push(EpisodeConfig { protocol, switching, ..EpisodeConfig::default() });
+            v.push(EpisodeConfig {
+                protocol,
+                switching,
+                ..EpisodeConfig::default()
+            });
         }
     }
     v
@@ -70,7 +93,11 @@ fn the_committed_starter_suite_matches_its_generator() {
             );
         }
     }
-    let types: Vec<TaskType> = starter_tasks().unwrap().iter().map(|t| t.spec.task_type).collect();
+    let types: Vec<TaskType> = starter_tasks()
+        .unwrap()
+        .iter()
+        .map(|t| t.spec.task_type)
+        .collect();
     for t in TaskType::ALL {
         assert_eq!(types.iter().filter(|x| **x == t).count(), 3, "{t}");
     }
@@ -83,7 +110,14 @@ fn gt_scores_100_on_every_starter_task_in_every_mode() {
     for ep in all_modes() {
         let cfg = config(&tasks, PlannerChoice::Gt, ep.clone(), 2);
         for r in run(&tasks, &cfg, 0) {
-            assert_eq!(r.credited + r.excluded, r.total, "{:?} {:?}: {:?}", ep.protocol, ep.switching, r);
+            assert_eq!(
+                r.credited + r.excluded,
+                r.total,
+                "{:?} {:?}: {:?}",
+                ep.protocol,
+                ep.switching,
+                r
+            );
         }
     }
 }
@@ -92,20 +126,29 @@ fn gt_scores_100_on_every_starter_task_in_every_mode() {
 fn symbolic_planner_is_perfect_on_ideal_and_explores_in_memory_tasks() {
     let tasks = starter_tasks().unwrap();
     for switching in [Switching::Anchor, Switching::Free] {
-        let ep = EpisodeConfig { switching, ..EpisodeConfig::default() };
+        let ep = EpisodeConfig {
+            switching,
+            ..EpisodeConfig::default()
+        };
         let cfg = config(&tasks, PlannerChoice::Symbolic { memory: true }, ep, 2);
         let recs = run(&tasks, &cfg, 0);
         let t = by_type(&recs);
         assert_eq!(t["Ideal"].SR, 100.0, "{switching:?}");
         assert_eq!(t["Ideal"].success, 100.0);
-        for r in recs.iter().filter(|r| r.key.task_type == TaskType::MemoryExploration) {
+        for r in recs
+            .iter()
+            .filter(|r| r.key.task_type == TaskType::MemoryExploration)
+        {
             assert!(r.explore_actions >= 2, "{r:?}");
             assert!(r.found_hidden);
         }
         let all: Vec<&EpisodeRecord> = recs.iter().collect();
         let m = memory_rates(&all);
         let gt_len = 4.0_f64.min(6.0);
-        assert!(m.eta_Exp.unwrap() > 0.0 && m.eta_Exp.unwrap() < 100.0 / gt_len, "{m:?}");
+        assert!(
+            m.eta_Exp.unwrap() > 0.0 && m.eta_Exp.unwrap() < 100.0 / gt_len,
+            "{m:?}"
+        );
         assert_eq!(m.SR_Exp_only, Some(100.0));
         assert_eq!(m.Acc_Dec, Some(100.0));
     }
@@ -113,14 +156,39 @@ fn symbolic_planner_is_perfect_on_ideal_and_explores_in_memory_tasks() {
 
 #[test]
 fn memory_matters_for_memory_execution() {
-    let tasks: Vec<Task> =
-        starter_tasks().unwrap().into_iter().filter(|t| t.spec.task_type == TaskType::MemoryExecution).collect();
-    let ep = EpisodeConfig { switching: Switching::Free, ..EpisodeConfig::default() };
-    let with = run(&tasks, &config(&tasks, PlannerChoice::Symbolic { memory: true }, ep.clone(), 1), 1);
-    let without = run(&tasks, &config(&tasks, PlannerChoice::Symbolic { memory: false }, ep, 1), 1);
+    let tasks: Vec<Task> = starter_tasks()
+        .unwrap()
+        .into_iter()
+        .filter(|t| t.spec.task_type == TaskType::MemoryExecution)
+        .collect();
+    let ep = EpisodeConfig {
+        switching: Switching::Free,
+        ..EpisodeConfig::default()
+    };
+    let with = run(
+        &tasks,
+        &config(
+            &tasks,
+            PlannerChoice::Symbolic { memory: true },
+            ep.clone(),
+            1,
+        ),
+        1,
+    );
+    let without = run(
+        &tasks,
+        &config(&tasks, PlannerChoice::Symbolic { memory: false }, ep, 1),
+        1,
+    );
     let len = |v: &[EpisodeRecord]| v.iter().map(|r| r.len).sum::<usize>();
-    let dec = |v: &[EpisodeRecord]| v.iter().map(|r| r.decisions_correct).sum::<usize>() as f64 / v.iter().map(|r| r.decisions_total).sum::<usize>() as f64;
-    assert!(len(&without) > len(&with), "the memory-less planner has to search again");
+    let dec = |v: &[EpisodeRecord]| {
+        v.iter().map(|r| r.decisions_correct).sum::<usize>() as f64
+            / v.iter().map(|r| r.decisions_total).sum::<usize>() as f64
+    };
+    assert!(
+        len(&without) > len(&with),
+        "the memory-less planner has to search again"
+    );
     assert!(dec(&without) < dec(&with));
     assert_eq!(dec(&with), 1.0);
 }
@@ -129,12 +197,28 @@ fn memory_matters_for_memory_execution() {
 fn poor_planners_score_lower_on_every_type() {
     let tasks = starter_tasks().unwrap();
     for switching in [Switching::Anchor, Switching::Free] {
-        let ep = EpisodeConfig { switching, ..EpisodeConfig::default() };
-        let gt = by_type(&run(&tasks, &config(&tasks, PlannerChoice::Gt, ep.clone(), 3), 0));
+        let ep = EpisodeConfig {
+            switching,
+            ..EpisodeConfig::default()
+        };
+        let gt = by_type(&run(
+            &tasks,
+            &config(&tasks, PlannerChoice::Gt, ep.clone(), 3),
+            0,
+        ));
         for poor in [PlannerChoice::Truncated, PlannerChoice::Random] {
-            let p = by_type(&run(&tasks, &config(&tasks, poor.clone(), ep.clone(), 3), 0));
+            let p = by_type(&run(
+                &tasks,
+                &config(&tasks, poor.clone(), ep.clone(), 3),
+                0,
+            ));
             for (ty, r) in &p {
-                assert!(r.SR + 20.0 < gt[ty].SR, "{poor:?} {switching:?} {ty}: {} vs {}", r.SR, gt[ty].SR);
+                assert!(
+                    r.SR + 20.0 < gt[ty].SR,
+                    "{poor:?} {switching:?} {ty}: {} vs {}",
+                    r.SR,
+                    gt[ty].SR
+                );
                 assert!(r.success < 1.0);
             }
         }
@@ -143,31 +227,76 @@ fn poor_planners_score_lower_on_every_type() {
 
 #[test]
 fn disturbances_separate_closed_loop_from_plan_once() {
-    let tasks: Vec<Task> =
-        starter_tasks().unwrap().into_iter().filter(|t| t.spec.task_type == TaskType::RandomDisturbance).collect();
-    let free = |protocol| EpisodeConfig { protocol, switching: Switching::Free, ..EpisodeConfig::default() };
-    let hpe = run(&tasks, &config(&tasks, PlannerChoice::Symbolic { memory: true }, free(Protocol::Hpe), 4), 0);
-    let once = run(&tasks, &config(&tasks, PlannerChoice::Symbolic { memory: true }, free(Protocol::Planner), 4), 0);
+    let tasks: Vec<Task> = starter_tasks()
+        .unwrap()
+        .into_iter()
+        .filter(|t| t.spec.task_type == TaskType::RandomDisturbance)
+        .collect();
+    let free = |protocol| EpisodeConfig {
+        protocol,
+        switching: Switching::Free,
+        ..EpisodeConfig::default()
+    };
+    let hpe = run(
+        &tasks,
+        &config(
+            &tasks,
+            PlannerChoice::Symbolic { memory: true },
+            free(Protocol::Hpe),
+            4,
+        ),
+        0,
+    );
+    let once = run(
+        &tasks,
+        &config(
+            &tasks,
+            PlannerChoice::Symbolic { memory: true },
+            free(Protocol::Planner),
+            4,
+        ),
+        0,
+    );
     let succ = |v: &[EpisodeRecord]| v.iter().filter(|r| r.success).count();
     assert_eq!(succ(&hpe), hpe.len(), "HPE repairs displaced objects");
     assert!(succ(&once) < once.len(), "a fixed plan does not");
     for r in once.iter().filter(|r| !r.success) {
-        assert!(r.reason.as_deref().unwrap_or("").contains("final condition"), "{r:?}");
+        assert!(
+            r.reason
+                .as_deref()
+                .unwrap_or("")
+                .contains("final condition"),
+            "{r:?}"
+        );
     }
 }
 
 #[test]
 fn same_seed_same_results_serial_and_parallel() {
     let tasks = starter_tasks().unwrap();
-    for planner in [PlannerChoice::Symbolic { memory: true }, PlannerChoice::Random] {
-        let ep = EpisodeConfig { executor_failure: 0.2, ..EpisodeConfig::default() };
+    for planner in [
+        PlannerChoice::Symbolic { memory: true },
+        PlannerChoice::Random,
+    ] {
+        let ep = EpisodeConfig {
+            executor_failure: 0.2,
+            ..EpisodeConfig::default()
+        };
         let cfg = config(&tasks, planner, ep, 3);
         let a = run(&tasks, &cfg, 1);
         let b = run(&tasks, &cfg, 4);
         assert_eq!(a, b);
-        let c = run(&tasks, &config(&tasks, cfg.planner.clone(), cfg.episode.clone(), 3), 2);
+        let c = run(
+            &tasks,
+            &config(&tasks, cfg.planner.clone(), cfg.episode.clone(), 3),
+            2,
+        );
         assert_eq!(a, c);
-        assert!(a.iter().any(|r| r.culprit == Some(cerebra_bench::episode::Culprit::Executor)), "executor noise is attributed");
+        assert!(
+            a.iter()
+                .any(|r| r.culprit == Some(cerebra_bench::episode::Culprit::Executor)),
+            "executor noise is attributed"
+        );
     }
 }
 
@@ -182,7 +311,12 @@ fn journal_lines(p: &Path) -> usize {
 #[test]
 fn an_interrupted_run_resumes_to_the_same_results() {
     let tasks = starter_tasks().unwrap();
-    let cfg = config(&tasks, PlannerChoice::Symbolic { memory: true }, EpisodeConfig::default(), 4);
+    let cfg = config(
+        &tasks,
+        PlannerChoice::Symbolic { memory: true },
+        EpisodeConfig::default(),
+        4,
+    );
     let jobs = cfg.jobs();
     let whole = run(&tasks, &cfg, 3);
     let dir = scratch("resume");
@@ -190,28 +324,55 @@ fn an_interrupted_run_resumes_to_the_same_results() {
     // First attempt: stops after 25 episodes, then dies in the middle of writing a line.
     let (j, done) = Journal::open(&path, &cfg.hash(), &cfg.to_json(), None).unwrap();
     assert!(done.is_empty());
-    let opts = ExecOptions { threads: 3, stop_after: Some(25), ..ExecOptions::default() };
+    let opts = ExecOptions {
+        threads: 3,
+        stop_after: Some(25),
+        ..ExecOptions::default()
+    };
     let partial = execute(&tasks, &cfg, &jobs, &done, Some(&j), &Silent, &opts).unwrap();
     assert_eq!(partial.len(), 25);
     drop(j);
     {
         use std::io::Write;
-        let mut f = std::fs::OpenOptions::new().append(true).open(&path).unwrap();
-        f.write_all(b"{\"type\":\"episode\",\"task\":\"ideal_kit").unwrap();
+        let mut f = std::fs::OpenOptions::new()
+            .append(true)
+            .open(&path)
+            .unwrap();
+        f.write_all(b"{\"type\":\"episode\",\"task\":\"ideal_kit")
+            .unwrap();
     }
     assert_eq!(journal_lines(&path), 25);
     // Second attempt: resumes.
     let (j, done) = Journal::open(&path, &cfg.hash(), &cfg.to_json(), None).unwrap();
     assert_eq!(done.len(), 25);
-    let rest = execute(&tasks, &cfg, &jobs, &done, Some(&j), &Silent, &ExecOptions { threads: 2, ..ExecOptions::default() }).unwrap();
+    let rest = execute(
+        &tasks,
+        &cfg,
+        &jobs,
+        &done,
+        Some(&j),
+        &Silent,
+        &ExecOptions {
+            threads: 2,
+            ..ExecOptions::default()
+        },
+    )
+    .unwrap();
     assert_eq!(rest, whole);
-    assert_eq!(journal_lines(&path), jobs.len(), "nothing lost, nothing redone");
+    assert_eq!(
+        journal_lines(&path),
+        jobs.len(),
+        "nothing lost, nothing redone"
+    );
     // A third run has nothing left to do.
     let (_, done) = Journal::open(&path, &cfg.hash(), &cfg.to_json(), None).unwrap();
     assert_eq!(done.len(), jobs.len());
     let r1 = Results::new(cfg.to_json(), &whole, 0);
     let r2 = Results::new(cfg.to_json(), &rest, 0);
-    assert_eq!(serde_json::to_string(&r1).unwrap(), serde_json::to_string(&r2).unwrap());
+    assert_eq!(
+        serde_json::to_string(&r1).unwrap(),
+        serde_json::to_string(&r2).unwrap()
+    );
     // Another configuration is refused.
     let other = config(&tasks, PlannerChoice::Gt, EpisodeConfig::default(), 4);
     assert!(matches!(
@@ -231,8 +392,18 @@ fn shards_merge_to_the_whole_run() {
     for i in 0..3 {
         let shard = Shard { index: i, count: 3 };
         let p = dir.join(format!("s{i}.jsonl"));
-        let (j, done) = Journal::open(&p, &cfg.hash(), &cfg.to_json(), Some(format!("{i}/3"))).unwrap();
-        execute(&tasks, &cfg, &shard.select(cfg.jobs()), &done, Some(&j), &Silent, &ExecOptions::default()).unwrap();
+        let (j, done) =
+            Journal::open(&p, &cfg.hash(), &cfg.to_json(), Some(format!("{i}/3"))).unwrap();
+        execute(
+            &tasks,
+            &cfg,
+            &shard.select(cfg.jobs()),
+            &done,
+            Some(&j),
+            &Silent,
+            &ExecOptions::default(),
+        )
+        .unwrap();
         paths.push(p);
     }
     let refs: Vec<&Path> = paths.iter().map(PathBuf::as_path).collect();
@@ -256,15 +427,34 @@ fn shards_merge_to_the_whole_run() {
 fn broken_input_fails_its_episodes_and_the_run_goes_on() {
     let tasks = starter_tasks().unwrap();
     let mut cfg = config(&tasks, PlannerChoice::Gt, EpisodeConfig::default(), 2);
-    cfg.tasks.push(TaskRef { id: "case9".into(), task_type: TaskType::Ideal, digest: "unloadable".into() });
+    cfg.tasks.push(TaskRef {
+        id: "case9".into(),
+        task_type: TaskType::Ideal,
+        digest: "unloadable".into(),
+    });
     let mut opts = ExecOptions::default();
-    opts.load_errors.insert("case9".into(), "Ideal/case9/goal.json:4: goal for 'x_1' names 'y_1', which the scene does not declare".into());
-    let recs = execute(&tasks, &cfg, &cfg.jobs(), &BTreeMap::new(), None, &Silent, &opts).unwrap();
+    opts.load_errors.insert(
+        "case9".into(),
+        "Ideal/case9/goal.json:4: goal for 'x_1' names 'y_1', which the scene does not declare"
+            .into(),
+    );
+    let recs = execute(
+        &tasks,
+        &cfg,
+        &cfg.jobs(),
+        &BTreeMap::new(),
+        None,
+        &Silent,
+        &opts,
+    )
+    .unwrap();
     assert_eq!(recs.len(), 38);
     let bad: Vec<&EpisodeRecord> = recs.iter().filter(|r| r.key.task == "case9").collect();
     assert_eq!(bad.len(), 2);
-    assert!(bad.iter().all(|r| r.culprit == Some(cerebra_bench::episode::Culprit::Input)
-        && r.reason.as_deref().unwrap().contains("goal.json:4")));
+    assert!(bad.iter().all(
+        |r| r.culprit == Some(cerebra_bench::episode::Culprit::Input)
+            && r.reason.as_deref().unwrap().contains("goal.json:4")
+    ));
     let t = by_type(&recs);
     assert_eq!(t["Ideal"].failures.input, 2);
     assert_eq!(t["Memory_Exploration"].SR, 100.0);
@@ -276,7 +466,10 @@ fn broken_input_fails_its_episodes_and_the_run_goes_on() {
 /// the `Task:` and `Observation (JSON):` lines, keeps one planner per instruction, and answers in the
 /// requested JSON. Scripted faults are injected by request index.
 fn oracle(tasks: Vec<Task>, faults: bool) -> MockServer {
-    let by_instr: HashMap<String, Task> = tasks.into_iter().map(|t| (t.spec.instruction.clone(), t)).collect();
+    let by_instr: HashMap<String, Task> = tasks
+        .into_iter()
+        .map(|t| (t.spec.instruction.clone(), t))
+        .collect();
     let state: Mutex<HashMap<String, SymbolicPlanner>> = Mutex::new(HashMap::new());
     MockServer::start(move |r| {
         if faults {
@@ -370,27 +563,52 @@ fn llm_planner_runs_end_to_end_with_faults() {
     let tasks: Vec<Task> = starter_tasks()
         .unwrap()
         .into_iter()
-        .filter(|t| matches!(t.spec.task_type, TaskType::Ideal | TaskType::MemoryExploration))
+        .filter(|t| {
+            matches!(
+                t.spec.task_type,
+                TaskType::Ideal | TaskType::MemoryExploration
+            )
+        })
         .collect();
     let server = oracle(tasks.clone(), true);
     for protocol in [Protocol::Hpe, Protocol::Planner] {
-        let ep = EpisodeConfig { protocol, switching: Switching::Free, ..EpisodeConfig::default() };
+        let ep = EpisodeConfig {
+            protocol,
+            switching: Switching::Free,
+            ..EpisodeConfig::default()
+        };
         let cfg = config(&tasks, llm(&server.url()), ep, 1);
         let recs = run(&tasks, &cfg, 1);
         assert_eq!(recs.len(), tasks.len());
-        let usage = recs.iter().fold(cerebra_planners::Usage::default(), |mut u, r| {
-            u.add(&r.usage);
-            u
-        });
-        assert!(usage.retries > 0 && usage.requests > usage.retries, "{usage:?}");
+        let usage = recs
+            .iter()
+            .fold(cerebra_planners::Usage::default(), |mut u, r| {
+                u.add(&r.usage);
+                u
+            });
+        assert!(
+            usage.retries > 0 && usage.requests > usage.retries,
+            "{usage:?}"
+        );
         assert!(usage.prompt_tokens > 0 && usage.completion_tokens > 0);
         assert!(usage.latency_ms > 0);
         let t = by_type(&recs);
         assert!(t["Ideal"].SR >= 60.0, "{protocol:?}: {:?}", t["Ideal"]);
-        assert!(recs.iter().all(|r| r.culprit != Some(cerebra_bench::episode::Culprit::Input)), "{recs:?}");
+        assert!(
+            recs.iter()
+                .all(|r| r.culprit != Some(cerebra_bench::episode::Culprit::Input)),
+            "{recs:?}"
+        );
         if protocol == Protocol::Hpe {
-            assert!(usage.invalid_answers > 0, "malformed answers were met and repaired: {usage:?}");
-            assert!(recs.iter().filter(|r| r.key.task_type == TaskType::MemoryExploration).all(|r| r.explore_actions > 0));
+            assert!(
+                usage.invalid_answers > 0,
+                "malformed answers were met and repaired: {usage:?}"
+            );
+            assert!(
+                recs.iter()
+                    .filter(|r| r.key.task_type == TaskType::MemoryExploration)
+                    .all(|r| r.explore_actions > 0)
+            );
         }
     }
 }
@@ -399,13 +617,20 @@ fn llm_planner_runs_end_to_end_with_faults() {
 fn llm_answers_that_never_validate_fail_the_episode_with_a_reason() {
     let tasks: Vec<Task> = starter_tasks().unwrap().into_iter().take(2).collect();
     let server = MockServer::start(|_| Reply::chat("no idea", 1, 1)).unwrap();
-    let ep = EpisodeConfig { switching: Switching::Free, ..EpisodeConfig::default() };
+    let ep = EpisodeConfig {
+        switching: Switching::Free,
+        ..EpisodeConfig::default()
+    };
     let cfg = config(&tasks, llm(&server.url()), ep, 1);
     let recs = run(&tasks, &cfg, 1);
     for r in &recs {
         assert_eq!(r.credited, 0);
         assert_eq!(r.culprit, Some(cerebra_bench::episode::Culprit::Planner));
-        assert!(r.reason.as_deref().unwrap().contains("invalid answer"), "{:?}", r.reason);
+        assert!(
+            r.reason.as_deref().unwrap().contains("invalid answer"),
+            "{:?}",
+            r.reason
+        );
         assert_eq!(r.usage.rejected_answers as usize, 3 + r.qa_total);
     }
 }

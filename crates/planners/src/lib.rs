@@ -230,18 +230,19 @@ pub trait Planner: Send {
 
 /// Answers a VideoQA query from a history of observed views.
 pub fn answer_from_history(info: &SceneInfo, history: &[View], query: &QaQuery) -> bool {
-    let first = |p: &Predicate| {
-        history
-            .iter()
-            .position(|v| v.to_state().eval(info, p))
-    };
+    let first = |p: &Predicate| history.iter().position(|v| v.to_state().eval(info, p));
     match query {
         QaQuery::Happened { pred } => first(pred).is_some(),
-        QaQuery::Before { first: a, second: b } => match (first(a), first(b)) {
+        QaQuery::Before {
+            first: a,
+            second: b,
+        } => match (first(a), first(b)) {
             (Some(x), Some(y)) => x < y,
             _ => false,
         },
-        QaQuery::AtEnd { pred } => history.last().is_some_and(|v| v.to_state().eval(info, pred)),
+        QaQuery::AtEnd { pred } => history
+            .last()
+            .is_some_and(|v| v.to_state().eval(info, pred)),
     }
 }
 
@@ -286,7 +287,11 @@ impl Planner for GtPlanner {
 
     fn plan(&mut self, obs: &Observation) -> Result<Vec<Decision>, PlannerError> {
         self.observe(obs);
-        Ok(self.steps.iter().map(|(s, m)| Decision::act(s.clone(), *m)).collect())
+        Ok(self
+            .steps
+            .iter()
+            .map(|(s, m)| Decision::act(s.clone(), *m))
+            .collect())
     }
 
     fn next(&mut self, obs: &Observation) -> Result<Decision, PlannerError> {
@@ -316,7 +321,10 @@ impl Planner for GtPlanner {
     }
 
     fn answer(&mut self, _question: &str, query: &QaQuery) -> Result<bool, PlannerError> {
-        let info = self.info.as_ref().ok_or(PlannerError::Config("answer before begin".into()))?;
+        let info = self
+            .info
+            .as_ref()
+            .ok_or(PlannerError::Config("answer before begin".into()))?;
         Ok(answer_from_history(info, &self.history, query))
     }
 }

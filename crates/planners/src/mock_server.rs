@@ -31,7 +31,10 @@ pub struct Request {
 impl Request {
     /// A header value by lower-case name.
     pub fn header(&self, name: &str) -> Option<&str> {
-        self.headers.iter().find(|(k, _)| k == name).map(|(_, v)| v.as_str())
+        self.headers
+            .iter()
+            .find(|(k, _)| k == name)
+            .map(|(_, v)| v.as_str())
     }
 
     /// The body parsed as JSON (`Null` when it is not JSON).
@@ -94,7 +97,12 @@ impl Reply {
     /// The same reply after a delay.
     pub fn delayed(self, ms: u64) -> Reply {
         match self {
-            Reply::Http { status, headers, body, .. } => Reply::Http {
+            Reply::Http {
+                status,
+                headers,
+                body,
+                ..
+            } => Reply::Http {
                 status,
                 headers,
                 body,
@@ -133,7 +141,9 @@ pub struct MockServer {
 
 impl std::fmt::Debug for MockServer {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("MockServer").field("port", &self.port).finish()
+        f.debug_struct("MockServer")
+            .field("port", &self.port)
+            .finish()
     }
 }
 
@@ -142,7 +152,9 @@ impl MockServer {
     ///
     /// # Errors
     /// Binding errors.
-    pub fn start(handler: impl Fn(&Request) -> Reply + Send + Sync + 'static) -> std::io::Result<MockServer> {
+    pub fn start(
+        handler: impl Fn(&Request) -> Reply + Send + Sync + 'static,
+    ) -> std::io::Result<MockServer> {
         let listener = TcpListener::bind("127.0.0.1:0")?;
         let port = listener.local_addr()?.port();
         let stop = Arc::new(AtomicBool::new(false));
@@ -195,7 +207,8 @@ impl Drop for MockServer {
         if let Some(a) = self.accept.take() {
             let _ = a.join();
         }
-        let ws: Vec<JoinHandle<()>> = std::mem::take(&mut *self.workers.lock().unwrap_or_else(|p| p.into_inner()));
+        let ws: Vec<JoinHandle<()>> =
+            std::mem::take(&mut *self.workers.lock().unwrap_or_else(|p| p.into_inner()));
         for w in ws {
             let _ = w.join();
         }
@@ -204,7 +217,9 @@ impl Drop for MockServer {
 
 fn serve(stream: TcpStream, handler: &Handler, count: &AtomicUsize, log: &Mutex<Vec<Request>>) {
     let _ = stream.set_read_timeout(Some(Duration::from_secs(10)));
-    let Ok(read_half) = stream.try_clone() else { return };
+    let Ok(read_half) = stream.try_clone() else {
+        return;
+    };
     let mut reader = BufReader::new(read_half);
     let mut line = String::new();
     if reader.read_line(&mut line).unwrap_or(0) == 0 {
@@ -243,7 +258,9 @@ fn serve(stream: TcpStream, handler: &Handler, count: &AtomicUsize, log: &Mutex<
         headers,
         body: String::from_utf8_lossy(&body).into_owned(),
     };
-    log.lock().unwrap_or_else(|p| p.into_inner()).push(req.clone());
+    log.lock()
+        .unwrap_or_else(|p| p.into_inner())
+        .push(req.clone());
     let reply = handler(&req);
     let mut out = stream;
     let reason = |s: u16| match s {
@@ -254,7 +271,12 @@ fn serve(stream: TcpStream, handler: &Handler, count: &AtomicUsize, log: &Mutex<
         _ => "Status",
     };
     match reply {
-        Reply::Http { status, headers, body, delay_ms } => {
+        Reply::Http {
+            status,
+            headers,
+            body,
+            delay_ms,
+        } => {
             if delay_ms > 0 {
                 std::thread::sleep(Duration::from_millis(delay_ms));
             }

@@ -73,14 +73,22 @@ impl RandomPlanner {
         let info = self.info.clone()?;
         let a = ActionType::ALL[(self.rng.next_u64() % 12) as usize];
         let objects = info.objects.clone();
-        let places: Vec<String> = info.regions.keys().cloned().chain(info.objects.iter().cloned()).collect();
+        let places: Vec<String> = info
+            .regions
+            .keys()
+            .cloned()
+            .chain(info.objects.iter().cloned())
+            .collect();
         let parts: Vec<String> = info.parts.keys().cloned().collect();
         let switches: Vec<String> = info.switches.iter().cloned().collect();
         let args: Vec<String> = match a {
             ActionType::Open | ActionType::Close => vec![self.pick(&parts).to_string()],
             ActionType::TurnOn | ActionType::TurnOff => vec![self.pick(&switches).to_string()],
             ActionType::Pick | ActionType::Lift => vec![self.pick(&objects).to_string()],
-            _ => vec![self.pick(&objects).to_string(), self.pick(&places).to_string()],
+            _ => vec![
+                self.pick(&objects).to_string(),
+                self.pick(&places).to_string(),
+            ],
         };
         if args.iter().any(String::is_empty) {
             let o = self.pick(&objects).to_string();
@@ -111,13 +119,17 @@ impl Planner for RandomPlanner {
             return Ok(Decision::finished());
         }
         self.issued += 1;
-        let mode = if self.rng.next_u32() % 2 == 0 { Mode::Execute } else { Mode::Explore };
+        let mode = if self.rng.next_u32().is_multiple_of(2) {
+            Mode::Execute
+        } else {
+            Mode::Explore
+        };
         Ok(match self.random_skill() {
             Some(s) => Decision::act(s, mode),
             None => Decision::finished(),
         })
     }
     fn answer(&mut self, _q: &str, _query: &QaQuery) -> Result<bool, PlannerError> {
-        Ok(self.rng.next_u32() % 2 == 0)
+        Ok(self.rng.next_u32().is_multiple_of(2))
     }
 }

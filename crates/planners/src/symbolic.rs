@@ -59,7 +59,11 @@ pub fn next_action(
     goals
         .iter()
         .filter(|g| !b.eval(info, g))
-        .filter(|g| g.args().iter().all(|a| !info.is_object(a) || b.objects.contains_key(*a)))
+        .filter(|g| {
+            g.args()
+                .iter()
+                .all(|a| !info.is_object(a) || b.objects.contains_key(*a))
+        })
         .find_map(|g| achieve(info, b, g, explored))
 }
 
@@ -73,7 +77,12 @@ fn spare_region<'a>(info: &'a SceneInfo, b: &WorldState) -> Option<&'a str> {
 
 fn free_hand(info: &SceneInfo, b: &WorldState, mode: Mode) -> Option<Action> {
     let h = b.held.as_deref()?;
-    act(ActionType::PlaceOn, &[h, spare_region(info, b)?], mode, None)
+    act(
+        ActionType::PlaceOn,
+        &[h, spare_region(info, b)?],
+        mode,
+        None,
+    )
 }
 
 fn target_region(info: &SceneInfo, t: &str) -> Option<String> {
@@ -101,7 +110,12 @@ fn enclosing_closed_part(info: &SceneInfo, b: &WorldState, obj: &str) -> Option<
     None
 }
 
-fn explore(info: &SceneInfo, b: &WorldState, explored: &BTreeSet<String>, seeking: &str) -> Option<Action> {
+fn explore(
+    info: &SceneInfo,
+    b: &WorldState,
+    explored: &BTreeSet<String>,
+    seeking: &str,
+) -> Option<Action> {
     let cand = info
         .parts
         .keys()
@@ -112,7 +126,12 @@ fn explore(info: &SceneInfo, b: &WorldState, explored: &BTreeSet<String>, seekin
     act(ActionType::Open, &[cand], Mode::Explore, Some(seeking))
 }
 
-fn obtain(info: &SceneInfo, b: &WorldState, a: &str, explored: &BTreeSet<String>) -> Option<Action> {
+fn obtain(
+    info: &SceneInfo,
+    b: &WorldState,
+    a: &str,
+    explored: &BTreeSet<String>,
+) -> Option<Action> {
     if let Some(h) = b.held.as_deref()
         && h != a
     {
@@ -133,7 +152,12 @@ fn obtain(info: &SceneInfo, b: &WorldState, a: &str, explored: &BTreeSet<String>
     act(ActionType::Pick, &[a], Mode::Execute, None)
 }
 
-fn achieve(info: &SceneInfo, b: &WorldState, g: &Predicate, explored: &BTreeSet<String>) -> Option<Action> {
+fn achieve(
+    info: &SceneInfo,
+    b: &WorldState,
+    g: &Predicate,
+    explored: &BTreeSet<String>,
+) -> Option<Action> {
     match g {
         Predicate::In(a, t) | Predicate::On(a, t) => {
             let is_in = matches!(g, Predicate::In(..));
@@ -189,13 +213,26 @@ fn achieve(info: &SceneInfo, b: &WorldState, g: &Predicate, explored: &BTreeSet<
                     .find(|p| b.open.get(*p).copied().unwrap_or(false) != want)?
                     .to_string()
             };
-            act(if want { ActionType::Open } else { ActionType::Close }, &[&part], Mode::Execute, None)
+            act(
+                if want {
+                    ActionType::Open
+                } else {
+                    ActionType::Close
+                },
+                &[&part],
+                Mode::Execute,
+                None,
+            )
         }
         Predicate::TurnOn(x) | Predicate::TurnOff(x) => {
             if b.held.is_some() {
                 return free_hand(info, b, Mode::Execute);
             }
-            let a = if matches!(g, Predicate::TurnOn(_)) { ActionType::TurnOn } else { ActionType::TurnOff };
+            let a = if matches!(g, Predicate::TurnOn(_)) {
+                ActionType::TurnOn
+            } else {
+                ActionType::TurnOff
+            };
             act(a, &[x], Mode::Execute, None)
         }
         Predicate::True | Predicate::False => None,
@@ -225,7 +262,9 @@ impl SymbolicPlanner {
     }
 
     fn info(&self) -> Result<Arc<SceneInfo>, PlannerError> {
-        self.info.clone().ok_or(PlannerError::Config("used before begin".into()))
+        self.info
+            .clone()
+            .ok_or(PlannerError::Config("used before begin".into()))
     }
 
     /// The memory bank.
@@ -236,7 +275,11 @@ impl SymbolicPlanner {
 
 impl Planner for SymbolicPlanner {
     fn name(&self) -> String {
-        if self.memory.remember { "symbolic".into() } else { "symbolic-nomem".into() }
+        if self.memory.remember {
+            "symbolic".into()
+        } else {
+            "symbolic-nomem".into()
+        }
     }
 
     fn begin(&mut self, brief: &Brief) -> Result<(), PlannerError> {
@@ -277,7 +320,10 @@ impl Planner for SymbolicPlanner {
             }
             out.push(Decision::act(a.skill, a.mode));
         }
-        self.memory.plan = out.iter().filter_map(|d| d.subgoal.as_ref().map(ToString::to_string)).collect();
+        self.memory.plan = out
+            .iter()
+            .filter_map(|d| d.subgoal.as_ref().map(ToString::to_string))
+            .collect();
         Ok(out)
     }
 
@@ -285,13 +331,21 @@ impl Planner for SymbolicPlanner {
         let info = self.info()?;
         self.observe(obs);
         let belief = self.memory.belief(&obs.view);
-        Ok(match next_action(&info, &belief, &self.goals, &self.memory.explored, &mut self.reached) {
-            Some(a) => {
-                self.memory.issued.push(a.skill.to_string());
-                Decision::act(a.skill, a.mode)
-            }
-            None => Decision::finished(),
-        })
+        Ok(
+            match next_action(
+                &info,
+                &belief,
+                &self.goals,
+                &self.memory.explored,
+                &mut self.reached,
+            ) {
+                Some(a) => {
+                    self.memory.issued.push(a.skill.to_string());
+                    Decision::act(a.skill, a.mode)
+                }
+                None => Decision::finished(),
+            },
+        )
     }
 
     fn observe(&mut self, obs: &Observation) {

@@ -37,7 +37,14 @@ fn answers_and_counts_tokens() {
     let mut c = ChatClient::new(cfg(&s.url())).unwrap();
     let a = c.complete(&msgs()).unwrap();
     assert_eq!(a.content, "{\"answer\": true}");
-    assert_eq!((c.usage.requests, c.usage.prompt_tokens, c.usage.completion_tokens), (1, 11, 3));
+    assert_eq!(
+        (
+            c.usage.requests,
+            c.usage.prompt_tokens,
+            c.usage.completion_tokens
+        ),
+        (1, 11, 3)
+    );
     let req = &s.log()[0];
     assert_eq!(req.method, "POST");
     assert_eq!(req.path, "/v1/chat/completions");
@@ -54,10 +61,16 @@ fn retries_500_429_drops_and_truncation() {
         0 => Reply::status(500),
         1 => Reply::status(429),
         2 => Reply::Drop,
-        3 => Reply::Truncated { body: chat_body("x", 1, 1) },
+        3 => Reply::Truncated {
+            body: chat_body("x", 1, 1),
+        },
         _ => Reply::chat("ok", 1, 1),
     });
-    let mut c = ChatClient::new(LlmConfig { retries: 5, ..cfg(&s.url()) }).unwrap();
+    let mut c = ChatClient::new(LlmConfig {
+        retries: 5,
+        ..cfg(&s.url())
+    })
+    .unwrap();
     assert_eq!(c.complete(&msgs()).unwrap().content, "ok");
     assert_eq!(c.usage.retries, 4);
     assert_eq!(s.requests(), 5);
@@ -72,31 +85,62 @@ fn gives_up_after_the_retries_with_the_last_error() {
     assert_eq!(s.requests(), 3, "one try and two retries");
     let s = scripted(|_| Reply::status(400));
     let mut c = ChatClient::new(cfg(&s.url())).unwrap();
-    assert!(matches!(c.complete(&msgs()), Err(PlannerError::Status { status: 400, .. })));
+    assert!(matches!(
+        c.complete(&msgs()),
+        Err(PlannerError::Status { status: 400, .. })
+    ));
     assert_eq!(s.requests(), 1, "client errors are not retried");
 }
 
 #[test]
 fn slow_answers_time_out() {
-    let s = scripted(|i| if i == 0 { Reply::chat("late", 1, 1).delayed(800) } else { Reply::chat("fast", 1, 1) });
-    let mut c = ChatClient::new(LlmConfig { timeout_ms: 200, ..cfg(&s.url()) }).unwrap();
+    let s = scripted(|i| {
+        if i == 0 {
+            Reply::chat("late", 1, 1).delayed(800)
+        } else {
+            Reply::chat("fast", 1, 1)
+        }
+    });
+    let mut c = ChatClient::new(LlmConfig {
+        timeout_ms: 200,
+        ..cfg(&s.url())
+    })
+    .unwrap();
     assert_eq!(c.complete(&msgs()).unwrap().content, "fast");
     assert_eq!(c.usage.retries, 1);
     let s = scripted(|_| Reply::chat("late", 1, 1).delayed(600));
-    let mut c = ChatClient::new(LlmConfig { timeout_ms: 150, retries: 1, ..cfg(&s.url()) }).unwrap();
+    let mut c = ChatClient::new(LlmConfig {
+        timeout_ms: 150,
+        retries: 1,
+        ..cfg(&s.url())
+    })
+    .unwrap();
     assert_eq!(c.complete(&msgs()).unwrap_err(), PlannerError::Timeout(150));
 }
 
 #[test]
 fn chunked_bodies_and_unreachable_servers() {
-    let s = MockServer::start(|_| Reply::Chunked { body: chat_body("chunky", 2, 2), chunk: 7 }).unwrap();
+    let s = MockServer::start(|_| Reply::Chunked {
+        body: chat_body("chunky", 2, 2),
+        chunk: 7,
+    })
+    .unwrap();
     let mut c = ChatClient::new(cfg(&s.url())).unwrap();
     assert_eq!(c.complete(&msgs()).unwrap().content, "chunky");
     let url = s.url();
     drop(s);
-    let mut c = ChatClient::new(LlmConfig { retries: 1, ..cfg(&url) }).unwrap();
-    assert!(matches!(c.complete(&msgs()), Err(PlannerError::Transport(_)) | Err(PlannerError::Timeout(_))));
-    assert!(matches!(ChatClient::new(cfg("https://api.example/v1")), Err(PlannerError::Config(m)) if m.contains("https")));
+    let mut c = ChatClient::new(LlmConfig {
+        retries: 1,
+        ..cfg(&url)
+    })
+    .unwrap();
+    assert!(matches!(
+        c.complete(&msgs()),
+        Err(PlannerError::Transport(_)) | Err(PlannerError::Timeout(_))
+    ));
+    assert!(
+        matches!(ChatClient::new(cfg("https://api.example/v1")), Err(PlannerError::Config(m)) if m.contains("https"))
+    );
 }
 
 #[test]
@@ -111,10 +155,17 @@ fn cache_replays_without_the_server_and_never_stores_the_key() {
     };
     let mut c = ChatClient::new(conf.clone()).unwrap();
     c.complete(&msgs()).unwrap();
-    assert_eq!(s.log()[0].header("authorization"), Some("Bearer sk-very-secret"));
+    assert_eq!(
+        s.log()[0].header("authorization"),
+        Some("Bearer sk-very-secret")
+    );
     let url = s.url();
     drop(s);
-    let mut c2 = ChatClient::new(LlmConfig { base_url: url, ..conf.clone() }).unwrap();
+    let mut c2 = ChatClient::new(LlmConfig {
+        base_url: url,
+        ..conf.clone()
+    })
+    .unwrap();
     assert_eq!(c2.complete(&msgs()).unwrap().content, "{\"answer\": false}");
     assert_eq!((c2.usage.requests, c2.usage.cache_hits), (0, 1));
     for f in std::fs::read_dir(&dir).unwrap() {
@@ -122,7 +173,11 @@ fn cache_replays_without_the_server_and_never_stores_the_key() {
         assert!(!text.contains("sk-very-secret"));
     }
     assert!(!format!("{conf:?}").contains("sk-very-secret"));
-    assert!(!serde_json::to_string(&conf).unwrap().contains("sk-very-secret"));
+    assert!(
+        !serde_json::to_string(&conf)
+            .unwrap()
+            .contains("sk-very-secret")
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -146,7 +201,10 @@ fn brief() -> (Brief, Observation) {
             cues: vec![],
             anchored: false,
         },
-        Observation { view, ..Observation::default() },
+        Observation {
+            view,
+            ..Observation::default()
+        },
     )
 }
 
@@ -169,19 +227,39 @@ fn malformed_answers_are_repaired_or_rejected_with_a_reason() {
     let mut p = LlmPlanner::new(cfg(&s.url())).unwrap();
     p.begin(&b).unwrap();
     let d = p.next(&o).unwrap();
-    assert_eq!(d.subgoal.unwrap().to_string(), "open(wooden_cabinet_1_top_region)");
+    assert_eq!(
+        d.subgoal.unwrap().to_string(),
+        "open(wooden_cabinet_1_top_region)"
+    );
     assert_eq!(d.mode, Mode::Explore);
     let u = p.usage();
-    assert_eq!((u.requests, u.invalid_answers, u.rejected_answers), (2, 1, 0));
-    let sys = s.log()[0].json()["messages"][0]["content"].as_str().unwrap().to_string();
-    assert!(sys.contains("ROLE: goal") && sys.contains("place_in(object, target)"), "{sys}");
+    assert_eq!(
+        (u.requests, u.invalid_answers, u.rejected_answers),
+        (2, 1, 0)
+    );
+    let sys = s.log()[0].json()["messages"][0]["content"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    assert!(
+        sys.contains("ROLE: goal") && sys.contains("place_in(object, target)"),
+        "{sys}"
+    );
 
     // An answer naming something not in the scene is rejected after one repair.
-    let s = scripted(|_| Reply::chat("{\"mode\": \"execute\", \"skill\": \"pick(mustard_1)\", \"done\": false}", 1, 1));
+    let s = scripted(|_| {
+        Reply::chat(
+            "{\"mode\": \"execute\", \"skill\": \"pick(mustard_1)\", \"done\": false}",
+            1,
+            1,
+        )
+    });
     let mut p = LlmPlanner::new(cfg(&s.url())).unwrap();
     p.begin(&b).unwrap();
     match p.next(&o) {
-        Err(PlannerError::BadAnswer { reason, .. }) => assert!(reason.contains("mustard_1"), "{reason}"),
+        Err(PlannerError::BadAnswer { reason, .. }) => {
+            assert!(reason.contains("mustard_1"), "{reason}")
+        }
         other => panic!("expected a rejection, got {other:?}"),
     }
     assert_eq!(p.usage().rejected_answers, 1);
@@ -217,13 +295,25 @@ fn three_roles_and_videoqa_speak_json() {
     });
     let d = p.next(&o).unwrap();
     assert!(d.done && d.subgoal.is_none());
-    let q = cerebra_world::QaQuery::Happened { pred: Predicate::Pick("ketchup_1".into()) };
+    let q = cerebra_world::QaQuery::Happened {
+        pred: Predicate::Pick("ketchup_1".into()),
+    };
     assert!(p.answer("Was the ketchup picked up?", &q).unwrap());
     let u = p.usage();
     assert_eq!(u.requests, 4);
     assert_eq!((u.prompt_tokens, u.completion_tokens), (12, 8));
-    let update = s.log().into_iter().find(|r| r.body.contains("ROLE: update")).unwrap();
-    let user = update.json()["messages"][1]["content"].as_str().unwrap().to_string();
-    assert!(user.contains("Last subgoal: open(wooden_cabinet_1_top_region) -> done"), "{user}");
+    let update = s
+        .log()
+        .into_iter()
+        .find(|r| r.body.contains("ROLE: update"))
+        .unwrap();
+    let user = update.json()["messages"][1]["content"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    assert!(
+        user.contains("Last subgoal: open(wooden_cabinet_1_top_region) -> done"),
+        "{user}"
+    );
     assert!(user.contains("Observation (JSON): {"), "{user}");
 }

@@ -86,7 +86,9 @@ impl<'de> Deserialize<'de> for Ordered {
 }
 
 fn line_of(text: &str, needle: &str) -> Option<u32> {
-    text.lines().position(|l| l.contains(needle)).map(|i| i as u32 + 1)
+    text.lines()
+        .position(|l| l.contains(needle))
+        .map(|i| i as u32 + 1)
 }
 
 /// Parses `goal.json` text (either format).
@@ -115,21 +117,37 @@ pub fn parse_goal_json(
         for (i, it) in list.iter().enumerate() {
             let (pair, step) = match it {
                 Value::Object(o) => {
-                    let pair = o.get("state_pair").and_then(Value::as_array).ok_or_else(|| {
-                        at(format!("'{key}' item {}: no \"state_pair\" list", i + 1))
+                    let pair = o
+                        .get("state_pair")
+                        .and_then(Value::as_array)
+                        .ok_or_else(|| {
+                            at(format!("'{key}' item {}: no \"state_pair\" list", i + 1))
+                        })?;
+                    let step = o.get("task_step").and_then(Value::as_u64).ok_or_else(|| {
+                        at(format!(
+                            "'{key}' item {}: \"task_step\" must be a non-negative integer",
+                            i + 1
+                        ))
                     })?;
-                    let step = o
-                        .get("task_step")
-                        .and_then(Value::as_u64)
-                        .ok_or_else(|| at(format!("'{key}' item {}: \"task_step\" must be a non-negative integer", i + 1)))?;
                     (pair.clone(), step as usize)
                 }
                 Value::Array(a) => (a.clone(), i),
-                _ => return Err(at(format!("'{key}' item {} is neither an object nor a list", i + 1))),
+                _ => {
+                    return Err(at(format!(
+                        "'{key}' item {} is neither an object nor a list",
+                        i + 1
+                    )));
+                }
             };
-            let words: Option<Vec<String>> = pair.iter().map(|w| w.as_str().map(str::to_lowercase)).collect();
+            let words: Option<Vec<String>> = pair
+                .iter()
+                .map(|w| w.as_str().map(str::to_lowercase))
+                .collect();
             let Some(words) = words else {
-                warnings.push(at(format!("'{key}' item {}: state_pair holds a non-string; dropped", i + 1)));
+                warnings.push(at(format!(
+                    "'{key}' item {}: state_pair holds a non-string; dropped",
+                    i + 1
+                )));
                 continue;
             };
             if words.len() != 2 && words.len() != 3 {
@@ -146,7 +164,9 @@ pub fn parse_goal_json(
                     pred,
                     task_step: step,
                 }),
-                Err(e) => warnings.push(at(format!("'{key}' item {}: {}; dropped", i + 1, e.reason))),
+                Err(e) => {
+                    warnings.push(at(format!("'{key}' item {}: {}; dropped", i + 1, e.reason)))
+                }
             }
         }
     }
@@ -167,7 +187,10 @@ pub fn write_goal_json(task: &Task) -> String {
                 if k + 1 < e.items.len() { "," } else { "" }
             ));
         }
-        out.push_str(&format!("  ]{}\n", if i + 1 < entries.len() { "," } else { "" }));
+        out.push_str(&format!(
+            "  ]{}\n",
+            if i + 1 < entries.len() { "," } else { "" }
+        ));
     }
     out.push_str("}\n");
     out
@@ -187,10 +210,21 @@ pub fn parse_description(text: &str) -> Description {
         let (n, l) = lines[i];
         if l.starts_with("Task:") {
             if d.task.is_none() {
-                d.task = Some(l.split_once(':').map(|x| x.1).unwrap_or("").trim().to_string());
+                d.task = Some(
+                    l.split_once(':')
+                        .map(|x| x.1)
+                        .unwrap_or("")
+                        .trim()
+                        .to_string(),
+                );
             }
         } else if l.starts_with("Step") {
-            let desc = l.split_once(':').map(|x| x.1).unwrap_or("").trim().to_string();
+            let desc = l
+                .split_once(':')
+                .map(|x| x.1)
+                .unwrap_or("")
+                .trim()
+                .to_string();
             let anchor = lines.get(i + 1).and_then(|(_, nx)| parse_bracket(nx));
             if anchor.is_some() {
                 i += 1;
@@ -236,9 +270,15 @@ pub fn write_description(task: &Task) -> String {
             start: 150 * s as u64,
             end: 150 * (s as u64 + 1),
         });
-        out.push_str(&format!("Step: {}\n[{}, {}]\n", step.instruction, a.start, a.end));
+        out.push_str(&format!(
+            "Step: {}\n[{}, {}]\n",
+            step.instruction, a.start, a.end
+        ));
         if !step.related_objects.is_empty() {
-            out.push_str(&format!("Related Objects: {}\n", step.related_objects.join(", ")));
+            out.push_str(&format!(
+                "Related Objects: {}\n",
+                step.related_objects.join(", ")
+            ));
         }
     }
     out
@@ -285,7 +325,11 @@ pub fn export(task: &Task, dir: &Path) -> std::io::Result<PathBuf> {
         .filter(|s| !s.is_empty())
         .collect::<Vec<_>>()
         .join("_");
-    let bddl = dir.join(format!("{}{}.bddl", scene_prefix(&task.scene.problem), name));
+    let bddl = dir.join(format!(
+        "{}{}.bddl",
+        scene_prefix(&task.scene.problem),
+        name
+    ));
     std::fs::write(&bddl, &task.bddl)?;
     std::fs::write(dir.join("goal.json"), write_goal_json(task))?;
     std::fs::write(dir.join("task_description.txt"), write_description(task))?;
@@ -308,7 +352,10 @@ pub fn export(task: &Task, dir: &Path) -> std::io::Result<PathBuf> {
     j.push('\n');
     std::fs::write(dir.join("task_description.json"), j)?;
     let mut side = task.spec.clone();
-    side.scene = bddl.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
+    side.scene = bddl
+        .file_name()
+        .map(|f| f.to_string_lossy().into_owned())
+        .unwrap_or_default();
     let mut j = serde_json::to_string_pretty(&side).map_err(std::io::Error::other)?;
     j.push('\n');
     std::fs::write(dir.join(SIDECAR), j)?;
@@ -340,7 +387,8 @@ fn read(path: &Path) -> Result<String, TaskError> {
 /// # Errors
 /// [`TaskError`] naming the file (and line) for missing or broken files and undeclared names.
 pub fn import(dir: &Path, task_type: Option<TaskType>) -> Result<Imported, TaskError> {
-    let bddl_path = first_bddl(dir).ok_or_else(|| TaskError::new(dir, "no *.bddl file in the case folder"))?;
+    let bddl_path =
+        first_bddl(dir).ok_or_else(|| TaskError::new(dir, "no *.bddl file in the case folder"))?;
     let bddl = read(&bddl_path)?;
     let scene = Scene::parse(&bddl).map_err(|e| TaskError::new(&bddl_path, e.to_string()))?;
     let goal_path = dir.join("goal.json");
@@ -349,19 +397,27 @@ pub fn import(dir: &Path, task_type: Option<TaskType>) -> Result<Imported, TaskE
     let desc_path = dir.join("task_description.txt");
     let desc = parse_description(&read(&desc_path)?);
     for l in &desc.missing_brackets {
-        warnings.push(TaskError::at(&desc_path, *l, "step has no [start, end] line; it gets no anchor"));
+        warnings.push(TaskError::at(
+            &desc_path,
+            *l,
+            "step has no [start, end] line; it gets no anchor",
+        ));
     }
     let side_path = dir.join(SIDECAR);
     let side: Option<TaskSpec> = if side_path.is_file() {
         let t = read(&side_path)?;
-        Some(serde_json::from_str(&t).map_err(|e| TaskError::at(&side_path, e.line() as u32, e.to_string()))?)
+        Some(
+            serde_json::from_str(&t)
+                .map_err(|e| TaskError::at(&side_path, e.line() as u32, e.to_string()))?,
+        )
     } else {
         None
     };
     let json_path = dir.join("task_description.json");
     let desc_json: Vec<DescJson> = if json_path.is_file() {
         let t = read(&json_path)?;
-        serde_json::from_str(&t).map_err(|e| TaskError::at(&json_path, e.line() as u32, e.to_string()))?
+        serde_json::from_str(&t)
+            .map_err(|e| TaskError::at(&json_path, e.line() as u32, e.to_string()))?
     } else {
         Vec::new()
     };
@@ -429,7 +485,10 @@ pub fn import(dir: &Path, task_type: Option<TaskType>) -> Result<Imported, TaskE
             .ok_or_else(|| {
                 TaskError::new(
                     &desc_path,
-                    format!("step {} ('{text}'): no goal or skill to infer a canonical skill from", s + 1),
+                    format!(
+                        "step {} ('{text}'): no goal or skill to infer a canonical skill from",
+                        s + 1
+                    ),
                 )
             })?;
         let mut related: Vec<String> = related.iter().map(|r| resolve(r)).collect();
@@ -437,7 +496,11 @@ pub fn import(dir: &Path, task_type: Option<TaskType>) -> Result<Imported, TaskE
             && let Some(d) = desc_json.iter().find(|d| d.step == format!("Step: {text}"))
         {
             related = if d.related_objects.is_empty() {
-                if d.object.is_empty() { vec![] } else { vec![resolve(&d.object)] }
+                if d.object.is_empty() {
+                    vec![]
+                } else {
+                    vec![resolve(&d.object)]
+                }
             } else {
                 d.related_objects.clone()
             };
@@ -458,7 +521,9 @@ pub fn import(dir: &Path, task_type: Option<TaskType>) -> Result<Imported, TaskE
     let spec = TaskSpec {
         schema: TASK_SCHEMA.into(),
         id: side.as_ref().map(|s| s.id.clone()).unwrap_or_else(|| {
-            dir.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default()
+            dir.file_name()
+                .map(|f| f.to_string_lossy().into_owned())
+                .unwrap_or_default()
         }),
         task_type: side
             .as_ref()
@@ -467,13 +532,23 @@ pub fn import(dir: &Path, task_type: Option<TaskType>) -> Result<Imported, TaskE
             .or(folder_type)
             .unwrap_or(TaskType::Ideal),
         instruction: desc.task.clone().unwrap_or_else(|| scene.language.clone()),
-        scene: bddl_path.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default(),
+        scene: bddl_path
+            .file_name()
+            .map(|f| f.to_string_lossy().into_owned())
+            .unwrap_or_default(),
         steps,
-        disturbances: side.as_ref().map(|s| s.disturbances.clone()).unwrap_or_default(),
+        disturbances: side
+            .as_ref()
+            .map(|s| s.disturbances.clone())
+            .unwrap_or_default(),
         memory: side.as_ref().map(|s| s.memory.clone()).unwrap_or_default(),
         mismatch: side.as_ref().and_then(|s| s.mismatch.clone()),
         videoqa: side.as_ref().map(|s| s.videoqa.clone()).unwrap_or_default(),
-        anchors: if anchors.len() == desc.steps.len() { anchors } else { Vec::new() },
+        anchors: if anchors.len() == desc.steps.len() {
+            anchors
+        } else {
+            Vec::new()
+        },
     };
     let task = Task::from_parts(spec, bddl, dir)?;
     Ok(Imported { task, warnings })

@@ -47,8 +47,8 @@ pub use predicate::Predicate;
 pub use scene::{Atom, Region, Scene, WORKSPACES};
 pub use skill::{ActionType, Skill};
 pub use spec::{
-    Anchor, Disturbance, MemoryNotes, Mismatch, QaItem, QaQuery, SceneEvent, Step, StepGoal, StepMode,
-    TASK_SCHEMA, Task, TaskSpec, TaskType, Trigger, Who, apply_fixed_event,
+    Anchor, Disturbance, MemoryNotes, Mismatch, QaItem, QaQuery, SceneEvent, Step, StepGoal,
+    StepMode, TASK_SCHEMA, Task, TaskSpec, TaskType, Trigger, Who, apply_fixed_event,
 };
 pub use state::{Loc, RegionInfo, SceneInfo, View, WorldState};
 
@@ -62,7 +62,10 @@ pub fn load_any(dir: &std::path::Path) -> Result<Task, TaskError> {
     } else if case_folder::is_case_folder(dir) {
         case_folder::import(dir, None).map(|i| i.task)
     } else {
-        Err(TaskError::new(dir, "neither a task folder (task.json) nor a case folder (goal.json + *.bddl)"))
+        Err(TaskError::new(
+            dir,
+            "neither a task folder (task.json) nor a case folder (goal.json + *.bddl)",
+        ))
     }
 }
 
@@ -76,7 +79,10 @@ pub fn discover(root: &std::path::Path) -> Vec<std::path::PathBuf> {
             return;
         }
         let Ok(rd) = std::fs::read_dir(d) else { return };
-        let mut subs: Vec<_> = rd.filter_map(|e| e.ok().map(|e| e.path())).filter(|p| p.is_dir()).collect();
+        let mut subs: Vec<_> = rd
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.is_dir())
+            .collect();
         subs.sort();
         for s in subs {
             walk(&s, out);

@@ -177,7 +177,10 @@ mod tests {
     #[test]
     fn words_round_trip() {
         let p = Predicate::from_words(&["In", "ketchup_1", "basket_1_contain_region"]).unwrap();
-        assert_eq!(p, Predicate::In("ketchup_1".into(), "basket_1_contain_region".into()));
+        assert_eq!(
+            p,
+            Predicate::In("ketchup_1".into(), "basket_1_contain_region".into())
+        );
         assert_eq!(Predicate::from_words(&p.words()).unwrap(), p);
         assert_eq!(p.to_string(), "(in ketchup_1 basket_1_contain_region)");
         let j = serde_json::to_string(&p).unwrap();

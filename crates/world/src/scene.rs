@@ -83,7 +83,10 @@ fn tokenize(src: &str) -> Result<Sx, SceneError> {
                         None => {
                             return Err(SceneError::Syntax {
                                 line,
-                                message: format!("token '{}' outside any expression", &text[start..end]),
+                                message: format!(
+                                    "token '{}' outside any expression",
+                                    &text[start..end]
+                                ),
                             });
                         }
                     }
@@ -183,7 +186,11 @@ impl Scene {
                     scene.problem = rest.first().and_then(Sx::atom).unwrap_or("").to_string();
                 }
                 ":language" => {
-                    scene.language = rest.iter().filter_map(Sx::atom).collect::<Vec<_>>().join(" ");
+                    scene.language = rest
+                        .iter()
+                        .filter_map(Sx::atom)
+                        .collect::<Vec<_>>()
+                        .join(" ");
                 }
                 ":objects" => scene.objects = typed_list(rest, "object"),
                 ":fixtures" => scene.fixtures = typed_list(rest, "fixture"),
@@ -299,7 +306,8 @@ fn atoms(items: &[Sx]) -> Result<Vec<Atom>, SceneError> {
                 line: a.line(),
                 message: "expected an atom like (On a b)".into(),
             })?;
-            let words: Option<Vec<String>> = l.iter().map(|w| w.atom().map(str::to_string)).collect();
+            let words: Option<Vec<String>> =
+                l.iter().map(|w| w.atom().map(str::to_string)).collect();
             let words = words.filter(|w| !w.is_empty()).ok_or(SceneError::Syntax {
                 line: a.line(),
                 message: "atoms take plain names as arguments".into(),

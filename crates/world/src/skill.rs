@@ -113,7 +113,9 @@ impl ActionType {
             .chars()
             .filter(|c| c.is_ascii_alphanumeric())
             .collect();
-        ActionType::ALL.into_iter().find(|a| a.name().replace('_', "") == n)
+        ActionType::ALL
+            .into_iter()
+            .find(|a| a.name().replace('_', "") == n)
     }
 }
 
@@ -159,8 +161,7 @@ impl Skill {
         if !t.ends_with(')') {
             return Err(bad("expected a closing ')'"));
         }
-        let action =
-            ActionType::from_name(&t[..open]).ok_or_else(|| bad("unknown action type"))?;
+        let action = ActionType::from_name(&t[..open]).ok_or_else(|| bad("unknown action type"))?;
         let inner = &t[open + 1..t.len() - 1];
         let args: Vec<&str> = inner
             .split(',')
@@ -192,7 +193,9 @@ impl Skill {
         match self.action {
             ActionType::Pick => P::Pick(a),
             ActionType::PlaceIn => P::In(a, t),
-            ActionType::PlaceOn | ActionType::Stack | ActionType::Push | ActionType::Pull => P::On(a, t),
+            ActionType::PlaceOn | ActionType::Stack | ActionType::Push | ActionType::Pull => {
+                P::On(a, t)
+            }
             ActionType::Open => P::Open(a),
             ActionType::Close => P::Close(a),
             ActionType::TurnOn => P::TurnOn(a),
@@ -250,16 +253,37 @@ mod tests {
     #[test]
     fn parse_and_print() {
         let s = Skill::parse(" Place_In( ketchup_1 ,basket_1_contain_region ) ").unwrap();
-        assert_eq!(s.to_string(), "place_in(ketchup_1, basket_1_contain_region)");
+        assert_eq!(
+            s.to_string(),
+            "place_in(ketchup_1, basket_1_contain_region)"
+        );
         assert_eq!(Skill::parse(&s.to_string()).unwrap(), s);
-        assert_eq!(Skill::parse("turnon(flat_stove_1)").unwrap().action, ActionType::TurnOn);
+        assert_eq!(
+            Skill::parse("turnon(flat_stove_1)").unwrap().action,
+            ActionType::TurnOn
+        );
     }
 
     #[test]
     fn errors_say_why() {
-        assert!(Skill::parse("pick ketchup").unwrap_err().reason.contains("name(args)"));
-        assert!(Skill::parse("grab(a)").unwrap_err().reason.contains("unknown"));
-        assert!(Skill::parse("pick(a, b)").unwrap_err().reason.contains("takes 1"));
+        assert!(
+            Skill::parse("pick ketchup")
+                .unwrap_err()
+                .reason
+                .contains("name(args)")
+        );
+        assert!(
+            Skill::parse("grab(a)")
+                .unwrap_err()
+                .reason
+                .contains("unknown")
+        );
+        assert!(
+            Skill::parse("pick(a, b)")
+                .unwrap_err()
+                .reason
+                .contains("takes 1")
+        );
     }
 
     #[test]

@@ -109,7 +109,10 @@ impl TaskType {
 
     /// Whether the type is one of the two memory types.
     pub fn is_memory(self) -> bool {
-        matches!(self, TaskType::MemoryExecution | TaskType::MemoryExploration)
+        matches!(
+            self,
+            TaskType::MemoryExecution | TaskType::MemoryExploration
+        )
     }
 
     /// Whether the instruction lags the scene (OM and Mix).
@@ -554,7 +557,11 @@ impl Task {
                     "step {} ({}) does not complete its goals: {}",
                     s + 1,
                     step.skill,
-                    if missing.is_empty() { "out of order".into() } else { missing.join(", ") }
+                    if missing.is_empty() {
+                        "out of order".into()
+                    } else {
+                        missing.join(", ")
+                    }
                 ));
             }
             self.apply_step_events(&mut state, s);
@@ -587,14 +594,20 @@ impl Task {
                     if !known(a) {
                         out.push(TaskError::new(
                             &path,
-                            format!("{at}: goal {} names '{a}', which the scene does not declare", g.pred),
+                            format!(
+                                "{at}: goal {} names '{a}', which the scene does not declare",
+                                g.pred
+                            ),
                         ));
                     }
                 }
             }
             for o in &step.related_objects {
                 if !known(o) {
-                    out.push(TaskError::new(&path, format!("{at}: related object '{o}' is not in the scene")));
+                    out.push(TaskError::new(
+                        &path,
+                        format!("{at}: related object '{o}' is not in the scene"),
+                    ));
                 }
             }
         }
@@ -608,33 +621,53 @@ impl Task {
                 ),
             ));
         }
-        for o in self.spec.memory.hidden_objects.iter().chain(&self.spec.memory.exploration_targets) {
+        for o in self
+            .spec
+            .memory
+            .hidden_objects
+            .iter()
+            .chain(&self.spec.memory.exploration_targets)
+        {
             if !known(o) {
-                out.push(TaskError::new(&path, format!("memory: '{o}' is not in the scene")));
+                out.push(TaskError::new(
+                    &path,
+                    format!("memory: '{o}' is not in the scene"),
+                ));
             }
         }
         for d in &self.spec.disturbances {
             let names: Vec<&str> = match &d.event {
-                SceneEvent::Displace { who: Who::Object { name } } => vec![name],
+                SceneEvent::Displace {
+                    who: Who::Object { name },
+                } => vec![name],
                 SceneEvent::Displace { .. } => vec![],
                 SceneEvent::MoveTo { object, region } => vec![object, region],
                 SceneEvent::SetPart { part, .. } => vec![part],
             };
             for n in names {
                 if !known(n) {
-                    out.push(TaskError::new(&path, format!("disturbance: '{n}' is not in the scene")));
+                    out.push(TaskError::new(
+                        &path,
+                        format!("disturbance: '{n}' is not in the scene"),
+                    ));
                 }
             }
             if let Trigger::AfterStep { step } = d.when
                 && step >= self.spec.steps.len()
             {
-                out.push(TaskError::new(&path, format!("disturbance after step {step}, which does not exist")));
+                out.push(TaskError::new(
+                    &path,
+                    format!("disturbance after step {step}, which does not exist"),
+                ));
             }
         }
         if out.is_empty()
             && let Err(e) = self.anchors()
         {
-            out.push(TaskError::new(&path, format!("the canonical plan fails: {e}")));
+            out.push(TaskError::new(
+                &path,
+                format!("the canonical plan fails: {e}"),
+            ));
         }
         out
     }
@@ -642,15 +675,35 @@ impl Task {
 
 fn same_kind(a: &Predicate, b: &Predicate) -> bool {
     std::mem::discriminant(a) == std::mem::discriminant(b)
-        || matches!((a, b), (Predicate::On(..) | Predicate::In(..), Predicate::On(..) | Predicate::In(..)))
-        || matches!((a, b), (Predicate::Open(_) | Predicate::Close(_), Predicate::Open(_) | Predicate::Close(_)))
-        || matches!((a, b), (Predicate::TurnOn(_) | Predicate::TurnOff(_), Predicate::TurnOn(_) | Predicate::TurnOff(_)))
+        || matches!(
+            (a, b),
+            (
+                Predicate::On(..) | Predicate::In(..),
+                Predicate::On(..) | Predicate::In(..)
+            )
+        )
+        || matches!(
+            (a, b),
+            (
+                Predicate::Open(_) | Predicate::Close(_),
+                Predicate::Open(_) | Predicate::Close(_)
+            )
+        )
+        || matches!(
+            (a, b),
+            (
+                Predicate::TurnOn(_) | Predicate::TurnOff(_),
+                Predicate::TurnOn(_) | Predicate::TurnOff(_)
+            )
+        )
 }
 
 /// Applies an event that needs no randomness; `Displace` is left to the caller (it is seeded).
 pub fn apply_fixed_event(state: &mut WorldState, event: &SceneEvent) {
     match event {
-        SceneEvent::MoveTo { object, region } => state.displace(object, Loc::Region(region.clone())),
+        SceneEvent::MoveTo { object, region } => {
+            state.displace(object, Loc::Region(region.clone()))
+        }
         SceneEvent::SetPart { part, open } => {
             state.open.insert(part.clone(), *open);
         }
@@ -661,7 +714,9 @@ pub fn apply_fixed_event(state: &mut WorldState, event: &SceneEvent) {
 fn scene_err(path: &Path, e: &crate::error::SceneError) -> TaskError {
     use crate::error::SceneError as S;
     match e {
-        S::Syntax { line, message } | S::Init { line, message } => TaskError::at(path, *line, message.clone()),
+        S::Syntax { line, message } | S::Init { line, message } => {
+            TaskError::at(path, *line, message.clone())
+        }
         other => TaskError::new(path, other.to_string()),
     }
 }

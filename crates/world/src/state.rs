@@ -202,7 +202,9 @@ impl WorldState {
                         };
                         s.objects.insert(x.clone(), loc);
                     } else if !info.categories.contains_key(x) {
-                        return Err(err(format!("'{x}' is not declared in :objects or :fixtures")));
+                        return Err(err(format!(
+                            "'{x}' is not declared in :objects or :fixtures"
+                        )));
                     }
                 }
                 ("open" | "close", 2) => {
@@ -210,7 +212,10 @@ impl WorldState {
                     let parts: Vec<String> = if info.parts.contains_key(&w[1]) {
                         vec![w[1].clone()]
                     } else {
-                        info.parts_of(&w[1]).into_iter().map(str::to_string).collect()
+                        info.parts_of(&w[1])
+                            .into_iter()
+                            .map(str::to_string)
+                            .collect()
                     };
                     if parts.is_empty() {
                         return Err(err(format!("'{}' has no door or drawer", w[1])));
@@ -307,7 +312,10 @@ impl WorldState {
             }
             Predicate::Open(x) => match self.open.get(x) {
                 Some(v) => *v,
-                None => info.parts_of(x).iter().any(|p| self.open.get(*p) == Some(&true)),
+                None => info
+                    .parts_of(x)
+                    .iter()
+                    .any(|p| self.open.get(*p) == Some(&true)),
             },
             Predicate::Close(x) => match self.open.get(x) {
                 Some(v) => !*v,
@@ -393,7 +401,10 @@ impl WorldState {
                     return Err(SkillError::HandFull(h.clone()));
                 }
                 if self.switches.get(obj) == Some(&want) {
-                    return Err(SkillError::AlreadyThere(obj.into(), if want { "on" } else { "off" }));
+                    return Err(SkillError::AlreadyThere(
+                        obj.into(),
+                        if want { "on" } else { "off" },
+                    ));
                 }
                 self.switches.insert(obj.to_string(), want);
             }
@@ -422,7 +433,9 @@ impl WorldState {
                     return Err(SkillError::HandFull(h.clone()));
                 }
                 let here = match self.objects.get(obj) {
-                    Some(Loc::Region(r)) if info.regions.get(r).is_some_and(|i| i.on_workspace) => r,
+                    Some(Loc::Region(r)) if info.regions.get(r).is_some_and(|i| i.on_workspace) => {
+                        r
+                    }
                     _ => return Err(SkillError::NotOnWorkspace(obj.into())),
                 };
                 let _ = here;
@@ -430,7 +443,8 @@ impl WorldState {
                 if !info.regions.get(t).is_some_and(|i| i.on_workspace) {
                     return Err(SkillError::NotOnWorkspace(t.into()));
                 }
-                self.objects.insert(obj.to_string(), Loc::Region(t.to_string()));
+                self.objects
+                    .insert(obj.to_string(), Loc::Region(t.to_string()));
             }
             ActionType::Lift => {
                 self.need_held(obj)?;
@@ -616,12 +630,14 @@ mod tests {
             s.apply(&info, &sk("pick(ketchup_1)")),
             Err(SkillError::NotVisible("ketchup_1".into()))
         );
-        s.apply(&info, &sk("open(wooden_cabinet_1_middle_region)")).unwrap();
+        s.apply(&info, &sk("open(wooden_cabinet_1_middle_region)"))
+            .unwrap();
         assert!(s.eval(&info, &Predicate::Open("wooden_cabinet_1".into())));
         assert!(!s.eval(&info, &Predicate::Close("wooden_cabinet_1".into())));
         s.apply(&info, &sk("pick(ketchup_1)")).unwrap();
         assert!(s.eval(&info, &Predicate::Pick("ketchup_1".into())));
-        s.apply(&info, &sk("place_on(ketchup_1, wooden_cabinet_1)")).unwrap();
+        s.apply(&info, &sk("place_on(ketchup_1, wooden_cabinet_1)"))
+            .unwrap();
         assert!(s.eval(
             &info,
             &Predicate::On("ketchup_1".into(), "wooden_cabinet_1_top_side".into())
@@ -635,23 +651,38 @@ mod tests {
         assert!(s.eval(&info, &bowl_on_plate));
         assert!(s.eval(
             &info,
-            &Predicate::In("akita_black_bowl_1".into(), "kitchen_table_table_region".into())
+            &Predicate::In(
+                "akita_black_bowl_1".into(),
+                "kitchen_table_table_region".into()
+            )
         ));
-        assert!(matches!(s.apply(&info, &sk("pick(plate_1)")), Err(SkillError::NotClear(..))));
+        assert!(matches!(
+            s.apply(&info, &sk("pick(plate_1)")),
+            Err(SkillError::NotClear(..))
+        ));
         s.apply(&info, &sk("pick(akita_black_bowl_1)")).unwrap();
         assert!(matches!(
             s.apply(&info, &sk("pick(plate_1)")),
             Err(SkillError::HandFull(_))
         ));
         assert!(matches!(
-            s.apply(&info, &sk("place_in(akita_black_bowl_1, wooden_cabinet_1_top_region)")),
+            s.apply(
+                &info,
+                &sk("place_in(akita_black_bowl_1, wooden_cabinet_1_top_region)")
+            ),
             Err(SkillError::Inaccessible(_))
         ));
         s.apply(&info, &sk("lift(akita_black_bowl_1)")).unwrap();
         assert!(s.eval(&info, &Predicate::Up("akita_black_bowl_1".into())));
-        s.apply(&info, &sk("pour(akita_black_bowl_1, plate_1)")).unwrap();
-        s.apply(&info, &sk("place_on(akita_black_bowl_1, kitchen_table_b_region)")).unwrap();
-        s.apply(&info, &sk("push(plate_1, kitchen_table_b_region)")).unwrap();
+        s.apply(&info, &sk("pour(akita_black_bowl_1, plate_1)"))
+            .unwrap();
+        s.apply(
+            &info,
+            &sk("place_on(akita_black_bowl_1, kitchen_table_b_region)"),
+        )
+        .unwrap();
+        s.apply(&info, &sk("push(plate_1, kitchen_table_b_region)"))
+            .unwrap();
         assert!(s.eval(
             &info,
             &Predicate::Pour("akita_black_bowl_1".into(), "plate_1".into())
@@ -662,14 +693,21 @@ mod tests {
             s.apply(&info, &sk("turn_on(flat_stove_1)")),
             Err(SkillError::AlreadyThere(..))
         ));
-        assert!(matches!(s.apply(&info, &sk("open(wooden_cabinet_1)")), Err(SkillError::NotOpenable(_))));
+        assert!(matches!(
+            s.apply(&info, &sk("open(wooden_cabinet_1)")),
+            Err(SkillError::NotOpenable(_))
+        ));
     }
 
     #[test]
     fn failed_skills_leave_state_unchanged() {
         let (info, mut s) = world();
         let before = s.clone();
-        for bad in ["pick(nothing_1)", "stack(plate_1, plate_1)", "close(wooden_cabinet_1_top_region)"] {
+        for bad in [
+            "pick(nothing_1)",
+            "stack(plate_1, plate_1)",
+            "close(wooden_cabinet_1_top_region)",
+        ] {
             assert!(s.apply(&info, &sk(bad)).is_err(), "{bad}");
         }
         assert_eq!(s, before);
@@ -677,7 +715,10 @@ mod tests {
 
     #[test]
     fn init_errors_name_the_line() {
-        let src = SRC.replace("(On plate_1 kitchen_table_a_region)", "(On plate_1 nowhere)");
+        let src = SRC.replace(
+            "(On plate_1 kitchen_table_a_region)",
+            "(On plate_1 nowhere)",
+        );
         let scene = Scene::parse(&src).unwrap();
         let info = SceneInfo::new(&scene);
         let e = WorldState::from_scene(&scene, &info).unwrap_err();

@@ -31,7 +31,12 @@ fn every_starter_task_survives_export_and_import() {
     for t in &tasks {
         let dir = root.join(t.spec.task_type.dir_name()).join(&t.spec.id);
         let bddl = case_folder::export(t, &dir).unwrap();
-        assert!(bddl.file_name().unwrap().to_string_lossy().ends_with(".bddl"));
+        assert!(
+            bddl.file_name()
+                .unwrap()
+                .to_string_lossy()
+                .ends_with(".bddl")
+        );
         let back = case_folder::import(&dir, None).unwrap();
         assert!(back.warnings.is_empty(), "{:?}", back.warnings);
         let mut spec = back.task.spec.clone();
@@ -43,7 +48,11 @@ fn every_starter_task_survives_export_and_import() {
         let again = root.join("again").join(&t.spec.id);
         case_folder::export(&back.task, &again).unwrap();
         for f in ["goal.json", "task_description.txt", "task_description.json"] {
-            assert_eq!(std::fs::read(dir.join(f)).unwrap(), std::fs::read(again.join(f)).unwrap(), "{f}");
+            assert_eq!(
+                std::fs::read(dir.join(f)).unwrap(),
+                std::fs::read(again.join(f)).unwrap(),
+                "{f}"
+            );
         }
     }
     let _ = std::fs::remove_dir_all(&root);
@@ -78,11 +87,18 @@ fn goal_json_both_formats() {
     assert_eq!(items.len(), 2);
     assert_eq!(items[0].pred, Predicate::Pick("cookies_1".into()));
     assert_eq!(items[1].task_step, 1);
-    assert_eq!(warnings.len(), 1, "a one-word item is dropped with a warning");
+    assert_eq!(
+        warnings.len(),
+        1,
+        "a one-word item is dropped with a warning"
+    );
     assert!(warnings[0].message.contains("1 words"), "{}", warnings[0]);
     let old = r#"{"wine_bottle_1": [["pick", "wine_bottle_1"], ["on", "wine_bottle_1", "plate_1"]], "z_1": [["pick", "z_1"]]}"#;
     let (items, _) = parse_goal_json(p, old).unwrap();
-    assert_eq!(items.iter().map(|i| i.task_step).collect::<Vec<_>>(), [0, 1, 0]);
+    assert_eq!(
+        items.iter().map(|i| i.task_step).collect::<Vec<_>>(),
+        [0, 1, 0]
+    );
     assert_eq!(items[2].object, "z_1", "key order is kept, not sorted");
 }
 
@@ -103,7 +119,10 @@ fn description_grammar() {
 }
 
 fn drawer_task() -> Task {
-    starter().into_iter().find(|t| t.spec.id == "ideal_kitchen_drawer_stove").unwrap()
+    starter()
+        .into_iter()
+        .find(|t| t.spec.id == "ideal_kitchen_drawer_stove")
+        .unwrap()
 }
 
 fn broken_case(name: &str, edit: impl Fn(&Path)) -> String {
@@ -112,24 +131,51 @@ fn broken_case(name: &str, edit: impl Fn(&Path)) -> String {
     case_folder::export(t, &dir).unwrap();
     edit(&dir);
     match case_folder::import(&dir, None) {
-        Ok(i) => format!("ok; check: {:?}", i.task.check().first().map(ToString::to_string)),
+        Ok(i) => format!(
+            "ok; check: {:?}",
+            i.task.check().first().map(ToString::to_string)
+        ),
         Err(e) => e.to_string(),
     }
 }
 
 #[test]
 fn broken_files_get_precise_errors() {
-    let e = broken_case("badjson", |d| std::fs::write(d.join("goal.json"), "{\n  \"a_1\": [\n    {\"state_pair\": [\"pick\", \"a_1\"],, }\n  ]\n}\n").unwrap());
-    assert!(e.contains("goal.json:3:") && e.contains("goal.json:"), "{e}");
+    let e = broken_case("badjson", |d| {
+        std::fs::write(
+            d.join("goal.json"),
+            "{\n  \"a_1\": [\n    {\"state_pair\": [\"pick\", \"a_1\"],, }\n  ]\n}\n",
+        )
+        .unwrap()
+    });
+    assert!(
+        e.contains("goal.json:3:") && e.contains("goal.json:"),
+        "{e}"
+    );
     let e = broken_case("unknown", |d| {
         let g = std::fs::read_to_string(d.join("goal.json")).unwrap();
         let first = g.lines().nth(2).unwrap().to_string();
-        std::fs::write(d.join("goal.json"), g.replacen(&first, &first.replace("_1\"]", "_9\"]").replacen("_1", "_9", 1), 1)).unwrap();
+        std::fs::write(
+            d.join("goal.json"),
+            g.replacen(
+                &first,
+                &first.replace("_1\"]", "_9\"]").replacen("_1", "_9", 1),
+                1,
+            ),
+        )
+        .unwrap();
     });
-    assert!(e.contains("goal.json:") && e.contains("_9") && e.contains("does not declare"), "{e}");
+    assert!(
+        e.contains("goal.json:") && e.contains("_9") && e.contains("does not declare"),
+        "{e}"
+    );
     let e = broken_case("step", |d| {
         let g = std::fs::read_to_string(d.join("goal.json")).unwrap();
-        std::fs::write(d.join("goal.json"), g.replacen("\"task_step\": 0", "\"task_step\": 42", 1)).unwrap();
+        std::fs::write(
+            d.join("goal.json"),
+            g.replacen("\"task_step\": 0", "\"task_step\": 42", 1),
+        )
+        .unwrap();
     });
     assert!(e.contains("task_step 42") && e.contains("steps"), "{e}");
     let e = broken_case("nobddl", |d| {
@@ -159,16 +205,34 @@ fn task_json_errors_name_the_line_and_field() {
     let dir = scratch("taskjson");
     t.save(&dir).unwrap();
     let s = std::fs::read_to_string(dir.join("task.json")).unwrap();
-    std::fs::write(dir.join("task.json"), s.replacen("\"instruction\"", "\"instructoin\"", 1)).unwrap();
+    std::fs::write(
+        dir.join("task.json"),
+        s.replacen("\"instruction\"", "\"instructoin\"", 1),
+    )
+    .unwrap();
     let e = Task::load(&dir).unwrap_err().to_string();
     assert!(e.contains("task.json:") && e.contains("instructoin"), "{e}");
-    std::fs::write(dir.join("task.json"), s.replacen("pick(butter_1)", "pick(buter_1)", 1)).unwrap();
+    std::fs::write(
+        dir.join("task.json"),
+        s.replacen("pick(butter_1)", "pick(buter_1)", 1),
+    )
+    .unwrap();
     let t2 = Task::load(&dir).unwrap();
     let problems = t2.check();
-    assert!(problems.iter().any(|p| p.message.contains("'buter_1'")), "{problems:?}");
-    std::fs::write(dir.join("task.json"), s.replacen("pick(butter_1)", "grab(butter_1)", 1)).unwrap();
+    assert!(
+        problems.iter().any(|p| p.message.contains("'buter_1'")),
+        "{problems:?}"
+    );
+    std::fs::write(
+        dir.join("task.json"),
+        s.replacen("pick(butter_1)", "grab(butter_1)", 1),
+    )
+    .unwrap();
     let e = Task::load(&dir).unwrap_err().to_string();
-    assert!(e.contains("unknown action type") && e.contains("task.json:"), "{e}");
+    assert!(
+        e.contains("unknown action type") && e.contains("task.json:"),
+        "{e}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -180,9 +244,18 @@ fn the_canonical_plan_is_verified_symbolically() {
     let s = std::fs::read_to_string(dir.join("task.json")).unwrap();
     // Swap the first two steps' skills: picking the butter before opening is fine, but the goals
     // then come true out of step order.
-    let s2 = s.replacen("open(wooden_cabinet_1_top_region)", "close(wooden_cabinet_1_top_region)", 1);
+    let s2 = s.replacen(
+        "open(wooden_cabinet_1_top_region)",
+        "close(wooden_cabinet_1_top_region)",
+        1,
+    );
     std::fs::write(dir.join("task.json"), s2).unwrap();
     let problems = Task::load(&dir).unwrap().check();
-    assert!(problems.iter().any(|p| p.message.contains("canonical plan fails") && p.message.contains("step 1")), "{problems:?}");
+    assert!(
+        problems
+            .iter()
+            .any(|p| p.message.contains("canonical plan fails") && p.message.contains("step 1")),
+        "{problems:?}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

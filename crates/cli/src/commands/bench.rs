@@ -29,10 +29,18 @@ pub enum Cmd {
 
 /// Runs a benchmark.
 pub fn run(_global: &Global, cmd: Cmd) -> anyhow::Result<Status> {
-    let Cmd::Symbolic { tasks, seconds, out, output_format } = cmd;
+    let Cmd::Symbolic {
+        tasks,
+        seconds,
+        out,
+        output_format,
+    } = cmd;
     let (tasks, _) = load_tasks(&tasks, &[])?;
     let r = cerebra_bench::speed::bench_symbolic(&tasks, seconds.max(0.1));
-    let host = std::fs::read_to_string("/etc/hostname").unwrap_or_else(|_| "host".into()).trim().to_string();
+    let host = std::fs::read_to_string("/etc/hostname")
+        .unwrap_or_else(|_| "host".into())
+        .trim()
+        .to_string();
     let value = json!({
         "schema": "cerebra.bench/1",
         "backend": "symbolic",
@@ -53,7 +61,10 @@ pub fn run(_global: &Global, cmd: Cmd) -> anyhow::Result<Status> {
             .unwrap_or(0);
         let d = dir.join(format!("{}-{host}", civil_date(secs)));
         std::fs::create_dir_all(&d)?;
-        std::fs::write(d.join("symbolic.json"), serde_json::to_string_pretty(&value)? + "\n")?;
+        std::fs::write(
+            d.join("symbolic.json"),
+            serde_json::to_string_pretty(&value)? + "\n",
+        )?;
     }
     match output_format {
         OutputFormat::Json => print_json(&value)?,

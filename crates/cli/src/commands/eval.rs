@@ -123,7 +123,11 @@ pub struct Args {
     #[arg(long, value_enum, default_value_t)]
     pub table: TableArg,
     /// LLM: base URL of the OpenAI-compatible server.
-    #[arg(long, env = "OPENAI_BASE_URL", default_value = "http://127.0.0.1:8000/v1")]
+    #[arg(
+        long,
+        env = "OPENAI_BASE_URL",
+        default_value = "http://127.0.0.1:8000/v1"
+    )]
     pub llm_base_url: String,
     /// LLM: model name.
     #[arg(long, env = "OPENAI_MODEL", default_value = "gpt-4o")]
@@ -152,7 +156,10 @@ pub struct Args {
 }
 
 /// Loads tasks; those that fail to load are returned with their error.
-pub fn load_tasks(dirs: &[PathBuf], types: &[String]) -> anyhow::Result<(Vec<Task>, BTreeMap<String, (TaskType, String)>)> {
+pub fn load_tasks(
+    dirs: &[PathBuf],
+    types: &[String],
+) -> anyhow::Result<(Vec<Task>, BTreeMap<String, (TaskType, String)>)> {
     let wanted: Vec<TaskType> = types
         .iter()
         .map(|t| TaskType::parse(t).ok_or_else(|| anyhow::anyhow!("unknown task type '{t}'")))
@@ -171,13 +178,19 @@ pub fn load_tasks(dirs: &[PathBuf], types: &[String]) -> anyhow::Result<(Vec<Tas
     for d in &dirs {
         let found = cerebra_world::discover(d);
         if found.is_empty() {
-            anyhow::bail!("{}: no task folders (task.json) or case folders (goal.json + *.bddl) found", d.display());
+            anyhow::bail!(
+                "{}: no task folders (task.json) or case folders (goal.json + *.bddl) found",
+                d.display()
+            );
         }
         for f in found {
             match cerebra_world::load_any(&f) {
                 Ok(t) => tasks.push(t),
                 Err(e) => {
-                    let id = f.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+                    let id = f
+                        .file_name()
+                        .map(|n| n.to_string_lossy().into_owned())
+                        .unwrap_or_default();
                     let ty = f
                         .parent()
                         .and_then(|p| p.file_name())
@@ -264,24 +277,39 @@ pub fn run(global: &Global, a: Args) -> anyhow::Result<Status> {
         None
     } else {
         Some(a.journal.clone().unwrap_or_else(|| {
-            let suffix = shard.map(|s| format!(".shard-{}-of-{}", s.index, s.count)).unwrap_or_default();
+            let suffix = shard
+                .map(|s| format!(".shard-{}-of-{}", s.index, s.count))
+                .unwrap_or_default();
             PathBuf::from("cerebra-runs").join(format!("{}{suffix}.jsonl", &hash[..16]))
         }))
     };
     let (journal, done) = match &journal_path {
         Some(p) => {
-            let (j, d) = Journal::open(p, &hash, &cfg.to_json(), shard.map(|s| format!("{}/{}", s.index, s.count)))?;
+            let (j, d) = Journal::open(
+                p,
+                &hash,
+                &cfg.to_json(),
+                shard.map(|s| format!("{}/{}", s.index, s.count)),
+            )?;
             (Some(j), d)
         }
         None => (None, BTreeMap::new()),
     };
     if let Some(p) = &journal_path {
-        eprintln!("journal: {} ({} of {} episodes already recorded)", p.display(), jobs.iter().filter(|k| done.contains_key(*k)).count(), jobs.len());
+        eprintln!(
+            "journal: {} ({} of {} episodes already recorded)",
+            p.display(),
+            jobs.iter().filter(|k| done.contains_key(*k)).count(),
+            jobs.len()
+        );
     }
     let bar = Bar::new(global.no_progress || a.output_format == OutputFormat::Json);
     let opts = ExecOptions {
         threads: a.threads,
-        load_errors: errors.iter().map(|(k, (_, e))| (k.clone(), e.clone())).collect(),
+        load_errors: errors
+            .iter()
+            .map(|(k, (_, e))| (k.clone(), e.clone()))
+            .collect(),
         ..ExecOptions::default()
     };
     let records = execute(&tasks, &cfg, &jobs, &done, journal.as_ref(), &bar, &opts)?;
@@ -291,7 +319,12 @@ pub fn run(global: &Global, a: Args) -> anyhow::Result<Status> {
 }
 
 /// Prints results in the chosen format.
-pub fn print_results(r: &Results, format: OutputFormat, table: TableArg, label: &str) -> anyhow::Result<()> {
+pub fn print_results(
+    r: &Results,
+    format: OutputFormat,
+    table: TableArg,
+    label: &str,
+) -> anyhow::Result<()> {
     match format {
         OutputFormat::Json => print_json(r),
         OutputFormat::Text => {

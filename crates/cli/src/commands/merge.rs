@@ -36,9 +36,16 @@ pub fn run(_global: &Global, a: Args) -> anyhow::Result<Status> {
         );
     }
     if m.extra > 0 {
-        eprintln!("warning: {} records belong to no job of this configuration and were ignored", m.extra);
+        eprintln!(
+            "warning: {} records belong to no job of this configuration and were ignored",
+            m.extra
+        );
     }
     let r = Results::new(m.config.to_json(), &m.records, m.missing.len());
     print_results(&r, a.output_format, a.table, &m.config.planner.label())?;
-    Ok(if m.missing.is_empty() { Status::Success } else { Status::Failure })
+    Ok(if m.missing.is_empty() {
+        Status::Success
+    } else {
+        Status::Failure
+    })
 }

@@ -55,7 +55,11 @@ fn expand(dirs: &[PathBuf]) -> Vec<PathBuf> {
     dirs.iter()
         .flat_map(|d| {
             let found = cerebra_world::discover(d);
-            if found.is_empty() { vec![d.clone()] } else { found }
+            if found.is_empty() {
+                vec![d.clone()]
+            } else {
+                found
+            }
         })
         .collect()
 }
@@ -63,10 +67,20 @@ fn expand(dirs: &[PathBuf]) -> Vec<PathBuf> {
 /// Runs a task subcommand.
 pub fn run(_global: &Global, cmd: Cmd) -> anyhow::Result<Status> {
     match cmd {
-        Cmd::Check { dirs, output_format } => check(&dirs, output_format),
-        Cmd::Import { dirs, out, task_type } => {
+        Cmd::Check {
+            dirs,
+            output_format,
+        } => check(&dirs, output_format),
+        Cmd::Import {
+            dirs,
+            out,
+            task_type,
+        } => {
             let ty = match task_type {
-                Some(t) => Some(TaskType::parse(&t).ok_or_else(|| anyhow::anyhow!("unknown task type '{t}'"))?),
+                Some(t) => Some(
+                    TaskType::parse(&t)
+                        .ok_or_else(|| anyhow::anyhow!("unknown task type '{t}'"))?,
+                ),
                 None => None,
             };
             let mut n = 0;
@@ -82,7 +96,10 @@ pub fn run(_global: &Global, cmd: Cmd) -> anyhow::Result<Status> {
                 spec_task.save(&dest)?;
                 n += 1;
             }
-            print_stdout(&format!("imported {n} case folder(s) into {}\n", out.display()))?;
+            print_stdout(&format!(
+                "imported {n} case folder(s) into {}\n",
+                out.display()
+            ))?;
             Ok(Status::Success)
         }
         Cmd::Export { dirs, out } => {
@@ -147,7 +164,11 @@ fn check(dirs: &[PathBuf], format: OutputFormat) -> anyhow::Result<Status> {
             print_stdout(&s)?;
         }
     }
-    Ok(if bad > 0 { Status::Failure } else { Status::Success })
+    Ok(if bad > 0 {
+        Status::Failure
+    } else {
+        Status::Success
+    })
 }
 
 fn starter(out: &Path, check: bool) -> anyhow::Result<Status> {
@@ -174,7 +195,10 @@ fn starter(out: &Path, check: bool) -> anyhow::Result<Status> {
         print_stdout(&format!("{} matches the generator\n", out.display()))?;
         Ok(Status::Success)
     } else {
-        print_stdout(&format!("differs from the generator: {}\n", diffs.join(", ")))?;
+        print_stdout(&format!(
+            "differs from the generator: {}\n",
+            diffs.join(", ")
+        ))?;
         Ok(Status::Failure)
     }
 }

@@ -46,11 +46,16 @@ pub struct Cache {
 impl Cache {
     /// A cache in `dir` (created on first store).
     pub fn new(dir: &Path) -> Cache {
-        Cache { dir: dir.to_path_buf() }
+        Cache {
+            dir: dir.to_path_buf(),
+        }
     }
 
     fn path(&self, request: &Value) -> PathBuf {
-        self.dir.join(format!("{}.json", fnv128_hex(request.to_string().as_bytes())))
+        self.dir.join(format!(
+            "{}.json",
+            fnv128_hex(request.to_string().as_bytes())
+        ))
     }
 
     /// The stored answer to exactly this request.

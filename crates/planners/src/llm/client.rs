@@ -17,7 +17,11 @@ pub struct Secret(pub Option<String>);
 
 impl std::fmt::Debug for Secret {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(if self.0.is_some() { "Secret(***)" } else { "Secret(None)" })
+        f.write_str(if self.0.is_some() {
+            "Secret(***)"
+        } else {
+            "Secret(None)"
+        })
     }
 }
 
@@ -82,7 +86,11 @@ impl LlmConfig {
             self.model = m;
         }
         if self.api_key.0.is_none() {
-            self.api_key = Secret(std::env::var("OPENAI_API_KEY").ok().filter(|k| !k.is_empty()));
+            self.api_key = Secret(
+                std::env::var("OPENAI_API_KEY")
+                    .ok()
+                    .filter(|k| !k.is_empty()),
+            );
         }
         self
     }
@@ -150,7 +158,9 @@ impl ChatClient {
             && let Some(hit) = c.get(&body)
         {
             self.usage.cache_hits += 1;
-            return Ok(Answer { content: hit.content });
+            return Ok(Answer {
+                content: hit.content,
+            });
         }
         let bytes = body.to_string().into_bytes();
         let mut headers: Vec<(&str, String)> = Vec::new();
@@ -172,15 +182,22 @@ impl ChatClient {
                         if let Some(c) = &self.cache {
                             let _ = c.put(&body, &reply);
                         }
-                        return Ok(Answer { content: reply.content });
+                        return Ok(Answer {
+                            content: reply.content,
+                        });
                     }
                     Err(e) => (PlannerError::Transport(e), None),
                 },
                 Ok(r) => {
                     let text: String = String::from_utf8_lossy(&r.body).chars().take(200).collect();
-                    let e = PlannerError::Status { status: r.status, body: text };
+                    let e = PlannerError::Status {
+                        status: r.status,
+                        body: text,
+                    };
                     if r.status == 429 || r.status >= 500 {
-                        let ra = r.header("retry-after").and_then(|v| v.trim().parse::<f64>().ok());
+                        let ra = r
+                            .header("retry-after")
+                            .and_then(|v| v.trim().parse::<f64>().ok());
                         (e, ra)
                     } else {
                         return Err(e);
@@ -188,7 +205,9 @@ impl ChatClient {
                 }
                 Err(HttpError::Url(m)) => return Err(PlannerError::Config(m)),
                 Err(HttpError::Timeout) => (PlannerError::Timeout(self.cfg.timeout_ms), None),
-                Err(HttpError::Connect(m)) | Err(HttpError::Dropped(m)) => (PlannerError::Transport(m), None),
+                Err(HttpError::Connect(m)) | Err(HttpError::Dropped(m)) => {
+                    (PlannerError::Transport(m), None)
+                }
             };
             if attempt >= self.cfg.retries {
                 return Err(err);
@@ -197,7 +216,11 @@ impl ChatClient {
             self.usage.retries += 1;
             let wait = match retry_after {
                 Some(s) => Duration::from_secs_f64(s.clamp(0.0, 30.0)),
-                None => Duration::from_millis(self.cfg.backoff_ms.saturating_mul(1 << (attempt - 1).min(10))),
+                None => Duration::from_millis(
+                    self.cfg
+                        .backoff_ms
+                        .saturating_mul(1 << (attempt - 1).min(10)),
+                ),
             };
             std::thread::sleep(wait);
         }
@@ -205,7 +228,8 @@ impl ChatClient {
 }
 
 fn parse_reply(body: &[u8]) -> Result<CachedReply, String> {
-    let v: Value = serde_json::from_slice(body).map_err(|e| format!("response is not JSON: {e}"))?;
+    let v: Value =
+        serde_json::from_slice(body).map_err(|e| format!("response is not JSON: {e}"))?;
     let msg = &v["choices"][0]["message"]["content"];
     let content = match msg {
         Value::String(s) => s.clone(),

@@ -52,7 +52,8 @@ impl Url {
         let (host, port) = match hostport.rsplit_once(':') {
             Some((h, p)) => (
                 h.to_string(),
-                p.parse().map_err(|_| HttpError::Url(format!("'{s}': bad port '{p}'")))?,
+                p.parse()
+                    .map_err(|_| HttpError::Url(format!("'{s}': bad port '{p}'")))?,
             ),
             None => (hostport.to_string(), 80),
         };
@@ -81,7 +82,10 @@ pub struct Response {
 impl Response {
     /// A header by lower-case name.
     pub fn header(&self, name: &str) -> Option<&str> {
-        self.headers.iter().find(|(k, _)| k == name).map(|(_, v)| v.as_str())
+        self.headers
+            .iter()
+            .find(|(k, _)| k == name)
+            .map(|(_, v)| v.as_str())
     }
 }
 
@@ -89,7 +93,13 @@ impl Response {
 ///
 /// # Errors
 /// [`HttpError`].
-pub fn post(url: &Url, path: &str, headers: &[(&str, String)], body: &[u8], timeout: Duration) -> Result<Response, HttpError> {
+pub fn post(
+    url: &Url,
+    path: &str,
+    headers: &[(&str, String)],
+    body: &[u8],
+    timeout: Duration,
+) -> Result<Response, HttpError> {
     let deadline = Instant::now() + timeout;
     let left = || deadline.saturating_duration_since(Instant::now());
     let addr = (url.host.as_str(), url.port)
@@ -97,13 +107,14 @@ pub fn post(url: &Url, path: &str, headers: &[(&str, String)], body: &[u8], time
         .map_err(|e| HttpError::Connect(format!("{}:{}: {e}", url.host, url.port)))?
         .next()
         .ok_or_else(|| HttpError::Connect(format!("{}: no address", url.host)))?;
-    let mut stream = TcpStream::connect_timeout(&addr, left().max(Duration::from_millis(1))).map_err(|e| {
-        if e.kind() == std::io::ErrorKind::TimedOut {
-            HttpError::Timeout
-        } else {
-            HttpError::Connect(format!("{addr}: {e}"))
-        }
-    })?;
+    let mut stream = TcpStream::connect_timeout(&addr, left().max(Duration::from_millis(1)))
+        .map_err(|e| {
+            if e.kind() == std::io::ErrorKind::TimedOut {
+                HttpError::Timeout
+            } else {
+                HttpError::Connect(format!("{addr}: {e}"))
+            }
+        })?;
     let _ = stream.set_nodelay(true);
     let mut req = format!(
         "POST {}{} HTTP/1.1\r\nHost: {}:{}\r\nContent-Type: application/json\r\nAccept: application/json\r\nContent-Length: {}\r\nConnection: close\r\n",
@@ -132,7 +143,9 @@ pub fn post(url: &Url, path: &str, headers: &[(&str, String)], body: &[u8], time
         }
         read_some(&mut stream, &mut buf, &mut chunk, left())?
             .then_some(())
-            .ok_or_else(|| HttpError::Dropped("connection closed before the response headers".into()))?;
+            .ok_or_else(|| {
+                HttpError::Dropped("connection closed before the response headers".into())
+            })?;
     };
     let head = String::from_utf8_lossy(&buf[..header_end]).into_owned();
     let mut lines = head.split("\r\n");
@@ -155,7 +168,9 @@ pub fn post(url: &Url, path: &str, headers: &[(&str, String)], body: &[u8], time
                 break;
             }
             if !read_some(&mut stream, &mut body, &mut chunk, left())? {
-                return Err(HttpError::Dropped("connection closed inside a chunked body".into()));
+                return Err(HttpError::Dropped(
+                    "connection closed inside a chunked body".into(),
+                ));
             }
         }
     } else if let Some(n) = get("content-length").and_then(|v| v.parse::<usize>().ok()) {
@@ -171,7 +186,11 @@ pub fn post(url: &Url, path: &str, headers: &[(&str, String)], body: &[u8], time
     } else {
         while read_some(&mut stream, &mut body, &mut chunk, left())? {}
     }
-    Ok(Response { status, headers, body })
+    Ok(Response {
+        status,
+        headers,
+        body,
+    })
 }
 
 fn io_err(e: &std::io::Error) -> HttpError {
@@ -182,7 +201,12 @@ fn io_err(e: &std::io::Error) -> HttpError {
 }
 
 /// Reads more bytes; `Ok(false)` at end of stream.
-fn read_some(s: &mut TcpStream, buf: &mut Vec<u8>, chunk: &mut [u8], left: Duration) -> Result<bool, HttpError> {
+fn read_some(
+    s: &mut TcpStream,
+    buf: &mut Vec<u8>,
+    chunk: &mut [u8],
+    left: Duration,
+) -> Result<bool, HttpError> {
     if left.is_zero() {
         return Err(HttpError::Timeout);
     }
@@ -232,15 +256,23 @@ mod tests {
     #[test]
     fn urls() {
         let u = Url::parse("http://127.0.0.1:8000/v1/").unwrap();
-        assert_eq!((u.host.as_str(), u.port, u.path.as_str()), ("127.0.0.1", 8000, "/v1"));
+        assert_eq!(
+            (u.host.as_str(), u.port, u.path.as_str()),
+            ("127.0.0.1", 8000, "/v1")
+        );
         assert_eq!(Url::parse("http://localhost").unwrap().port, 80);
-        assert!(matches!(Url::parse("https://api.example/v1"), Err(HttpError::Url(m)) if m.contains("https")));
+        assert!(
+            matches!(Url::parse("https://api.example/v1"), Err(HttpError::Url(m)) if m.contains("https"))
+        );
         assert!(Url::parse("localhost:8000").is_err());
     }
 
     #[test]
     fn chunks() {
-        assert_eq!(dechunk(b"3\r\nabc\r\n2\r\nde\r\n0\r\n\r\n").unwrap(), Some(b"abcde".to_vec()));
+        assert_eq!(
+            dechunk(b"3\r\nabc\r\n2\r\nde\r\n0\r\n\r\n").unwrap(),
+            Some(b"abcde".to_vec())
+        );
         assert_eq!(dechunk(b"3\r\nab").unwrap(), None);
     }
 }

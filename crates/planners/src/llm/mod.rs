@@ -46,7 +46,9 @@ fn b64(data: &[u8]) -> String {
     const T: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
     let mut out = String::with_capacity(data.len().div_ceil(3) * 4);
     for c in data.chunks(3) {
-        let n = (c[0] as u32) << 16 | (*c.get(1).unwrap_or(&0) as u32) << 8 | *c.get(2).unwrap_or(&0) as u32;
+        let n = (c[0] as u32) << 16
+            | (*c.get(1).unwrap_or(&0) as u32) << 8
+            | *c.get(2).unwrap_or(&0) as u32;
         for i in 0..4 {
             if i <= c.len() {
                 out.push(T[(n >> (18 - 6 * i) & 63) as usize] as char);
@@ -63,12 +65,15 @@ fn b64(data: &[u8]) -> String {
 /// # Errors
 /// A message saying why no object could be read.
 pub fn extract_json(content: &str) -> Result<Value, String> {
-    let start = content.find('{').ok_or("the answer contains no JSON object")?;
+    let start = content
+        .find('{')
+        .ok_or("the answer contains no JSON object")?;
     let end = content.rfind('}').ok_or("the JSON object is not closed")?;
     if end < start {
         return Err("the JSON object is not closed".into());
     }
-    let v: Value = serde_json::from_str(&content[start..=end]).map_err(|e| format!("invalid JSON: {e}"))?;
+    let v: Value =
+        serde_json::from_str(&content[start..=end]).map_err(|e| format!("invalid JSON: {e}"))?;
     if !v.is_object() {
         return Err("the answer is not a JSON object".into());
     }
@@ -107,7 +112,10 @@ pub fn parse_plan(v: &Value, info: &SceneInfo) -> Result<Vec<Decision>, String> 
     list.iter()
         .enumerate()
         .map(|(i, s)| {
-            let text = s["skill"].as_str().or(s.as_str()).ok_or(format!("plan item {} has no \"skill\"", i + 1))?;
+            let text = s["skill"]
+                .as_str()
+                .or(s.as_str())
+                .ok_or(format!("plan item {} has no \"skill\"", i + 1))?;
             let skill = check_skill(text, info).map_err(|e| format!("plan item {}: {e}", i + 1))?;
             let mut d = Decision::act(skill, mode_of(&s["mode"])?);
             if let Some(n) = s["step"].as_str() {
@@ -179,8 +187,12 @@ pub fn parse_update(v: &Value) -> Result<(Vec<String>, Vec<String>), String> {
 pub fn parse_answer(v: &Value) -> Result<bool, String> {
     match &v["answer"] {
         Value::Bool(b) => Ok(*b),
-        Value::String(s) if s.eq_ignore_ascii_case("yes") || s.eq_ignore_ascii_case("true") => Ok(true),
-        Value::String(s) if s.eq_ignore_ascii_case("no") || s.eq_ignore_ascii_case("false") => Ok(false),
+        Value::String(s) if s.eq_ignore_ascii_case("yes") || s.eq_ignore_ascii_case("true") => {
+            Ok(true)
+        }
+        Value::String(s) if s.eq_ignore_ascii_case("no") || s.eq_ignore_ascii_case("false") => {
+            Ok(false)
+        }
         _ => Err("\"answer\" must be true or false".into()),
     }
 }
@@ -202,7 +214,9 @@ impl LlmPlanner {
     }
 
     fn brief(&self) -> Result<&Brief, PlannerError> {
-        self.brief.as_ref().ok_or(PlannerError::Config("used before begin".into()))
+        self.brief
+            .as_ref()
+            .ok_or(PlannerError::Config("used before begin".into()))
     }
 
     fn system(&self, role: &str, info: &SceneInfo) -> String {
@@ -211,7 +225,11 @@ impl LlmPlanner {
              low-level controller executes one at a time.\nROLE: {role}\n\nSubgoals are skill calls, exactly one of:\n"
         );
         for a in ActionType::ALL {
-            let args = if a.arity() == 1 { "object" } else { "object, target" };
+            let args = if a.arity() == 1 {
+                "object"
+            } else {
+                "object, target"
+            };
             s.push_str(&format!("- {}({args})\n", a.name()));
         }
         s.push_str(
@@ -219,15 +237,26 @@ impl LlmPlanner {
              The gripper holds one object at a time; open, close and turn_on/turn_off need an empty gripper.\n",
         );
         s.push_str(&format!("Objects: {}\n", info.objects.join(", ")));
-        s.push_str(&format!("Regions: {}\n", info.regions.keys().cloned().collect::<Vec<_>>().join(", ")));
-        s.push_str(&format!("Openable parts: {}\n", info.parts.keys().cloned().collect::<Vec<_>>().join(", ")));
-        s.push_str(&format!("Switches: {}\n", info.switches.iter().cloned().collect::<Vec<_>>().join(", ")));
+        s.push_str(&format!(
+            "Regions: {}\n",
+            info.regions.keys().cloned().collect::<Vec<_>>().join(", ")
+        ));
+        s.push_str(&format!(
+            "Openable parts: {}\n",
+            info.parts.keys().cloned().collect::<Vec<_>>().join(", ")
+        ));
+        s.push_str(&format!(
+            "Switches: {}\n",
+            info.switches.iter().cloned().collect::<Vec<_>>().join(", ")
+        ));
         s.push_str("Answer with one JSON object and nothing else.");
         s
     }
 
     fn user(&self, body: String, obs: Option<&Observation>) -> Value {
-        let image = obs.and_then(|o| o.image.as_ref()).filter(|_| self.client.config().vision);
+        let image = obs
+            .and_then(|o| o.image.as_ref())
+            .filter(|_| self.client.config().vision);
         match image {
             Some(png) => json!([
                 {"type": "text", "text": body},
@@ -252,7 +281,11 @@ impl LlmPlanner {
             s.push_str(&format!(
                 "Last subgoal: {} -> {}\n",
                 f.skill,
-                if f.ok { "done".to_string() } else { format!("failed: {}", f.error.clone().unwrap_or_default()) }
+                if f.ok {
+                    "done".to_string()
+                } else {
+                    format!("failed: {}", f.error.clone().unwrap_or_default())
+                }
             ));
         }
         let mem = self.memory.describe();
@@ -287,13 +320,15 @@ impl LlmPlanner {
                 messages.push(json!({"role": "user", "content": format!(
                     "Your answer was rejected: {reason}. Reply again with only the JSON object described above.")}));
                 let second = self.client.complete(&messages)?;
-                extract_json(&second.content).and_then(|v| check(&v, &info)).map_err(|reason| {
-                    self.client.usage.rejected_answers += 1;
-                    PlannerError::BadAnswer {
-                        reason,
-                        raw: second.content.chars().take(200).collect(),
-                    }
-                })
+                extract_json(&second.content)
+                    .and_then(|v| check(&v, &info))
+                    .map_err(|reason| {
+                        self.client.usage.rejected_answers += 1;
+                        PlannerError::BadAnswer {
+                            reason,
+                            raw: second.content.chars().take(200).collect(),
+                        }
+                    })
             }
         }
     }
@@ -329,7 +364,10 @@ impl Planner for LlmPlanner {
             self.context(obs)?
         );
         let plan = self.ask("planning", body, Some(obs), parse_plan)?;
-        self.memory.plan = plan.iter().filter_map(|d| d.subgoal.as_ref().map(ToString::to_string)).collect();
+        self.memory.plan = plan
+            .iter()
+            .filter_map(|d| d.subgoal.as_ref().map(ToString::to_string))
+            .collect();
         Ok(plan)
     }
 
@@ -367,7 +405,12 @@ impl Planner for LlmPlanner {
             self.memory.update(&info, &obs.view, obs.tick);
         }
         if let Some(f) = &obs.last {
-            let e = format!("t={} {} {}", obs.tick, f.skill, if f.ok { "done" } else { "failed" });
+            let e = format!(
+                "t={} {} {}",
+                obs.tick,
+                f.skill,
+                if f.ok { "done" } else { "failed" }
+            );
             if self.events.last() != Some(&e) {
                 self.events.push(e);
             }
@@ -416,6 +459,10 @@ mod tests {
         let v = extract_json("Sure!\n```json\n{\"answer\": true}\n```").unwrap();
         assert_eq!(parse_answer(&v), Ok(true));
         assert!(extract_json("no json here").is_err());
-        assert!(extract_json("{\"a\": }").unwrap_err().contains("invalid JSON"));
+        assert!(
+            extract_json("{\"a\": }")
+                .unwrap_err()
+                .contains("invalid JSON")
+        );
     }
 }
