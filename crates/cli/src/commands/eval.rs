@@ -313,7 +313,7 @@ pub fn run(global: &Global, a: Args) -> anyhow::Result<Status> {
         ..ExecOptions::default()
     };
     let records = execute(&tasks, &cfg, &jobs, &done, journal.as_ref(), &bar, &opts)?;
-    let results = Results::new(cfg.to_json(), &records, jobs.len() - records.len());
+    let results = Results::new(cfg.to_json(), &records, all_jobs.len() - records.len());
     print_results(&results, a.output_format, a.table, &cfg.planner.label())?;
     Ok(Status::Success)
 }

@@ -1,0 +1,207 @@
+//! `cerebra eval` killed midway and rerun gives the same results as an uninterrupted run; `--shard`
+//! plus `cerebra merge` gives them too.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+use serde_json::Value;
+
+fn bin() -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_cerebra"));
+    c.current_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("../.."));
+    c.env_remove("SLURM_ARRAY_TASK_ID")
+        .env_remove("JOB_COMPLETION_INDEX");
+    c
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("cerebra-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn episodes(journal: &Path) -> usize {
+    std::fs::read_to_string(journal)
+        .unwrap_or_default()
+        .lines()
+        .filter(|l| l.contains("\"type\":\"episode\""))
+        .count()
+}
+
+fn eval(args: &[&str]) -> Value {
+    let out = bin()
+        .args(["eval", "--no-progress", "--output-format", "json"])
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+fn metrics(v: &Value) -> (Value, Value, Value) {
+    (
+        v["by_type"].clone(),
+        v["overall"].clone(),
+        v["memory"].clone(),
+    )
+}
+
+#[test]
+fn killed_and_rerun_equals_uninterrupted() {
+    let dir = scratch("kill");
+    let j = dir.join("run.jsonl");
+    let common = [
+        "--planner",
+        "symbolic",
+        "--trials",
+        "150",
+        "--seed",
+        "3",
+        "--threads",
+        "2",
+    ];
+    let mut child = bin()
+        .args([
+            "eval",
+            "--no-progress",
+            "--output-format",
+            "json",
+            "--journal",
+        ])
+        .arg(&j)
+        .args(common)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let start = Instant::now();
+    while episodes(&j) < 200 && start.elapsed() < Duration::from_secs(60) {
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    child.kill().unwrap();
+    let _ = child.wait();
+    let at_kill = episodes(&j);
+    let total = 18 * 150;
+    assert!(at_kill > 0, "the run wrote nothing before it was killed");
+    assert!(
+        at_kill < total,
+        "the run finished before it could be killed"
+    );
+    let resumed = eval(&[&["--journal", j.to_str().unwrap()][..], &common[..]].concat());
+    assert_eq!(
+        episodes(&j),
+        total,
+        "no episode lost or redone (killed at {at_kill})"
+    );
+    let whole = eval(&[&["--no-journal"][..], &common[..]].concat());
+    assert_eq!(metrics(&resumed), metrics(&whole));
+    assert_eq!(resumed["schema"], "cerebra.results/1");
+    assert_eq!(resumed["missing"], 0);
+    for ty in [
+        "Ideal",
+        "Memory_Execution",
+        "Memory_Exploration",
+        "Mix",
+        "Observation_Mismatching",
+        "Random_Disturbance",
+    ] {
+        let r = &resumed["by_type"][ty];
+        for k in [
+            "episodes", "SR", "SR_ci95", "success", "Acc_P", "Len", "eta", "Acc_C",
+        ] {
+            assert!(!r[k].is_null(), "{ty}.{k}");
+        }
+    }
+    for k in ["SR_Exp", "SR_Exp_only", "eta_Exp", "SR_Exe", "Acc_Dec"] {
+        assert!(resumed["memory"][k].is_number(), "memory.{k}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn shards_and_merge_equal_one_run() {
+    let dir = scratch("shard");
+    let common = ["--planner", "random", "--trials", "4"];
+    let mut paths = Vec::new();
+    for i in 0..3 {
+        let p = dir.join(format!("s{i}.jsonl"));
+        let v = eval(
+            &[
+                &[
+                    "--journal",
+                    p.to_str().unwrap(),
+                    "--shard",
+                    &format!("{i}/3"),
+                ][..],
+                &common[..],
+            ]
+            .concat(),
+        );
+        assert!(
+            v["missing"].as_u64().unwrap() > 0,
+            "a shard alone is incomplete"
+        );
+        paths.push(p);
+    }
+    let out = bin()
+        .args(["merge", "--output-format", "json"])
+        .args(&paths)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let merged: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let whole = eval(&[&["--no-journal"][..], &common[..]].concat());
+    assert_eq!(metrics(&merged), metrics(&whole));
+    let out = bin()
+        .args(["merge", "--output-format", "json"])
+        .args(&paths[..2])
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "missing shards are a negative outcome"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn task_check_reports_broken_folders() {
+    let dir = scratch("check");
+    let out = bin()
+        .args(["task", "export", "suite/starter/Ideal", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let case = dir.join("Ideal/ideal_kitchen_drawer_stove");
+    let g = std::fs::read_to_string(case.join("goal.json")).unwrap();
+    std::fs::write(
+        case.join("goal.json"),
+        g.replacen("butter_1\"]", "buttr_1\"]", 1),
+    )
+    .unwrap();
+    let out = bin().args(["task", "check"]).arg(&dir).output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("goal.json:") && text.contains("buttr_1"),
+        "{text}"
+    );
+    assert!(text.contains("3 task(s), 1 with problems"), "{text}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
