@@ -380,7 +380,20 @@ impl Task {
     /// [`TaskError`] naming the BDDL line for scene problems.
     pub fn from_parts(spec: TaskSpec, bddl: String, dir: &Path) -> Result<Task, TaskError> {
         let bddl_path = dir.join(&spec.scene);
-        let scene = Scene::parse(&bddl).map_err(|e| scene_err(&bddl_path, &e))?;
+        let scene = Scene::parse(&bddl).map_err(|e| match cerebra_bddl::parse(&bddl) {
+            // The strict parser locates syntax errors more precisely (line and column, with a hint).
+            Err(p) => TaskError::at(
+                &bddl_path,
+                p.span.line,
+                format!(
+                    "column {}: {}{}",
+                    p.span.col,
+                    p.message,
+                    p.hint.map(|h| format!(" (hint: {h})")).unwrap_or_default()
+                ),
+            ),
+            Ok(_) => scene_err(&bddl_path, &e),
+        })?;
         let info = Arc::new(SceneInfo::new(&scene));
         let init = WorldState::from_scene(&scene, &info).map_err(|e| scene_err(&bddl_path, &e))?;
         Ok(Task {
@@ -568,6 +581,38 @@ impl Task {
             out.push(state.clone());
         }
         Ok(out)
+    }
+
+    /// Checks the BDDL scene with `cerebra-bddl`: the strict parser (line and column of the first
+    /// syntax error) and, given the asset catalog as vocabulary, LIBERO's validation rules (unknown
+    /// categories, undeclared names, regions a category does not provide). Errors only.
+    pub fn check_bddl(&self, vocabulary: Option<&dyn cerebra_bddl::Vocabulary>) -> Vec<TaskError> {
+        let path = self.dir.join(&self.spec.scene);
+        match cerebra_bddl::parse(&self.bddl) {
+            Err(e) => vec![TaskError::at(
+                &path,
+                e.span.line,
+                format!("column {}: {}", e.span.col, e.message),
+            )],
+            Ok(problem) => match vocabulary {
+                None => Vec::new(),
+                Some(v) => cerebra_bddl::validate(&problem, v)
+                    .into_iter()
+                    .filter(|d| d.is_error())
+                    .map(|d| {
+                        let msg = match &d.hint {
+                            Some(h) => format!("{} ({}; hint: {h})", d.message, d.code),
+                            None => format!("{} ({})", d.message, d.code),
+                        };
+                        TaskError {
+                            path: path.clone(),
+                            line: d.span.is_known().then_some(d.span.line),
+                            message: msg,
+                        }
+                    })
+                    .collect(),
+            },
+        }
     }
 
     /// Checks the task: every name exists, anchors fit, memory and disturbance names exist, and the

@@ -119,15 +119,26 @@ pub fn run(_global: &Global, cmd: Cmd) -> anyhow::Result<Status> {
 fn check(dirs: &[PathBuf], format: OutputFormat) -> anyhow::Result<Status> {
     let mut rows = Vec::new();
     let mut bad = 0;
+    // The asset catalog validates the scenes' categories and sites when the data is installed.
+    let catalog = super::assets::load_catalog().ok();
+    if catalog.is_none() {
+        eprintln!("note: no asset catalog installed; BDDL categories and sites are not checked");
+    }
+    let vocab = catalog.as_ref().map(|c| c as &dyn cerebra_bddl::Vocabulary);
+    let full = |t: &cerebra_world::Task| {
+        let mut p = t.check_bddl(vocab);
+        p.extend(t.check());
+        p
+    };
     for d in expand(dirs) {
         let (id, problems, warnings) = if d.join("task.json").is_file() {
             match cerebra_world::Task::load(&d) {
-                Ok(t) => (t.spec.id.clone(), t.check(), vec![]),
+                Ok(t) => (t.spec.id.clone(), full(&t), vec![]),
                 Err(e) => (String::new(), vec![e], vec![]),
             }
         } else {
             match case_folder::import(&d, None) {
-                Ok(i) => (i.task.spec.id.clone(), i.task.check(), i.warnings),
+                Ok(i) => (i.task.spec.id.clone(), full(&i.task), i.warnings),
                 Err(e) => (String::new(), vec![e], vec![]),
             }
         };
