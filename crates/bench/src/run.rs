@@ -249,9 +249,9 @@ pub fn execute(
     opts: &ExecOptions,
 ) -> Result<Vec<EpisodeRecord>, JournalError> {
     let by_id: HashMap<&str, &Task> = tasks.iter().map(|t| (t.spec.id.as_str(), t)).collect();
-    let anchors: HashMap<&str, Result<Vec<WorldState>, String>> = tasks
+    let anchors: HashMap<&str, (Vec<WorldState>, Option<String>)> = tasks
         .iter()
-        .map(|t| (t.spec.id.as_str(), t.anchors()))
+        .map(|t| (t.spec.id.as_str(), t.anchor_prefix()))
         .collect();
     let pending: Vec<&EpisodeKey> = jobs.iter().filter(|k| !done.contains_key(*k)).collect();
     progress.start(jobs.len(), jobs.len() - pending.len());
@@ -316,7 +316,7 @@ pub fn execute(
 
 fn run_one(
     by_id: &HashMap<&str, &Task>,
-    anchors: &HashMap<&str, Result<Vec<WorldState>, String>>,
+    anchors: &HashMap<&str, (Vec<WorldState>, Option<String>)>,
     cfg: &RunConfig,
     key: EpisodeKey,
 ) -> EpisodeRecord {
@@ -324,17 +324,26 @@ fn run_one(
         let why = format!("task '{}' is not loaded", key.task);
         return EpisodeRecord::input_error(key, None, why);
     };
-    let anchors = match anchors.get(key.task.as_str()) {
-        Some(Ok(a)) => a,
-        Some(Err(e)) => {
-            return EpisodeRecord::input_error(
-                key,
-                Some(task),
-                format!("{}: the canonical plan fails: {e}", task.dir.display()),
-            );
-        }
-        None => return EpisodeRecord::input_error(key, Some(task), "no anchors".into()),
+    // Anchor switching needs the anchor of every step; free-running needs only the start (the
+    // anchor after Observation Mismatching's skipped steps).
+    let Some((anchors, why)) = anchors.get(key.task.as_str()) else {
+        return EpisodeRecord::input_error(key, Some(task), "no anchors".into());
     };
+    let need = match cfg.episode.switching {
+        crate::episode::Switching::Anchor => task.spec.steps.len(),
+        crate::episode::Switching::Free => task.steps_done_at_start() + 1,
+    };
+    if anchors.len() < need {
+        let why = why.clone().unwrap_or_default();
+        return EpisodeRecord::input_error(
+            key,
+            Some(task),
+            format!(
+                "{}: no anchor states, the canonical plan fails: {why}",
+                task.dir.display()
+            ),
+        );
+    }
     let mut planner = match cfg.planner.make(task, key.seed) {
         Ok(p) => p,
         Err(e) => return EpisodeRecord::input_error(key, Some(task), format!("planner: {e}")),

@@ -634,3 +634,89 @@ fn llm_answers_that_never_validate_fail_the_episode_with_a_reason() {
         assert_eq!(r.usage.rejected_answers as usize, 3 + r.qa_total);
     }
 }
+
+// ---- Task-type semantics beyond the starter suite ----------------------------------------------
+
+fn drawer_task() -> Task {
+    starter_tasks()
+        .unwrap()
+        .into_iter()
+        .find(|t| t.spec.id == "ideal_kitchen_drawer_stove")
+        .unwrap()
+}
+
+fn one(task: &Task, planner: PlannerChoice, switching: Switching) -> EpisodeRecord {
+    let tasks = vec![task.clone()];
+    let ep = EpisodeConfig {
+        switching,
+        ..EpisodeConfig::default()
+    };
+    run(&tasks, &config(&tasks, planner, ep, 1), 1).remove(0)
+}
+
+#[test]
+fn observation_mismatch_object_elsewhere() {
+    // The instruction says the moka pot is on the table; the scene has it in the closed bottom drawer.
+    let mut t = drawer_task();
+    t.spec.task_type = TaskType::ObservationMismatching;
+    t.spec.mismatch = Some(cerebra_world::Mismatch::ObjectElsewhere {
+        object: "moka_pot_1".into(),
+        region: "wooden_cabinet_1_bottom_region".into(),
+    });
+    let gt = one(&t, PlannerChoice::Gt, Switching::Free);
+    assert!(
+        gt.credited < gt.total,
+        "the annotated plan cannot pick what it cannot see"
+    );
+    assert!(
+        gt.reason.as_deref().unwrap().contains("moka_pot_1")
+            && gt.reason.as_deref().unwrap().contains("not visible"),
+        "{:?}",
+        gt.reason
+    );
+    let sym = one(
+        &t,
+        PlannerChoice::Symbolic { memory: true },
+        Switching::Free,
+    );
+    assert_eq!(sym.credited, sym.total, "{sym:?}");
+    assert!(
+        sym.explore_actions > 0,
+        "the observing planner searched for it"
+    );
+}
+
+#[test]
+fn a_cue_removed_by_the_scene_needs_a_reopen() {
+    // After step 1 (open the drawer) the scene closes it again: an AfterStep SetPart event.
+    let mut t = drawer_task();
+    t.spec.disturbances = vec![cerebra_world::Disturbance {
+        when: cerebra_world::Trigger::AfterStep { step: 0 },
+        event: cerebra_world::SceneEvent::SetPart {
+            part: "wooden_cabinet_1_top_region".into(),
+            open: false,
+        },
+    }];
+    assert!(
+        t.check()
+            .iter()
+            .any(|e| e.message.contains("canonical plan fails")),
+        "the annotation no longer fits"
+    );
+    let gt = one(&t, PlannerChoice::Gt, Switching::Free);
+    assert!(!gt.success);
+    assert!(
+        gt.reason
+            .as_deref()
+            .unwrap()
+            .contains("inside a closed container"),
+        "{:?}",
+        gt.reason
+    );
+    let sym = one(
+        &t,
+        PlannerChoice::Symbolic { memory: true },
+        Switching::Free,
+    );
+    assert!(sym.success, "{sym:?}");
+}

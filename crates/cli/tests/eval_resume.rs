@@ -205,3 +205,55 @@ fn task_check_reports_broken_folders() {
     assert!(text.contains("3 task(s), 1 with problems"), "{text}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn eval_with_an_llm_planner_against_a_local_server() {
+    use cerebra_planners::mock_server::{MockServer, Reply};
+    let server = MockServer::start(|r| {
+        if r.index % 4 == 1 {
+            return Reply::Drop;
+        }
+        let sys = r.json()["messages"][0]["content"]
+            .as_str()
+            .unwrap_or("")
+            .to_string();
+        if sys.contains("ROLE: qa") {
+            Reply::chat("{\"answer\": false}", 10, 2)
+        } else {
+            Reply::chat(
+                "{\"mode\": \"execute\", \"skill\": null, \"done\": true}",
+                10,
+                2,
+            )
+        }
+    })
+    .unwrap();
+    let v = eval(&[
+        "--no-journal",
+        "--planner",
+        "llm",
+        "--llm-base-url",
+        &server.url(),
+        "--llm-model",
+        "mock",
+        "--llm-backoff-ms",
+        "1",
+        "--llm-timeout-ms",
+        "2000",
+        "--type",
+        "Ideal",
+        "--trials",
+        "1",
+        "--blind",
+    ]);
+    assert_eq!(v["overall"]["episodes"], 3);
+    assert_eq!(
+        v["overall"]["SR"], 0.0,
+        "a planner that says done at once completes nothing"
+    );
+    assert!(v["usage"]["requests"].as_u64().unwrap() > 3);
+    assert!(v["usage"]["retries"].as_u64().unwrap() > 0);
+    assert_eq!(v["config"]["planner"]["model"], "mock");
+    assert_eq!(v["config"]["planner"]["vision"], false);
+    assert!(v["config"]["planner"].get("api_key").is_none());
+}

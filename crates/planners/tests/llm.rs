@@ -317,3 +317,32 @@ fn three_roles_and_videoqa_speak_json() {
     );
     assert!(user.contains("Observation (JSON): {"), "{user}");
 }
+
+#[test]
+fn images_go_out_only_with_vision_on() {
+    let s = scripted(|_| {
+        Reply::chat(
+            "{\"mode\": \"execute\", \"skill\": null, \"done\": true}",
+            1,
+            1,
+        )
+    });
+    let (b, mut o) = brief();
+    o.image = Some(vec![0x89, b'P', b'N', b'G']);
+    for (vision, want) in [(true, true), (false, false)] {
+        let mut p = LlmPlanner::new(LlmConfig {
+            vision,
+            ..cfg(&s.url())
+        })
+        .unwrap();
+        p.begin(&b).unwrap();
+        p.next(&o).unwrap();
+        let last = s.log().pop().unwrap().json();
+        let content = &last["messages"][1]["content"];
+        assert_eq!(content.is_array(), want, "vision={vision}: {content}");
+        if want {
+            let url = content[1]["image_url"]["url"].as_str().unwrap();
+            assert!(url.starts_with("data:image/png;base64,iVBO"), "{url}");
+        }
+    }
+}

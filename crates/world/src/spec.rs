@@ -550,14 +550,23 @@ impl Task {
     /// # Errors
     /// A message naming the step.
     pub fn anchors(&self) -> Result<Vec<WorldState>, String> {
+        match self.anchor_prefix() {
+            (a, None) => Ok(a),
+            (_, Some(e)) => Err(e),
+        }
+    }
+
+    /// The anchor states up to the first step the canonical plan cannot do, and why it stopped
+    /// (`None` when every step works). Free-running episodes need only the start anchor.
+    pub fn anchor_prefix(&self) -> (Vec<WorldState>, Option<String>) {
         let mut state = self.start_state();
         let mut monitor = Monitor::new(self.goal_entries());
         monitor.settle(&self.info, &state);
         let mut out = vec![state.clone()];
         for (s, step) in self.spec.steps.iter().enumerate() {
-            state
-                .apply(&self.info, &step.skill)
-                .map_err(|e| format!("step {} ({}): {e}", s + 1, step.skill))?;
+            if let Err(e) = state.apply(&self.info, &step.skill) {
+                return (out, Some(format!("step {} ({}): {e}", s + 1, step.skill)));
+            }
             monitor.settle(&self.info, &state);
             if !monitor.step_done(s) {
                 let missing: Vec<String> = self.spec.steps[s]
@@ -566,21 +575,24 @@ impl Task {
                     .filter(|g| !state.eval(&self.info, &g.pred))
                     .map(|g| g.pred.to_string())
                     .collect();
-                return Err(format!(
-                    "step {} ({}) does not complete its goals: {}",
-                    s + 1,
-                    step.skill,
-                    if missing.is_empty() {
-                        "out of order".into()
-                    } else {
-                        missing.join(", ")
-                    }
-                ));
+                let why = if missing.is_empty() {
+                    "out of order".into()
+                } else {
+                    missing.join(", ")
+                };
+                return (
+                    out,
+                    Some(format!(
+                        "step {} ({}) does not complete its goals: {why}",
+                        s + 1,
+                        step.skill
+                    )),
+                );
             }
             self.apply_step_events(&mut state, s);
             out.push(state.clone());
         }
-        Ok(out)
+        (out, None)
     }
 
     /// Checks the BDDL scene with `cerebra-bddl`: the strict parser (line and column of the first
