@@ -4,5 +4,6 @@
 mod control_loop;
 mod env;
 pub use control_loop::{Controller, RobotIds, SUBSTEPS};
+pub mod bench;
 pub mod predicates;
 pub use env::*;

@@ -754,6 +754,29 @@ pub fn compose(spec: TaskSpec, assets: &AssetPaths) -> Result<Scene, SceneError>
         merge_assets(&mut world, a);
         world.child_or_insert("worldbody").children.push(body);
     }
+    // What LIBERO hides at reset: robot, gripper and mount sites (robosuite's
+    // `set_sites_visibility(False)` flips their alpha negative) and the stove's burner indicator
+    // (shown only while the stove is on). Written with alpha 0, which MuJoCo 3.17 does not draw.
+    // Visual only: sites carry no physics.
+    let burners: Vec<String> = objects
+        .iter()
+        .filter(|o| o.category == "flat_stove")
+        .map(|o| format!("{}_burner", o.name))
+        .collect();
+    world.walk_mut(&mut |e| {
+        if e.tag == "site" {
+            let name = e.get("name").unwrap_or("");
+            let hidden = ["robot0_", "gripper0_", "mount0_"]
+                .iter()
+                .any(|p| name.starts_with(p))
+                || burners.iter().any(|b| b == name);
+            if let Some(rgba) = e.get("rgba").map(floats) {
+                if rgba.len() == 4 && (rgba[3] < 0.0 || hidden) {
+                    e.set("rgba", fmt_floats(&[rgba[0], rgba[1], rgba[2], 0.0]));
+                }
+            }
+        }
+    });
     // Offscreen buffer large enough for any camera size we render at.
     let visual = world.child_or_insert("visual");
     visual.child_or_insert("global").attrs.extend([

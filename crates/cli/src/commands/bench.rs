@@ -1,4 +1,5 @@
 //! `cerebra bench symbolic`: throughput of the symbolic backend.
+//! `cerebra bench sim`: control steps/s of the physical backend (see `sim_bench.rs`).
 
 use std::path::PathBuf;
 
@@ -25,16 +26,21 @@ pub enum Cmd {
         #[arg(long, value_enum, default_value_t)]
         output_format: OutputFormat,
     },
+    /// Physical backend: control steps/s with and without cameras, raw mj_step, resets.
+    Sim(super::sim_bench::Args),
 }
 
 /// Runs a benchmark.
 pub fn run(_global: &Global, cmd: Cmd) -> anyhow::Result<Status> {
-    let Cmd::Symbolic {
-        tasks,
-        seconds,
-        out,
-        output_format,
-    } = cmd;
+    let (tasks, seconds, out, output_format) = match cmd {
+        Cmd::Sim(args) => return super::sim_bench::run(args),
+        Cmd::Symbolic {
+            tasks,
+            seconds,
+            out,
+            output_format,
+        } => (tasks, seconds, out, output_format),
+    };
     let (tasks, _) = load_tasks(&tasks, &[])?;
     let r = cerebra_bench::speed::bench_symbolic(&tasks, seconds.max(0.1));
     let host = std::fs::read_to_string("/etc/hostname")

@@ -7,4 +7,5 @@ pub mod doctor;
 pub mod eval;
 pub mod merge;
 pub mod scene;
+pub mod sim_bench;
 pub mod task;
