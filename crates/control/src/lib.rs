@@ -232,7 +232,7 @@ impl GripperRamp {
         } else {
             0.0
         };
-        self.current[0] = (self.current[0] + -1.0 * 0.01 * s).clamp(-1.0, 1.0);
+        self.current[0] = (self.current[0] - 0.01 * s).clamp(-1.0, 1.0);
         self.current[1] = (self.current[1] + 1.0 * 0.01 * s).clamp(-1.0, 1.0);
         let mut out = [0.0; 2];
         for i in 0..2 {

@@ -414,16 +414,14 @@ fn load_object(
     let mut joints = Vec::new();
     let mut contact_geoms = Vec::new();
     obj.walk(&mut |e| {
-        if e.tag == "joint" && e.get("type") != Some("free") {
-            if let Some(n) = e.get("name") {
+        if e.tag == "joint" && e.get("type") != Some("free")
+            && let Some(n) = e.get("name") {
                 joints.push(n.to_string());
             }
-        }
-        if e.tag == "geom" && matches!(e.get("group"), None | Some("0")) {
-            if let Some(n) = e.get("name") {
+        if e.tag == "geom" && matches!(e.get("group"), None | Some("0"))
+            && let Some(n) = e.get("name") {
                 contact_geoms.push(n.to_string());
             }
-        }
     });
     let sites = site_infos(&obj);
     Ok((
@@ -460,11 +458,10 @@ fn rename_geoms_in_order(e: &mut Element, k: &mut usize) {
 fn site_infos(obj: &Element) -> Vec<SiteInfo> {
     let mut all_sites: Vec<(String, Vec<f64>)> = Vec::new();
     obj.walk(&mut |e| {
-        if e.tag == "site" {
-            if let Some(n) = e.get("name") {
+        if e.tag == "site"
+            && let Some(n) = e.get("name") {
                 all_sites.push((n.to_string(), e.get("size").map(floats).unwrap_or_default()));
             }
-        }
     });
     let mut bodies: Vec<&Element> = Vec::new();
     fn collect<'a>(e: &'a Element, out: &mut Vec<&'a Element>) {
@@ -480,11 +477,10 @@ fn site_infos(obj: &Element) -> Vec<SiteInfo> {
     for b in bodies {
         let mut sites = Vec::new();
         b.walk(&mut |e| {
-            if e.tag == "site" {
-                if let Some(n) = e.get("name") {
+            if e.tag == "site"
+                && let Some(n) = e.get("name") {
                     sites.push(n.to_string());
                 }
-            }
         });
         if sites.is_empty() {
             break;
@@ -517,12 +513,11 @@ fn arena(class: ProblemClass, assets: &AssetPaths, spec: &TaskSpec) -> Result<El
         let (floor_tex, wall_tex) = class.styles();
         let asset = root.child_or_insert("asset");
         for (tex, file) in [("texplane", floor_tex), ("tex-wall", wall_tex)] {
-            if let Some(t) = asset.find_named_mut("texture", tex) {
-                if let Some(cur) = t.get("file") {
+            if let Some(t) = asset.find_named_mut("texture", tex)
+                && let Some(cur) = t.get("file") {
                     let dir = Path::new(cur).parent().unwrap_or(Path::new("/"));
                     t.set("file", dir.join(file).display().to_string());
                 }
-            }
         }
     }
     if matches!(class, ProblemClass::Tabletop | ProblemClass::Kitchen) {
@@ -770,11 +765,10 @@ pub fn compose(spec: TaskSpec, assets: &AssetPaths) -> Result<Scene, SceneError>
                 .iter()
                 .any(|p| name.starts_with(p))
                 || burners.iter().any(|b| b == name);
-            if let Some(rgba) = e.get("rgba").map(floats) {
-                if rgba.len() == 4 && (rgba[3] < 0.0 || hidden) {
+            if let Some(rgba) = e.get("rgba").map(floats)
+                && rgba.len() == 4 && (rgba[3] < 0.0 || hidden) {
                     e.set("rgba", fmt_floats(&[rgba[0], rgba[1], rgba[2], 0.0]));
                 }
-            }
         }
     });
     // Offscreen buffer large enough for any camera size we render at.

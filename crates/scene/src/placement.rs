@@ -159,11 +159,10 @@ pub fn reset_draws(scene: &Scene, seed: u32, loads: usize) -> Result<ResetDraws,
                 .objects
                 .iter()
                 .find(|o| &o.name == target || o.sites.iter().any(|s| &s.name == target));
-            if let Some(o) = owner {
-                if let Some(r) = property_range(&o.category, pred) {
+            if let Some(o) = owner
+                && let Some(r) = property_range(&o.category, pred) {
                     props.push(r);
                 }
-            }
         }
     }
     for _ in 0..loads {

@@ -31,6 +31,8 @@ pub struct CameraSpec {
 }
 
 const FRONT: [f64; 4] = [0.560842, 0.430646, 0.430646, 0.560842];
+// LIBERO writes 0.707107, not 1/√2; kept as written.
+#[allow(clippy::approx_constant)]
 const BIRD: CameraSpec = CameraSpec {
     name: "birdview",
     pos: [-0.2, 0.0, 3.0],
