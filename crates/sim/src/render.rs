@@ -190,8 +190,8 @@ const CHECK_XML: &str = r#"<mujoco model="render_check">
   <worldbody>
     <light pos="0 0 3" dir="0 0 -1"/>
     <camera name="front" pos="0 -1.5 0.6" xyaxes="1 0 0 0 0.37 0.93"/>
-    <geom type="plane" size="2 2 0.1" rgba="0.5 0.5 0.5 1"/>
-    <geom type="box" size="0.2 0.2 0.2" pos="0 0 0.2" rgba="0.9 0.2 0.2 1"/>
+    <geom type="plane" size="2 2 0.1" rgba="0.5 0.5 0.5 1" group="1"/>
+    <geom type="box" size="0.2 0.2 0.2" pos="0 0 0.2" rgba="0.9 0.2 0.2 1" group="1"/>
   </worldbody>
 </mujoco>"#;
 
