@@ -9,7 +9,8 @@
 //!  "overall": {...same fields...},
 //!  "memory": {"SR_Exp", "SR_Exp_only", "eta_Exp", "SR_Exe", "Acc_Dec", "explore_actions"},
 //!  "usage": {...planner requests, tokens, latency...},
-//!  "missing": <jobs without a record>}
+//!  "missing": <jobs without a record>,
+//!  "failure_reasons": [{"culprit", "reason", "episodes"}, ...]}
 //! ```
 //! Rates are percentages rounded to two decimals, as the paper prints them; `Len` is in subgoals
 //! and `eta` in percent per subgoal. Metric definitions are in [`crate::metrics`]. This list may grow.
@@ -43,6 +44,54 @@ pub struct Results {
     pub usage: Usage,
     /// Jobs of the configuration that have no record yet.
     pub missing: usize,
+    /// Failed episodes by culprit and reason (tick numbers removed), most frequent first.
+    pub failure_reasons: Vec<FailureReason>,
+}
+
+/// How often one failure reason occurred.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct FailureReason {
+    /// `planner`, `executor` or `input`.
+    pub culprit: String,
+    /// The reason, without its tick.
+    pub reason: String,
+    /// Episodes.
+    pub episodes: usize,
+}
+
+fn reasons(records: &[EpisodeRecord]) -> Vec<FailureReason> {
+    let mut m: BTreeMap<(String, String), usize> = BTreeMap::new();
+    for r in records {
+        if let Some(c) = r.culprit {
+            let why = r.reason.clone().unwrap_or_default();
+            let why = match why.strip_prefix("tick ") {
+                Some(rest) => rest
+                    .split_once(": ")
+                    .map(|x| x.1.to_string())
+                    .unwrap_or(why),
+                None => why,
+            };
+            let c = serde_json::to_value(c)
+                .ok()
+                .and_then(|v| v.as_str().map(str::to_string))
+                .unwrap_or_default();
+            *m.entry((c, why)).or_default() += 1;
+        }
+    }
+    let mut v: Vec<FailureReason> = m
+        .into_iter()
+        .map(|((culprit, reason), episodes)| FailureReason {
+            culprit,
+            reason,
+            episodes,
+        })
+        .collect();
+    v.sort_by(|a, b| {
+        b.episodes
+            .cmp(&a.episodes)
+            .then_with(|| a.reason.cmp(&b.reason))
+    });
+    v
 }
 
 impl Results {
@@ -61,6 +110,7 @@ impl Results {
             memory: memory_rates(&all),
             usage,
             missing,
+            failure_reasons: reasons(records),
         }
     }
 
@@ -109,7 +159,31 @@ impl Results {
             opt(m.SR_Exe),
             opt(m.Acc_Dec)
         ));
+        if !self.failure_reasons.is_empty() {
+            s.push_str("\n| Failed episodes | Culprit | First fault |\n|---:|---|---|\n");
+            for f in self.failure_reasons.iter().take(8) {
+                s.push_str(&format!(
+                    "| {} | {} | {} |\n",
+                    f.episodes,
+                    f.culprit,
+                    f.reason.replace('|', "\\|")
+                ));
+            }
+        }
         s
+    }
+
+    /// Writes `results.json`, `results.md`, `results.tex` and `results.csv` into `dir`.
+    ///
+    /// # Errors
+    /// I/O errors.
+    pub fn write_all(&self, dir: &std::path::Path) -> std::io::Result<()> {
+        std::fs::create_dir_all(dir)?;
+        let json = serde_json::to_string_pretty(self).map_err(std::io::Error::other)? + "\n";
+        std::fs::write(dir.join("results.json"), json)?;
+        std::fs::write(dir.join("results.md"), self.markdown())?;
+        std::fs::write(dir.join("results.tex"), self.latex())?;
+        std::fs::write(dir.join("results.csv"), self.csv())
     }
 
     /// A LaTeX `tabular` in the paper's layout: one row per task type with SR and the plan metrics.

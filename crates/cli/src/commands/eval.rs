@@ -122,6 +122,9 @@ pub struct Args {
     /// Table format for text output.
     #[arg(long, value_enum, default_value_t)]
     pub table: TableArg,
+    /// Also write results.json, results.md, results.tex and results.csv into this folder.
+    #[arg(long)]
+    pub report: Option<PathBuf>,
     /// LLM: base URL of the OpenAI-compatible server.
     #[arg(
         long,
@@ -314,6 +317,10 @@ pub fn run(global: &Global, a: Args) -> anyhow::Result<Status> {
     };
     let records = execute(&tasks, &cfg, &jobs, &done, journal.as_ref(), &bar, &opts)?;
     let results = Results::new(cfg.to_json(), &records, all_jobs.len() - records.len());
+    if let Some(dir) = &a.report {
+        results.write_all(dir)?;
+        eprintln!("report: {}/results.{{json,md,tex,csv}}", dir.display());
+    }
     print_results(&results, a.output_format, a.table, &cfg.planner.label())?;
     Ok(Status::Success)
 }

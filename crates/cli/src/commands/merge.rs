@@ -20,6 +20,9 @@ pub struct Args {
     /// Table format for text output.
     #[arg(long, value_enum, default_value_t)]
     pub table: TableArg,
+    /// Also write results.json, results.md, results.tex and results.csv into this folder.
+    #[arg(long)]
+    pub report: Option<PathBuf>,
 }
 
 /// Runs `cerebra merge` (exit 1 when jobs are missing).
@@ -42,6 +45,10 @@ pub fn run(_global: &Global, a: Args) -> anyhow::Result<Status> {
         );
     }
     let r = Results::new(m.config.to_json(), &m.records, m.missing.len());
+    if let Some(dir) = &a.report {
+        r.write_all(dir)?;
+        eprintln!("report: {}/results.{{json,md,tex,csv}}", dir.display());
+    }
     print_results(&r, a.output_format, a.table, &m.config.planner.label())?;
     Ok(if m.missing.is_empty() {
         Status::Success
