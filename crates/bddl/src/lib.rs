@@ -64,6 +64,15 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 //!
+//! # Where parsing is stricter than LIBERO
+//!
+//! LIBERO's reader accepts some text that later crashes or silently loses data; [`parse`] rejects it
+//! with a located error instead: a clause given twice, a region without `:target`, `-` with no type
+//! or no names before it, a `:ranges` or `:rgba` value that Python's `float()` would reject (only
+//! `:yaw_rotation` accepts expressions such as `-pi/2`), a yaw pair that is not two values, lists
+//! inside atoms (`(not ...)`), `or`/`not` goals, and a `:goal` with more than one expression. Lists
+//! may nest at most 64 deep. Comments are not kept, so the printer drops them.
+//!
 //! # What this crate does not do
 //!
 //! It knows no simulator and no asset files: whether a category has a model, and which sites it

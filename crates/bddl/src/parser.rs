@@ -179,12 +179,14 @@ fn single_word(clause: &List<'_>, args: &[Sx<'_>], what: &str) -> Result<Ident> 
             "expected-word",
             clause.span,
             format!("expected {what}, found nothing"),
-        )),
+        )
+        .hint(format!("write {what} after the clause name"))),
         [Sx::List(l)] => Err(ParseError::new(
             "expected-word",
             l.span,
             format!("expected {what}, found a list"),
-        )),
+        )
+        .hint(format!("write {what} without parentheses"))),
         [_, extra, ..] => Err(ParseError::new(
             "unexpected-item",
             extra.span(),
@@ -203,7 +205,8 @@ fn words(args: &[Sx<'_>], what: &str) -> Result<Vec<Ident>> {
                 "unexpected-list",
                 l.span,
                 format!("expected a {what}, found a list"),
-            )),
+            )
+            .hint("this clause holds plain words; remove the parentheses")),
         })
         .collect()
 }
@@ -566,7 +569,8 @@ fn numbers<const N: usize>(
                 "{what} needs {N} numbers ({shape}), found {}",
                 list.items.len()
             ),
-        ));
+        )
+        .hint(format!("write ({shape})")));
     }
     let mut out: Vec<Number> = Vec::with_capacity(N);
     for item in &list.items {
