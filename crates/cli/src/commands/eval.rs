@@ -158,11 +158,11 @@ pub struct Args {
     pub no_json_mode: bool,
 }
 
+/// Tasks that failed to load: folder name → (type, error).
+pub type LoadErrors = BTreeMap<String, (TaskType, String)>;
+
 /// Loads tasks; those that fail to load are returned with their error.
-pub fn load_tasks(
-    dirs: &[PathBuf],
-    types: &[String],
-) -> anyhow::Result<(Vec<Task>, BTreeMap<String, (TaskType, String)>)> {
+pub fn load_tasks(dirs: &[PathBuf], types: &[String]) -> anyhow::Result<(Vec<Task>, LoadErrors)> {
     let wanted: Vec<TaskType> = types
         .iter()
         .map(|t| TaskType::parse(t).ok_or_else(|| anyhow::anyhow!("unknown task type '{t}'")))
