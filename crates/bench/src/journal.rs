@@ -4,7 +4,7 @@
 //! # Format (`cerebra.journal/1`)
 //! The first line is a header `{"type": "header", "schema": "cerebra.journal/1", "config_hash",
 //! "config", "shard"}`; every other line is `{"type": "episode", ...}` with an
-//! [`EpisodeRecord`](crate::episode::EpisodeRecord). A torn last line (a kill during a write) is
+//! [`crate::episode::EpisodeRecord`]. A torn last line (a kill during a write) is
 //! dropped when the journal is reopened. Reopening with another configuration is refused, so results
 //! of different settings never mix; episodes are keyed by (task, type, trial, seed) and a rerun skips
 //! keys already present.
