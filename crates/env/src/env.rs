@@ -24,6 +24,12 @@ pub enum EnvError {
         /// Available.
         rows: usize,
     },
+    /// `step` was called before `reset`.
+    #[error("step before reset")]
+    NotReset,
+    /// `step` was called after the horizon.
+    #[error("the episode ended at its horizon of {0} steps")]
+    Finished(usize),
     /// A predicate names something the scene lacks.
     #[error("goal atom {0:?} names an unknown object or region")]
     Atom(String),

@@ -1,0 +1,243 @@
+//! A Gymnasium-shaped environment over a LIBERO task: `reset`, `step`, flat state, LIBERO's
+//! observation keys and conventions, offscreen images.
+
+use std::collections::BTreeMap;
+
+use cerebra_sim::{ObjKind, RenderSettings, Renderer, Sim};
+
+use crate::{Controller, EnvError, GoalValue, Task, body_of};
+
+/// Environment settings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EnvConfig {
+    /// Cameras to render into each observation, by name (LIBERO: agentview, robot0_eye_in_hand).
+    pub cameras: Vec<String>,
+    /// Image width and height.
+    pub image_size: usize,
+    /// Also render depth (metres).
+    pub depth: bool,
+    /// Rendering quality (default: fast, no shadows or multisampling).
+    pub render: RenderSettings,
+    /// Images bottom row first, as LIBERO returns them (`IMAGE_CONVENTION = "opengl"`). Default true.
+    pub opengl_rows: bool,
+    /// Episode length; `step` after it is an error (LIBERO: 1000).
+    pub horizon: usize,
+}
+
+impl Default for EnvConfig {
+    fn default() -> Self {
+        EnvConfig {
+            cameras: vec!["agentview".into(), "robot0_eye_in_hand".into()],
+            image_size: 128,
+            depth: false,
+            render: RenderSettings::fast(),
+            opengl_rows: true,
+            horizon: 1000,
+        }
+    }
+}
+
+/// One camera image.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Image {
+    /// Width.
+    pub width: usize,
+    /// Height.
+    pub height: usize,
+    /// `height × width × 3` RGB bytes.
+    pub rgb: Vec<u8>,
+    /// Depth in metres, if enabled.
+    pub depth: Option<Vec<f32>>,
+}
+
+/// An observation with LIBERO's keys (`robot0_*`, `{object}_pos`, `{object}_quat` (xyzw),
+/// `{camera}_image`).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Observation {
+    /// Vector observations by LIBERO key.
+    pub vectors: BTreeMap<String, Vec<f64>>,
+    /// Images by LIBERO key (`agentview_image`, …).
+    pub images: BTreeMap<String, Image>,
+}
+
+/// What `step` returns.
+#[derive(Debug, Clone)]
+pub struct StepResult {
+    /// The observation after the step.
+    pub obs: Observation,
+    /// The goal conjunction holds (LIBERO's `done`).
+    pub terminated: bool,
+    /// The horizon was reached.
+    pub truncated: bool,
+    /// Goal atoms.
+    pub info: GoalValue,
+}
+
+/// The environment. Not `Send` once it renders (renderers live on their thread).
+pub struct Env {
+    task: Task,
+    config: EnvConfig,
+    sim: Option<Sim>,
+    ctl: Option<Controller>,
+    renderers: Vec<(usize, Renderer)>,
+    steps: usize,
+}
+
+impl std::fmt::Debug for Env {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Env")
+            .field("steps", &self.steps)
+            .finish_non_exhaustive()
+    }
+}
+
+impl Env {
+    /// An environment on a loaded task.
+    pub fn new(task: Task, config: EnvConfig) -> Env {
+        Env {
+            task,
+            config,
+            sim: None,
+            ctl: None,
+            renderers: Vec::new(),
+            steps: 0,
+        }
+    }
+
+    /// The task.
+    pub fn task(&self) -> &Task {
+        &self.task
+    }
+
+    /// `seed(seed)` + `reset()` (+ `set_init_state(row)` when given).
+    pub fn reset(
+        &mut self,
+        seed: u32,
+        init_state: Option<&[f64]>,
+    ) -> Result<Observation, EnvError> {
+        let (sim, ctl) = self.task.reset_with_controller(seed, init_state)?;
+        self.sim = Some(sim);
+        self.ctl = Some(ctl);
+        self.steps = 0;
+        if self.renderers.is_empty() {
+            for name in self.config.cameras.clone() {
+                let cam = self.task.model.require(ObjKind::Camera, &name)?;
+                let r = Renderer::new(
+                    &self.task.model,
+                    self.config.image_size,
+                    self.config.image_size,
+                    self.config.render,
+                    self.config.depth,
+                )?;
+                self.renderers.push((cam, r));
+            }
+        }
+        self.observe()
+    }
+
+    /// One 20 Hz step of a 7-D action in [−1, 1].
+    pub fn step(&mut self, action: [f64; 7]) -> Result<StepResult, EnvError> {
+        if self.steps >= self.config.horizon {
+            return Err(EnvError::Finished(self.config.horizon));
+        }
+        let (Some(sim), Some(ctl)) = (self.sim.as_mut(), self.ctl.as_mut()) else {
+            return Err(EnvError::NotReset);
+        };
+        ctl.step(sim, &action);
+        self.steps += 1;
+        let info = self.task.evaluate_goal(sim)?;
+        let obs = self.observe()?;
+        Ok(StepResult {
+            obs,
+            terminated: info.success,
+            truncated: self.steps >= self.config.horizon,
+            info,
+        })
+    }
+
+    /// `[time, qpos…, qvel…]`.
+    pub fn flat_state(&self) -> Result<Vec<f64>, EnvError> {
+        Ok(self.sim.as_ref().ok_or(EnvError::NotReset)?.flat_state())
+    }
+
+    /// Loads `[time, qpos…, qvel…]` (LIBERO's `set_init_state`; the controller is untouched).
+    pub fn set_flat_state(&mut self, state: &[f64]) -> Result<Observation, EnvError> {
+        self.sim
+            .as_mut()
+            .ok_or(EnvError::NotReset)?
+            .set_flat_state(state)?;
+        self.observe()
+    }
+
+    /// The simulation, for direct reads.
+    pub fn sim(&self) -> Option<&Sim> {
+        self.sim.as_ref()
+    }
+
+    fn observe(&mut self) -> Result<Observation, EnvError> {
+        let sim = self.sim.as_mut().ok_or(EnvError::NotReset)?;
+        let mut obs = Observation::default();
+        let q = sim.qpos().to_vec();
+        let v = sim.qvel().to_vec();
+        let jp: Vec<f64> = q[..7].to_vec();
+        obs.vectors.insert("robot0_joint_pos".into(), jp.clone());
+        obs.vectors.insert(
+            "robot0_joint_pos_cos".into(),
+            jp.iter().map(|x| x.cos()).collect(),
+        );
+        obs.vectors.insert(
+            "robot0_joint_pos_sin".into(),
+            jp.iter().map(|x| x.sin()).collect(),
+        );
+        obs.vectors
+            .insert("robot0_joint_vel".into(), v[..7].to_vec());
+        let site = sim.id(ObjKind::Site, "gripper0_grip_site")?;
+        let hand = sim.id(ObjKind::Body, "robot0_right_hand")?;
+        obs.vectors.insert(
+            "robot0_eef_pos".into(),
+            sim.site_xpos(site).unwrap_or_default().to_vec(),
+        );
+        let h = sim.xquat(hand).unwrap_or_default();
+        obs.vectors
+            .insert("robot0_eef_quat".into(), vec![h[1], h[2], h[3], h[0]]);
+        obs.vectors
+            .insert("robot0_gripper_qpos".into(), q[7..9].to_vec());
+        obs.vectors
+            .insert("robot0_gripper_qvel".into(), v[7..9].to_vec());
+        for o in self.task.scene.movables() {
+            if let Some(b) = body_of(sim, &o.name) {
+                let p = sim.xpos(b).unwrap_or_default();
+                let w = sim.xquat(b).unwrap_or_default();
+                obs.vectors.insert(format!("{}_pos", o.name), p.to_vec());
+                obs.vectors
+                    .insert(format!("{}_quat", o.name), vec![w[1], w[2], w[3], w[0]]);
+            }
+        }
+        for (cam, r) in &mut self.renderers {
+            r.render(sim, *cam)?;
+            let mut rgb = r.rgb().to_vec();
+            let mut depth = self.config.depth.then(|| r.depth().to_vec());
+            if self.config.opengl_rows {
+                cerebra_sim::flip_rows(&mut rgb, r.width() * 3);
+                if let Some(d) = depth.as_mut() {
+                    cerebra_sim::flip_rows(d, r.width());
+                }
+            }
+            let name = sim
+                .model()
+                .name(ObjKind::Camera, *cam)
+                .unwrap_or("camera")
+                .to_string();
+            obs.images.insert(
+                format!("{name}_image"),
+                Image {
+                    width: r.width(),
+                    height: r.height(),
+                    rgb,
+                    depth,
+                },
+            );
+        }
+        Ok(obs)
+    }
+}
