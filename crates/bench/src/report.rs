@@ -2,7 +2,7 @@
 //!
 //! # JSON (`cerebra.results/1`)
 //! ```text
-//! {"schema": "cerebra.results/1",
+//! {"schema": "cerebra.results/1", "mode": "paper" | "closed-loop",
 //!  "config": {...the resolved run configuration...},
 //!  "by_type": {"<type>": {"episodes", "tasks", "SR", "SR_ci95", "SR_pooled", "success",
 //!              "success_ci95", "Acc_P", "Len", "eta", "Acc_C", "failures": {"planner", "executor", "input"}}},
@@ -32,6 +32,9 @@ pub const RESULTS_SCHEMA: &str = "cerebra.results/1";
 pub struct Results {
     /// Always [`RESULTS_SCHEMA`].
     pub schema: String,
+    /// `paper` (anchor switching, comparable with the released evaluator) or `closed-loop`
+    /// (free-running), as DESIGN.md §5 asks results to be labelled.
+    pub mode: String,
     /// The resolved configuration.
     pub config: Value,
     /// Per task type.
@@ -102,8 +105,13 @@ impl Results {
         for r in records {
             usage.add(&r.usage);
         }
+        let mode = match config["episode"]["switching"].as_str() {
+            Some("free") => "closed-loop",
+            _ => "paper",
+        };
         Results {
             schema: RESULTS_SCHEMA.into(),
+            mode: mode.into(),
             config,
             by_type: by_type(records),
             overall: rates(&all),
