@@ -593,6 +593,18 @@ fn llm_planner_runs_end_to_end_with_faults() {
         assert!(usage.prompt_tokens > 0 && usage.completion_tokens > 0);
         assert!(usage.latency_ms > 0);
         let t = by_type(&recs);
+        eprintln!(
+            "llm {protocol:?}: SR Ideal {} MemExp {}, {} requests, {} retries, {} invalid, {} rejected, {}+{} tokens, {} ms",
+            t["Ideal"].SR,
+            t["Memory_Exploration"].SR,
+            usage.requests,
+            usage.retries,
+            usage.invalid_answers,
+            usage.rejected_answers,
+            usage.prompt_tokens,
+            usage.completion_tokens,
+            usage.latency_ms
+        );
         assert!(t["Ideal"].SR >= 60.0, "{protocol:?}: {:?}", t["Ideal"]);
         assert!(
             recs.iter()
