@@ -56,7 +56,27 @@ impl Task {
     /// NumPy stream), then, if given, `set_init_state(row)`; otherwise the sampled object poses.
     pub fn reset(&self, seed: u32, init_row: Option<&[f64]>) -> Result<Sim, EnvError> {
         let mut sim = Sim::new(&self.model)?;
-        let draws = reset_draws(&self.scene, seed, 2)?;
+        // LIBERO reads site positions for site samplers with fixtures still at the origin.
+        let mut scratch: Option<Sim> = None;
+        let model = &self.model;
+        let mut site_pos = |site: &str, joints: &[(String, f64)]| -> Option<[f64; 3]> {
+            if scratch.is_none() {
+                scratch = Sim::new(model).ok();
+            }
+            let s = scratch.as_mut()?;
+            s.reset();
+            for (j, v) in joints {
+                if let Some(adr) = model
+                    .id(ObjKind::Joint, j)
+                    .and_then(|j| model.jnt_qposadr(j))
+                {
+                    s.qpos_mut()[adr] = *v;
+                }
+            }
+            s.forward();
+            s.site_xpos(model.id(ObjKind::Site, site)?)
+        };
+        let draws = reset_draws(&self.scene, seed, 2, &mut site_pos)?;
         let mut poses = Vec::new();
         for (name, p, fixture) in &draws.placed {
             let Some(body) = body_of(&sim, name) else {
@@ -82,6 +102,15 @@ impl Task {
             q[..7].copy_from_slice(&init_q);
             q[7] = 0.020833;
             q[8] = -0.020833;
+        }
+        for (j, v) in &draws.joints {
+            if let Some(adr) = sim
+                .model()
+                .id(ObjKind::Joint, j)
+                .and_then(|j| sim.model().jnt_qposadr(j))
+            {
+                sim.qpos_mut()[adr] = *v;
+            }
         }
         for (name, p, fixture) in &draws.placed {
             if *fixture {

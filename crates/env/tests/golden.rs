@@ -35,6 +35,10 @@ struct Tally {
     act_atoms: usize,
     act_atoms_ok: usize,
     act_over: Vec<String>,
+    reset_states: usize,
+    reset_exact: usize,
+    reset_max_err: f64,
+    reset_over: Vec<String>,
     failures: Vec<String>,
 }
 
@@ -73,6 +77,29 @@ fn compare(path: &Path, home: &Path, t: &mut Tally) {
             return;
         }
     };
+    // The sampler alone: reset() without an init row must give LIBERO's sampled qpos.
+    if let Some(rq) = d.get("reset_qpos").map(arr).filter(|v| !v.is_empty()) {
+        match tk.reset(0, None) {
+            Ok(s0) => {
+                let e = s0
+                    .qpos()
+                    .iter()
+                    .zip(&rq)
+                    .map(|(a, b)| (a - b).abs())
+                    .fold(0.0f64, f64::max);
+                t.reset_states += 1;
+                if e == 0.0 {
+                    t.reset_exact += 1;
+                }
+                t.reset_max_err = t.reset_max_err.max(e);
+                if e > 1e-9 {
+                    t.reset_over
+                        .push(format!("{task} row {row}: sampled qpos off by {e:.2e}"));
+                }
+            }
+            Err(e) => t.reset_over.push(format!("{task}: reset failed: {e}")),
+        }
+    }
     let row_v = init_row(&init, row).unwrap();
     let (mut sim, mut ctl) = tk.reset_with_controller(0, Some(&row_v)).unwrap();
     let p = tk.probe(&sim).unwrap();
@@ -141,10 +168,14 @@ fn compare(path: &Path, home: &Path, t: &mut Tally) {
     let eef = dist(&q.eef_pos, &arr(&l["eef_pos"]));
     t.act_eef_max = t.act_eef_max.max(eef);
     let mut worst = 0.0f64;
+    let mut worst_name = String::new();
     for (name, pose) in l["objects"].as_object().unwrap() {
         if let Some(mine) = q.objects.get(name) {
             let e = dist(&mine.pos, &arr(&pose["pos"]));
-            worst = worst.max(e);
+            if e > worst {
+                worst = e;
+                worst_name = name.clone();
+            }
             if e > t.act_obj_max {
                 t.act_obj_max = e;
                 t.act_obj_worst = format!("{task} row {row} {name}");
@@ -201,6 +232,13 @@ fn run(dir: &Path) -> Tally {
         t.act_atoms,
         t.act_over.len()
     );
+    eprintln!(
+        "fresh reset (seed 0, no init row): states {} | bit-identical qpos {} | max error {:.3e}",
+        t.reset_states, t.reset_exact, t.reset_max_err
+    );
+    for f in t.reset_over.iter().take(20) {
+        eprintln!("  reset: {f}");
+    }
     for f in t.act_over.iter().take(20) {
         eprintln!("  over: {f}");
     }

@@ -414,14 +414,18 @@ fn load_object(
     let mut joints = Vec::new();
     let mut contact_geoms = Vec::new();
     obj.walk(&mut |e| {
-        if e.tag == "joint" && e.get("type") != Some("free")
-            && let Some(n) = e.get("name") {
-                joints.push(n.to_string());
-            }
-        if e.tag == "geom" && matches!(e.get("group"), None | Some("0"))
-            && let Some(n) = e.get("name") {
-                contact_geoms.push(n.to_string());
-            }
+        if e.tag == "joint"
+            && e.get("type") != Some("free")
+            && let Some(n) = e.get("name")
+        {
+            joints.push(n.to_string());
+        }
+        if e.tag == "geom"
+            && matches!(e.get("group"), None | Some("0"))
+            && let Some(n) = e.get("name")
+        {
+            contact_geoms.push(n.to_string());
+        }
     });
     let sites = site_infos(&obj);
     Ok((
@@ -459,9 +463,10 @@ fn site_infos(obj: &Element) -> Vec<SiteInfo> {
     let mut all_sites: Vec<(String, Vec<f64>)> = Vec::new();
     obj.walk(&mut |e| {
         if e.tag == "site"
-            && let Some(n) = e.get("name") {
-                all_sites.push((n.to_string(), e.get("size").map(floats).unwrap_or_default()));
-            }
+            && let Some(n) = e.get("name")
+        {
+            all_sites.push((n.to_string(), e.get("size").map(floats).unwrap_or_default()));
+        }
     });
     let mut bodies: Vec<&Element> = Vec::new();
     fn collect<'a>(e: &'a Element, out: &mut Vec<&'a Element>) {
@@ -478,9 +483,10 @@ fn site_infos(obj: &Element) -> Vec<SiteInfo> {
         let mut sites = Vec::new();
         b.walk(&mut |e| {
             if e.tag == "site"
-                && let Some(n) = e.get("name") {
-                    sites.push(n.to_string());
-                }
+                && let Some(n) = e.get("name")
+            {
+                sites.push(n.to_string());
+            }
         });
         if sites.is_empty() {
             break;
@@ -514,10 +520,11 @@ fn arena(class: ProblemClass, assets: &AssetPaths, spec: &TaskSpec) -> Result<El
         let asset = root.child_or_insert("asset");
         for (tex, file) in [("texplane", floor_tex), ("tex-wall", wall_tex)] {
             if let Some(t) = asset.find_named_mut("texture", tex)
-                && let Some(cur) = t.get("file") {
-                    let dir = Path::new(cur).parent().unwrap_or(Path::new("/"));
-                    t.set("file", dir.join(file).display().to_string());
-                }
+                && let Some(cur) = t.get("file")
+            {
+                let dir = Path::new(cur).parent().unwrap_or(Path::new("/"));
+                t.set("file", dir.join(file).display().to_string());
+            }
         }
     }
     if matches!(class, ProblemClass::Tabletop | ProblemClass::Kitchen) {
@@ -665,16 +672,24 @@ fn robot(class: ProblemClass, assets: &AssetPaths) -> Result<Element, SceneError
         let wb = robot.child("worldbody");
         v3(wb.and_then(|w| w.child("body")).and_then(|b| b.get("pos")))
     };
-    let mut bottom_offset = base_offset;
-    if class.mounted() {
-        let mut mount = load_mjcf(&rs.join("mounts/rethink_mount.xml"))?;
+    let bottom_offset;
+    {
+        // MountedPanda has a Rethink mount; OnTheGroundPanda robosuite's empty NullMount.
+        let (file, top, bottom) = if class.mounted() {
+            (
+                "mounts/rethink_mount.xml",
+                [0.0, 0.0, -0.01],
+                [0.0, 0.0, -0.922],
+            )
+        } else {
+            ("mounts/null_mount.xml", [0.0, 0.0, 0.0], [0.0, 0.0, 0.0])
+        };
+        let mut mount = load_mjcf(&rs.join(file))?;
         name_model_geoms(&mut mount);
         add_prefix(&mut mount, "mount0_");
         if let Some(wb) = mount.child_mut("worldbody") {
             recolor_collision(wb, [0.5, 0.5, 0.0, 1.0], None);
         }
-        let top = [0.0, 0.0, -0.01];
-        let bottom = [0.0, 0.0, -0.922];
         let pos = [
             base_offset[0] - top[0],
             base_offset[1] - top[1],
@@ -766,9 +781,11 @@ pub fn compose(spec: TaskSpec, assets: &AssetPaths) -> Result<Scene, SceneError>
                 .any(|p| name.starts_with(p))
                 || burners.iter().any(|b| b == name);
             if let Some(rgba) = e.get("rgba").map(floats)
-                && rgba.len() == 4 && (rgba[3] < 0.0 || hidden) {
-                    e.set("rgba", fmt_floats(&[rgba[0], rgba[1], rgba[2], 0.0]));
-                }
+                && rgba.len() == 4
+                && (rgba[3] < 0.0 || hidden)
+            {
+                e.set("rgba", fmt_floats(&[rgba[0], rgba[1], rgba[2], 0.0]));
+            }
         }
     });
     // Offscreen buffer large enough for any camera size we render at.

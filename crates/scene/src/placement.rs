@@ -123,11 +123,38 @@ fn property_range(category: &str, state: &str) -> Option<(f64, f64)> {
     })
 }
 
-/// Poses of everything the workspace samplers place, by instance name, in placement order.
+/// Poses of everything the samplers place, by instance name, in placement order, and the
+/// joint values the Open/Close/TurnOn/TurnOff samplers wrote.
 #[derive(Debug, Clone, Default)]
 pub struct ResetDraws {
     /// `(instance, pose, is_fixture)`.
     pub placed: Vec<(String, Placement, bool)>,
+    /// `(joint name, value)`, in the order written (later writes win).
+    pub joints: Vec<(String, f64)>,
+}
+
+/// Rotation matrix (row-major) of a wxyz quaternion (robosuite `quat2mat` of its xyzw form).
+fn quat_wxyz_to_mat(q: [f64; 4]) -> [f64; 9] {
+    let [w, x, y, z] = q;
+    let n = w * w + x * x + y * y + z * z;
+    if n < 1e-16 {
+        return [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0];
+    }
+    let s = 2.0 / n;
+    let (xx, yy, zz) = (x * x * s, y * y * s, z * z * s);
+    let (xy, xz, yz) = (x * y * s, x * z * s, y * z * s);
+    let (wx, wy, wz) = (w * x * s, w * y * s, w * z * s);
+    [
+        1.0 - (yy + zz),
+        xy - wz,
+        xz + wy,
+        xy + wz,
+        1.0 - (xx + zz),
+        yz - wx,
+        xz - wy,
+        yz + wx,
+        1.0 - (xx + yy),
+    ]
 }
 
 impl ResetDraws {
@@ -142,7 +169,17 @@ impl ResetDraws {
 
 /// Replays LIBERO's `reset()` draws after `np.random.seed(seed)` on an environment whose
 /// model has been loaded `loads` times (2 for a fresh environment after its first reset).
-pub fn reset_draws(scene: &Scene, seed: u32, loads: usize) -> Result<ResetDraws, SceneError> {
+///
+/// `site_pos(site, joints)` must return the world position of a site with every fixture at the
+/// origin, objects at their model defaults and the given joint values (LIBERO reads
+/// `site_xpos` after `mj_step1` at that point of the reset); it is called only for tasks that
+/// place objects on sites of other objects.
+pub fn reset_draws(
+    scene: &Scene,
+    seed: u32,
+    loads: usize,
+    site_pos: &mut dyn FnMut(&str, &[(String, f64)]) -> Option<[f64; 3]>,
+) -> Result<ResetDraws, SceneError> {
     let mut rng = RandomState::new(seed);
     for _ in 0..7 {
         rng.randn();
@@ -160,14 +197,28 @@ pub fn reset_draws(scene: &Scene, seed: u32, loads: usize) -> Result<ResetDraws,
                 .iter()
                 .find(|o| &o.name == target || o.sites.iter().any(|s| &s.name == target));
             if let Some(o) = owner
-                && let Some(r) = property_range(&o.category, pred) {
-                    props.push(r);
-                }
+                && let Some(r) = property_range(&o.category, pred)
+            {
+                let joints = if &o.name == target {
+                    o.joints.clone()
+                } else {
+                    o.sites
+                        .iter()
+                        .find(|s| &s.name == target)
+                        .map(|s| s.joints.clone())
+                        .unwrap_or_default()
+                };
+                props.push((r, joints));
+            }
         }
     }
+    let mut joint_values = Vec::new();
     for _ in 0..loads {
-        for &(lo, hi) in &props {
-            uniform_range(&mut rng, lo, hi);
+        for ((lo, hi), joints) in &props {
+            let v = uniform_range(&mut rng, *lo, *hi);
+            for j in joints {
+                joint_values.push((j.clone(), v));
+            }
         }
     }
     let class = scene.class;
@@ -176,7 +227,10 @@ pub fn reset_draws(scene: &Scene, seed: u32, loads: usize) -> Result<ResetDraws,
         class,
         ProblemClass::Tabletop | ProblemClass::Floor | ProblemClass::CoffeeTable
     );
-    let mut out = ResetDraws::default();
+    let mut out = ResetDraws {
+        placed: Vec::new(),
+        joints: joint_values,
+    };
     // (pos, radius, top_z) of placed things, for the validity test.
     let mut placed: Vec<([f64; 3], f64, f64)> = Vec::new();
     for atom in &spec.init {
@@ -245,6 +299,103 @@ pub fn reset_draws(scene: &Scene, seed: u32, loads: usize) -> Result<ResetDraws,
         if !done {
             return Err(SceneError::Placement(obj.name.clone()));
         }
+    }
+    // Objects on sites of objects or fixtures (`SiteRegionRandomSampler`), in (:init) order.
+    for atom in &spec.init {
+        if atom.len() != 3 || atom[0] != "on" {
+            continue;
+        }
+        let (obj_name, region_key) = (&atom[1], &atom[2]);
+        let Some(region) = spec.region(region_key) else {
+            continue;
+        };
+        let Some(reference) = scene.object(&region.target) else {
+            continue;
+        };
+        let Some(obj) = scene.object(obj_name) else {
+            continue;
+        };
+        let Some(ref_place) = out.get(&reference.name).copied() else {
+            return Err(SceneError::Placement(obj.name.clone()));
+        };
+        let size = reference
+            .sites
+            .iter()
+            .find(|s| &s.name == region_key)
+            .map(|s| s.size.clone())
+            .ok_or_else(|| SceneError::UnresolvedRegion(region_key.clone()))?;
+        let (hx, hy) = (
+            size.first().copied().unwrap_or(0.0),
+            size.get(1).copied().unwrap_or(0.0),
+        );
+        let sp = site_pos(region_key, &out.joints)
+            .ok_or_else(|| SceneError::UnresolvedRegion(region_key.clone()))?;
+        let r3 = quat_wxyz_to_mat(ref_place.quat);
+        let off = [
+            r3[0] * sp[0] + r3[1] * sp[1] + r3[2] * sp[2],
+            r3[3] * sp[0] + r3[4] * sp[1] + r3[5] * sp[2],
+            r3[6] * sp[0] + r3[7] * sp[1] + r3[8] * sp[2],
+        ];
+        let base = [
+            ref_place.pos[0],
+            ref_place.pos[1],
+            ref_place.pos[2] + reference.top_offset[2],
+        ];
+        let r = obj.horizontal_radius;
+        let b = obj.bottom_offset[2];
+        let rot = rotation_of(&obj.category);
+        let mut done = false;
+        for _ in 0..5000 {
+            let x = rng.uniform(-hx / 2.0 + r, hx / 2.0 - r) + base[0] + off[0];
+            let y = rng.uniform(-hy / 2.0 + r, hy / 2.0 - r) + base[1] + off[1];
+            let z = 0.0 + base[2] + off[2] - b;
+            let valid = placed.iter().all(|(p, ro, top)| {
+                let d = ((x - p[0]).powi(2) + (y - p[1]).powi(2)).sqrt();
+                !(d <= ro + r && z - p[2] <= top - b)
+            });
+            if valid {
+                let quat = sample_object_quat(&mut rng, &rot);
+                placed.push(([x, y, z], r, obj.top_offset[2]));
+                out.placed.push((
+                    obj.name.clone(),
+                    Placement {
+                        pos: [x, y, z],
+                        quat,
+                    },
+                    false,
+                ));
+                done = true;
+                break;
+            }
+        }
+        if !done {
+            return Err(SceneError::Placement(obj.name.clone()));
+        }
+    }
+    // Objects stacked on objects (`ObjectBasedSampler`): at the reference's xy, on its top.
+    for atom in &spec.init {
+        if atom.len() != 3 || atom[0] != "on" || !spec.is_object(&atom[2]) {
+            continue;
+        }
+        let (Some(obj), Some(reference)) = (scene.object(&atom[1]), scene.object(&atom[2])) else {
+            continue;
+        };
+        let Some(ref_place) = out.get(&reference.name).copied() else {
+            return Err(SceneError::Placement(obj.name.clone()));
+        };
+        let x = rng.uniform(0.0, 0.0) + ref_place.pos[0];
+        let y = rng.uniform(0.0, 0.0) + ref_place.pos[1];
+        let z = ref_place.pos[2] + reference.top_offset[2] - obj.bottom_offset[2];
+        let quat = sample_object_quat(&mut rng, &rotation_of(&obj.category));
+        placed.push(([x, y, z], obj.horizontal_radius, obj.top_offset[2]));
+        out.placed.push((
+            obj.name.clone(),
+            Placement {
+                pos: [x, y, z],
+                quat,
+            },
+            false,
+        ));
     }
     Ok(out)
 }

@@ -32,7 +32,7 @@ pub enum Cmd {
         bddl: PathBuf,
         #[command(flatten)]
         state: StateArgs,
-        /// A JSON list of 7-D actions to run after loading (needs the OSC controller).
+        /// A JSON list of 7-D actions to run after loading (OSC_POSE, 20 Hz).
         #[arg(long)]
         actions: Option<PathBuf>,
         /// Output format.
@@ -88,8 +88,8 @@ fn default_init(bddl: &Path) -> Option<PathBuf> {
     )
 }
 
-fn state(task: &Task, bddl: &Path, s: &StateArgs) -> anyhow::Result<Sim> {
-    let row = match s.row {
+fn state_row(bddl: &Path, s: &StateArgs) -> anyhow::Result<Option<Vec<f64>>> {
+    Ok(match s.row {
         None => None,
         Some(k) => {
             let file = s
@@ -99,7 +99,11 @@ fn state(task: &Task, bddl: &Path, s: &StateArgs) -> anyhow::Result<Sim> {
                 .context("no init file given")?;
             Some(init_row(&file, k).with_context(|| format!("could not read {}", file.display()))?)
         }
-    };
+    })
+}
+
+fn state(task: &Task, bddl: &Path, s: &StateArgs) -> anyhow::Result<Sim> {
+    let row = state_row(bddl, s)?;
     Ok(task.reset(s.seed, row.as_deref())?)
 }
 
@@ -113,11 +117,24 @@ pub fn run(_global: &Global, cmd: Cmd) -> anyhow::Result<Status> {
             output_format,
         } => {
             let task = load(&bddl)?;
-            let sim = state(&task, &bddl, &s)?;
-            if actions.is_some() {
-                bail!(
-                    "--actions needs the OSC_POSE controller, which is not wired into the environment yet"
-                );
+            let row = state_row(&bddl, &s)?;
+            let (mut sim, mut ctl) = task.reset_with_controller(s.seed, row.as_deref())?;
+            if let Some(path) = actions {
+                let text = std::fs::read_to_string(&path)
+                    .with_context(|| format!("could not read {}", path.display()))?;
+                let list: Vec<Vec<f64>> = serde_json::from_str(&text).with_context(|| {
+                    format!("{} is not a JSON list of 7-D actions", path.display())
+                })?;
+                for (k, a) in list.iter().enumerate() {
+                    let a7: [f64; 7] = a.as_slice().try_into().map_err(|_| {
+                        anyhow::anyhow!(
+                            "action {k} in {} has {} values, expected 7",
+                            path.display(),
+                            a.len()
+                        )
+                    })?;
+                    ctl.step(&mut sim, &a7);
+                }
             }
             let p = task.probe(&sim)?;
             match output_format {
