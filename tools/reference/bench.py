@@ -72,6 +72,8 @@ def main():
             env.seed(0)
             env.reset()
             env.set_init_state(row)
+            for k in range(3):  # warm up the GL context and JIT
+                env.step(acts[k])
             steps = max(5, args.steps // 5)
             t = time.time()
             for k in range(steps):
