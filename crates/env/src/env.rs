@@ -256,3 +256,34 @@ impl Task {
         Ok(GoalValue { atoms, success })
     }
 }
+
+/// LIBERO's visual state changes, as render markers: the red burner disk of every stove that
+/// is on (LIBERO toggles the burner site's alpha each step; the composed model keeps it hidden).
+pub fn visual_markers(task: &Task, sim: &Sim) -> Vec<cerebra_sim::Marker> {
+    let mut out = Vec::new();
+    for o in task
+        .scene
+        .objects
+        .iter()
+        .filter(|o| o.category == "flat_stove")
+    {
+        let on = o.joints.iter().any(|j| {
+            sim.model()
+                .id(ObjKind::Joint, j)
+                .and_then(|j| sim.model().jnt_qposadr(j))
+                .is_some_and(|a| sim.qpos()[a] >= 0.5)
+        });
+        if !on {
+            continue;
+        }
+        if let Some(site) = sim.model().id(ObjKind::Site, &format!("{}_burner", o.name)) {
+            out.push(cerebra_sim::Marker {
+                size: sim.model().site_size(site).unwrap_or([0.0625, 0.0005, 0.0]),
+                pos: sim.site_xpos(site).unwrap_or_default(),
+                mat: sim.site_xmat(site).unwrap_or_default(),
+                rgba: [0.9, 0.05, 0.05, 1.0],
+            });
+        }
+    }
+    out
+}

@@ -213,8 +213,9 @@ impl Env {
                     .insert(format!("{}_quat", o.name), vec![w[1], w[2], w[3], w[0]]);
             }
         }
+        let markers = crate::visual_markers(&self.task, sim);
         for (cam, r) in &mut self.renderers {
-            r.render(sim, *cam)?;
+            r.render_with_markers(sim, *cam, &markers)?;
             let mut rgb = r.rgb().to_vec();
             let mut depth = self.config.depth.then(|| r.depth().to_vec());
             if self.config.opengl_rows {

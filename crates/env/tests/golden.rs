@@ -24,8 +24,16 @@ fn home_or_hint() -> PathBuf {
 /// an object settling differently under MuJoCo 3.17 than under the reference's 3.2.7 (the robot
 /// and every other object agree there to 1e-8 m). The divergence is still printed.
 const KNOWN_DIVERGENT: &[(&str, usize, &str)] = &[
-    ("KITCHEN_SCENE10_close_the_top_drawer_of_the_cabinet", 0, "butters: chaotic in LIBERO itself"),
-    ("KITCHEN_SCENE4_put_the_wine_bottle_in_the_bottom_drawer_of_the_cabinet", 0, "wine bottle tips: chaotic in LIBERO itself"),
+    (
+        "KITCHEN_SCENE10_close_the_top_drawer_of_the_cabinet",
+        0,
+        "butters: chaotic in LIBERO itself",
+    ),
+    (
+        "KITCHEN_SCENE4_put_the_wine_bottle_in_the_bottom_drawer_of_the_cabinet",
+        0,
+        "wine bottle tips: chaotic in LIBERO itself",
+    ),
     (
         "LIVING_ROOM_SCENE1_put_both_the_alphabet_soup_and_the_cream_cheese_box_in_the_basket",
         0,
@@ -196,10 +204,12 @@ fn compare(path: &Path, home: &Path, t: &mut Tally) {
             }
         }
     }
-    let known = KNOWN_DIVERGENT.iter().any(|(k, r, _)| *k == task && *r == row);
+    let known = KNOWN_DIVERGENT
+        .iter()
+        .any(|(k, r, _)| *k == task && *r == row);
     if eef > 1e-3 || (worst > 5e-3 && !known) {
         t.act_over.push(format!(
-            "{task} row {row}: eef {eef:.2e} m, worst object {worst:.2e} m"
+            "{task} row {row}: eef {eef:.2e} m, worst object {worst_name} {worst:.2e} m"
         ));
     }
     for (mine, theirs) in q
@@ -269,10 +279,21 @@ fn committed_golden_states_match_libero() {
     let t = run(&dir);
     assert!(t.states > 0);
     assert!(t.failures.is_empty(), "{} disagreements", t.failures.len());
-    assert!(t.act_eef_max < 1e-3, "eef after actions off by {} m", t.act_eef_max);
+    assert!(
+        t.act_eef_max < 1e-3,
+        "eef after actions off by {} m",
+        t.act_eef_max
+    );
     assert!(t.act_over.is_empty(), "after actions: {:?}", t.act_over);
-    assert_eq!(t.act_atoms, t.act_atoms_ok, "goal atoms after actions disagree");
-    assert!(t.reset_max_err < 1e-9 && t.reset_over.is_empty(), "sampler: {:?}", t.reset_over);
+    assert_eq!(
+        t.act_atoms, t.act_atoms_ok,
+        "goal atoms after actions disagree"
+    );
+    assert!(
+        t.reset_max_err < 1e-9 && t.reset_over.is_empty(),
+        "sampler: {:?}",
+        t.reset_over
+    );
 }
 
 #[test]

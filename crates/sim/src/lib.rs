@@ -16,7 +16,9 @@ mod sim;
 
 pub use error::SimError;
 pub use model::{Model, ObjKind};
-pub use render::{RenderReport, RenderSettings, Renderer, flip_rows, render_check};
+pub use render::{
+    MAX_MARKERS, Marker, RenderReport, RenderSettings, Renderer, flip_rows, render_check,
+};
 pub use sim::{Contact, Sim};
 
 /// The version string of the MuJoCo library loaded at run time, e.g. `"3.17.0"`.

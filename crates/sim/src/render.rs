@@ -90,6 +90,7 @@ impl Renderer {
         opts.geomgroup[0] = 0;
         let inner = MjRenderer::builder()
             .opts(opts)
+            .num_visual_user_geom(MAX_MARKERS as u32)
             .width(width as u32)
             .height(height as u32)
             .rgb(true)
@@ -120,6 +121,36 @@ impl Renderer {
     /// [`Model::require`] with [`ObjKind::Camera`]). Afterwards [`Renderer::rgb`] holds the
     /// image, top row first.
     pub fn render(&mut self, sim: &mut Sim, camera: usize) -> Result<(), SimError> {
+        self.render_with_markers(sim, camera, &[])
+    }
+
+    /// Like [`Renderer::render`], drawing `markers` (cylinders) into this frame as well; at most
+    /// [`MAX_MARKERS`] are drawn.
+    pub fn render_with_markers(
+        &mut self,
+        sim: &mut Sim,
+        camera: usize,
+        markers: &[Marker],
+    ) -> Result<(), SimError> {
+        {
+            let scene = self.inner.user_scene_mut();
+            scene.clear_geom();
+            for m in markers.iter().take(MAX_MARKERS) {
+                #[allow(unsafe_code)]
+                // SAFETY: the geom keeps mjv_initGeom's matid = texid = -1 ("none") and is not a
+                // flex or skin geom, which is the index contract create_geom asks for; the scene
+                // has MAX_MARKERS user-geom slots and `take` never exceeds them.
+                unsafe {
+                    let _ = scene.try_create_geom(
+                        mujoco_rs::prelude::MjtGeom::mjGEOM_CYLINDER,
+                        Some(m.size),
+                        Some(m.pos),
+                        Some(m.mat),
+                        Some(m.rgba),
+                    );
+                }
+            }
+        }
         if camera >= self.ncam || camera >= sim.model().ncam() {
             return Err(SimError::UnknownName {
                 kind: ObjKind::Camera.word(),
@@ -155,6 +186,23 @@ impl Renderer {
     pub fn depth(&self) -> &[f32] {
         self.inner.depth_flat().unwrap_or(&[])
     }
+}
+
+/// Most markers one frame can carry.
+pub const MAX_MARKERS: usize = 16;
+
+/// A decoration drawn into one frame only (e.g. LIBERO's stove-burner indicator, which LIBERO
+/// shows by toggling a site's alpha while the stove is on).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Marker {
+    /// Cylinder half sizes as a site has them: (radius, half height, unused).
+    pub size: [f64; 3],
+    /// World position.
+    pub pos: [f64; 3],
+    /// World rotation, row-major.
+    pub mat: [f64; 9],
+    /// Colour.
+    pub rgba: [f32; 4],
 }
 
 /// Flips an image vertically in place (`row_len` elements per row). Converts between image

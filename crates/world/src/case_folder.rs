@@ -9,8 +9,12 @@
 //! - `task_description.txt` — `Task: <instruction>`, then per step `Step: <text>` followed by the
 //!   next non-blank line `[start, end]` (the anchor frames) and optionally `Related Objects: a, b`;
 //! - `task_description.json` — `[{"step": "Step: <text>", "object": "<name>", ...}]`;
-//! - `demo.hdf5` — demonstration states; its presence is recorded, its anchor states are not read
-//!   (the default build carries no HDF5 library; symbolic anchors are computed instead).
+//! - `demo.hdf5` — the demonstration (`data/demo_1/states`, `data/demo_1/actions`, see
+//!   [`crate::demo`]). When present it is read, and `states[start]` of every step is that step's
+//!   anchor state ([`Task::anchor_states`]); when absent the anchors come from replaying the
+//!   canonical plan symbolically. [`Task::anchor_source`] says which. A corrupt or truncated file,
+//!   or one too short for the start frames, fails the import with an error naming the file and
+//!   dataset.
 //!
 //! Export writes the same files plus `cerebra_task.json`, a sidecar with what the released layout has
 //! no place for (task type, canonical skills, step modes, disturbances, memory notes, mismatch,
@@ -23,6 +27,7 @@ use serde::de::{MapAccess, Visitor};
 use serde::{Deserialize, Deserializer, Serialize};
 use serde_json::Value;
 
+use crate::demo::DEMO_FILE;
 use crate::error::TaskError;
 use crate::predicate::Predicate;
 use crate::scene::Scene;
@@ -308,7 +313,8 @@ pub fn scene_prefix(problem: &str) -> &'static str {
     }
 }
 
-/// Writes a task as a RoboCerebraBench case folder (plus the sidecar).
+/// Writes a task as a RoboCerebraBench case folder (plus the sidecar), with `demo.hdf5` when the
+/// task has a demonstration.
 ///
 /// # Errors
 /// I/O errors.
@@ -351,6 +357,7 @@ pub fn export(task: &Task, dir: &Path) -> std::io::Result<PathBuf> {
     let mut j = serde_json::to_string_pretty(&desc).map_err(std::io::Error::other)?;
     j.push('\n');
     std::fs::write(dir.join("task_description.json"), j)?;
+    task.write_demo(dir)?;
     let mut side = task.spec.clone();
     side.scene = bddl
         .file_name()
@@ -550,7 +557,14 @@ pub fn import(dir: &Path, task_type: Option<TaskType>) -> Result<Imported, TaskE
             Vec::new()
         },
     };
-    let task = Task::from_parts(spec, bddl, dir)?;
+    let mut task = Task::from_parts(spec, bddl, dir)?;
+    task.attach_demo(dir)?;
+    if task.demo.is_some() && task.spec.anchors.is_empty() {
+        warnings.push(TaskError::new(
+            dir.join(DEMO_FILE),
+            "the steps have no [start, end] frames, so its states are not used as anchors",
+        ));
+    }
     Ok(Imported { task, warnings })
 }
 

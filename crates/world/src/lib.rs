@@ -28,11 +28,13 @@
 //! ```
 //!
 //! # What this crate does not do
-//! No physics, rendering or MuJoCo; no reading of `demo.hdf5` states (anchors are computed
-//! symbolically by replaying the canonical plan, [`Task::anchors`]).
+//! No physics, rendering or MuJoCo. The symbolic backend's anchors are computed by replaying the
+//! canonical plan ([`Task::anchors`]); the demonstration's MuJoCo anchor states ([`demo`],
+//! [`Task::anchor_states`]) are read and carried for the physical backend, not interpreted here.
 
 pub mod case_folder;
 pub mod catalog;
+pub mod demo;
 mod error;
 mod monitor;
 mod predicate;
@@ -47,7 +49,7 @@ pub use predicate::Predicate;
 pub use scene::{Atom, Region, Scene, WORKSPACES};
 pub use skill::{ActionType, Skill};
 pub use spec::{
-    Anchor, Disturbance, MemoryNotes, Mismatch, QaItem, QaQuery, SceneEvent, Step, StepGoal,
+    Anchor, AnchorSource, Disturbance, MemoryNotes, Mismatch, QaItem, QaQuery, SceneEvent, Step, StepGoal,
     StepMode, TASK_SCHEMA, Task, TaskSpec, TaskType, Trigger, Who, apply_fixed_event,
 };
 pub use state::{Loc, RegionInfo, SceneInfo, View, WorldState};

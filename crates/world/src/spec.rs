@@ -33,6 +33,7 @@ use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
+use crate::demo::{AnchorStates, DEMO_FILE, Demo, DemoError};
 use crate::error::TaskError;
 use crate::monitor::{GoalEntry, GoalItem, Monitor};
 use crate::predicate::Predicate;
@@ -371,6 +372,39 @@ pub struct Task {
     pub init: WorldState,
     /// Where it was loaded from.
     pub dir: PathBuf,
+    /// The demonstration (`demo.hdf5`) when the folder has one; its states at the steps' start
+    /// frames are the anchor states ([`Task::anchor_states`]).
+    pub demo: Option<Arc<Demo>>,
+}
+
+/// Where a task's anchor states come from.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case", tag = "source")]
+pub enum AnchorSource {
+    /// `demo.hdf5`: `states[start]` for every step's start frame.
+    Demo {
+        /// Frames in the demonstration.
+        frames: usize,
+        /// Values per state (`1 + nq + nv`).
+        width: usize,
+    },
+    /// No demonstration (or no start frames): the canonical plan is replayed symbolically
+    /// ([`Task::anchors`]).
+    SymbolicReplay,
+}
+
+impl fmt::Display for AnchorSource {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            AnchorSource::Demo { frames, width } => write!(
+                f,
+                "{DEMO_FILE} states at the step start frames ({frames} frames of {width} values)"
+            ),
+            AnchorSource::SymbolicReplay => {
+                f.write_str("symbolic replay of the canonical plan (no demo.hdf5 states)")
+            }
+        }
+    }
 }
 
 impl Task {
@@ -403,7 +437,46 @@ impl Task {
             info,
             init,
             dir: dir.to_path_buf(),
+            demo: None,
         })
+    }
+
+    /// Reads `dir/demo.hdf5` when it exists and checks that every anchor's start frame lies in it.
+    /// Without start frames the demonstration is kept (for export) but anchors stay symbolic.
+    ///
+    /// # Errors
+    /// [`TaskError`] naming `demo.hdf5` and the dataset when the file is unreadable, corrupt or
+    /// truncated, or too short for the start frames.
+    pub fn attach_demo(&mut self, dir: &Path) -> Result<(), TaskError> {
+        let path = dir.join(DEMO_FILE);
+        if !path.is_file() {
+            return Ok(());
+        }
+        let demo = Demo::read(&path).map_err(demo_err)?;
+        let starts: Vec<u64> = self.spec.anchors.iter().map(|a| a.start).collect();
+        demo.anchor_states(&path, &starts).map_err(demo_err)?;
+        self.demo = Some(Arc::new(demo));
+        Ok(())
+    }
+
+    /// Where the anchor states come from: the demonstration when there is one and the steps have
+    /// start frames, else the symbolic replay.
+    pub fn anchor_source(&self) -> AnchorSource {
+        match &self.demo {
+            Some(d) if !self.spec.anchors.is_empty() => AnchorSource::Demo {
+                frames: d.states.rows(),
+                width: d.states.width,
+            },
+            _ => AnchorSource::SymbolicReplay,
+        }
+    }
+
+    /// The demonstration's anchor states, one flattened MuJoCo state per step (`states[start]`);
+    /// `None` when [`Task::anchor_source`] is the symbolic replay.
+    pub fn anchor_states(&self) -> Option<AnchorStates> {
+        let demo = self.demo.as_ref().filter(|_| !self.spec.anchors.is_empty())?;
+        let starts: Vec<u64> = self.spec.anchors.iter().map(|a| a.start).collect();
+        demo.anchor_states(&self.dir.join(DEMO_FILE), &starts).ok()
     }
 
     /// Loads `dir/task.json` and its scene.
@@ -425,7 +498,9 @@ impl Task {
         let bddl_path = dir.join(&spec.scene);
         let bddl = std::fs::read_to_string(&bddl_path)
             .map_err(|e| TaskError::new(&bddl_path, format!("cannot read: {e}")))?;
-        Task::from_parts(spec, bddl, dir)
+        let mut task = Task::from_parts(spec, bddl, dir)?;
+        task.attach_demo(dir)?;
+        Ok(task)
     }
 
     /// Writes `task.json` and the scene into `dir` (created if needed).
@@ -437,7 +512,19 @@ impl Task {
         let mut json = serde_json::to_string_pretty(&self.spec).map_err(std::io::Error::other)?;
         json.push('\n');
         std::fs::write(dir.join("task.json"), json)?;
-        std::fs::write(dir.join(&self.spec.scene), &self.bddl)
+        std::fs::write(dir.join(&self.spec.scene), &self.bddl)?;
+        self.write_demo(dir)
+    }
+
+    /// Writes `dir/demo.hdf5` when the task has a demonstration.
+    ///
+    /// # Errors
+    /// I/O errors, naming the file.
+    pub fn write_demo(&self, dir: &Path) -> std::io::Result<()> {
+        match &self.demo {
+            Some(d) => d.write(&dir.join(DEMO_FILE)).map_err(std::io::Error::other),
+            None => Ok(()),
+        }
     }
 
     /// The goal in monitor form: goal keys in first-appearance order, items in step order.
@@ -766,6 +853,14 @@ pub fn apply_fixed_event(state: &mut WorldState, event: &SceneEvent) {
         }
         SceneEvent::Displace { .. } => {}
     }
+}
+
+fn demo_err(e: DemoError) -> TaskError {
+    let message = match e.dataset {
+        Some(d) => format!("dataset {d}: {}", e.message),
+        None => e.message,
+    };
+    TaskError::new(e.path, message)
 }
 
 fn scene_err(path: &Path, e: &crate::error::SceneError) -> TaskError {

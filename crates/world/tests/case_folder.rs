@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 
 use cerebra_world::case_folder::{self, parse_description, parse_goal_json};
-use cerebra_world::{Predicate, Task};
+use cerebra_world::{AnchorSource, Predicate, Task};
 
 fn suite() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../suite/starter")
@@ -258,4 +258,103 @@ fn the_canonical_plan_is_verified_symbolically() {
         "{problems:?}"
     );
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+fn fixture(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures")
+        .join(name)
+}
+
+/// The first starter task exported as a case folder whose steps start at frames 0, 2, 4, ...
+/// (inside the 12-frame fixture demonstrations), with `demo` copied in as `demo.hdf5`.
+fn case_with_demo(name: &str, demo: Option<&str>) -> (Task, PathBuf) {
+    let mut t = starter()[0].clone();
+    t.spec.anchors = (0..t.spec.steps.len() as u64)
+        .map(|s| cerebra_world::Anchor {
+            start: 2 * s,
+            end: 2 * s + 2,
+        })
+        .collect();
+    let dir = scratch(name).join("Ideal").join("case1");
+    case_folder::export(&t, &dir).unwrap();
+    if let Some(f) = demo {
+        std::fs::copy(fixture(f), dir.join("demo.hdf5")).unwrap();
+    }
+    (t, dir)
+}
+
+#[test]
+fn demo_states_are_the_anchors() {
+    for f in ["demo_plain.hdf5", "demo_gzip.hdf5"] {
+        let (t, dir) = case_with_demo("demo", Some(f));
+        let back = case_folder::import(&dir, None).unwrap();
+        assert!(back.warnings.is_empty(), "{:?}", back.warnings);
+        let task = back.task;
+        assert_eq!(
+            task.anchor_source(),
+            AnchorSource::Demo {
+                frames: 12,
+                width: 9
+            }
+        );
+        let a = task.anchor_states().unwrap();
+        assert_eq!(a.states.len(), t.spec.steps.len());
+        for (s, state) in a.states.iter().enumerate() {
+            // The fixture's rule: states[t, j] = t + j / 100, and step s starts at frame 2 s.
+            let want: Vec<f64> = (0..9).map(|j| (2 * s) as f64 + j as f64 / 100.0).collect();
+            assert_eq!(state, &want, "{f}, step {s}");
+        }
+        // Export writes the demonstration back; importing that gives the same states.
+        let again = dir.parent().unwrap().join("again");
+        case_folder::export(&task, &again).unwrap();
+        let back2 = case_folder::import(&again, None).unwrap().task;
+        assert_eq!(back2.demo, task.demo);
+        // A task folder keeps it too.
+        let folder = dir.parent().unwrap().join("task");
+        task.save(&folder).unwrap();
+        assert_eq!(Task::load(&folder).unwrap().demo, task.demo);
+    }
+}
+
+#[test]
+fn without_demo_the_anchors_are_replayed() {
+    let (_, dir) = case_with_demo("nodemo", None);
+    let task = case_folder::import(&dir, None).unwrap().task;
+    assert_eq!(task.anchor_source(), AnchorSource::SymbolicReplay);
+    assert!(task.anchor_states().is_none());
+    assert!(task.anchors().is_ok());
+    assert!(!dir.join("demo.hdf5").exists());
+}
+
+#[test]
+fn broken_demos_fail_the_import_naming_file_and_dataset() {
+    let (_, dir) = case_with_demo("baddemo", Some("demo_gzip.hdf5"));
+    let path = dir.join("demo.hdf5");
+    let bytes = std::fs::read(&path).unwrap();
+    std::fs::write(&path, &bytes[..bytes.len() / 2]).unwrap();
+    let e = case_folder::import(&dir, None).unwrap_err().to_string();
+    assert!(e.contains("demo.hdf5") && e.contains("truncated"), "{e}");
+    std::fs::write(&path, b"garbage").unwrap();
+    let e = case_folder::import(&dir, None).unwrap_err().to_string();
+    assert!(e.contains("demo.hdf5") && e.contains("HDF5"), "{e}");
+    std::fs::copy(fixture("demo_0_only.hdf5"), &path).unwrap();
+    let e = case_folder::import(&dir, None).unwrap_err().to_string();
+    assert!(
+        e.contains("demo.hdf5") && e.contains("data/demo_1/states"),
+        "{e}"
+    );
+    // Start frames beyond the demonstration.
+    std::fs::copy(fixture("demo_plain.hdf5"), &path).unwrap();
+    let d = std::fs::read_to_string(dir.join("task_description.txt")).unwrap();
+    std::fs::write(
+        dir.join("task_description.txt"),
+        d.replacen("[2, 4]", "[30, 60]", 1),
+    )
+    .unwrap();
+    let e = case_folder::import(&dir, None).unwrap_err().to_string();
+    assert!(
+        e.contains("data/demo_1/states") && e.contains("step 2 starts at frame 30"),
+        "{e}"
+    );
 }

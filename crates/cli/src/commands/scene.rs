@@ -173,7 +173,8 @@ pub fn run(_global: &Global, cmd: Cmd) -> anyhow::Result<Status> {
                 RenderSettings::fast()
             };
             let mut r = Renderer::new(sim.model(), size, size, settings, false)?;
-            r.render(&mut sim, cam)?;
+            let markers = cerebra_env::visual_markers(&task, &sim);
+            r.render_with_markers(&mut sim, cam, &markers)?;
             r.save_png(&output)?;
             Ok(Status::Success)
         }
