@@ -123,6 +123,9 @@ fn property_range(category: &str, state: &str) -> Option<(f64, f64)> {
     })
 }
 
+/// `site_pos(site, joint values)`: a site's world position at the start of the reset.
+pub type SitePosFn<'a> = dyn FnMut(&str, &[(String, f64)]) -> Option<[f64; 3]> + 'a;
+
 /// Poses of everything the samplers place, by instance name, in placement order, and the
 /// joint values the Open/Close/TurnOn/TurnOff samplers wrote.
 #[derive(Debug, Clone, Default)]
@@ -178,7 +181,7 @@ pub fn reset_draws(
     scene: &Scene,
     seed: u32,
     loads: usize,
-    site_pos: &mut dyn FnMut(&str, &[(String, f64)]) -> Option<[f64; 3]>,
+    site_pos: &mut SitePosFn<'_>,
 ) -> Result<ResetDraws, SceneError> {
     let mut rng = RandomState::new(seed);
     for _ in 0..7 {
