@@ -49,8 +49,8 @@ pub use predicate::Predicate;
 pub use scene::{Atom, Region, Scene, WORKSPACES};
 pub use skill::{ActionType, Skill};
 pub use spec::{
-    Anchor, AnchorSource, Disturbance, MemoryNotes, Mismatch, QaItem, QaQuery, SceneEvent, Step, StepGoal,
-    StepMode, TASK_SCHEMA, Task, TaskSpec, TaskType, Trigger, Who, apply_fixed_event,
+    Anchor, AnchorSource, Disturbance, MemoryNotes, Mismatch, QaItem, QaQuery, SceneEvent, Step,
+    StepGoal, StepMode, TASK_SCHEMA, Task, TaskSpec, TaskType, Trigger, Who, apply_fixed_event,
 };
 pub use state::{Loc, RegionInfo, SceneInfo, View, WorldState};
 

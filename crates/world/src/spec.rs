@@ -474,7 +474,10 @@ impl Task {
     /// The demonstration's anchor states, one flattened MuJoCo state per step (`states[start]`);
     /// `None` when [`Task::anchor_source`] is the symbolic replay.
     pub fn anchor_states(&self) -> Option<AnchorStates> {
-        let demo = self.demo.as_ref().filter(|_| !self.spec.anchors.is_empty())?;
+        let demo = self
+            .demo
+            .as_ref()
+            .filter(|_| !self.spec.anchors.is_empty())?;
         let starts: Vec<u64> = self.spec.anchors.iter().map(|a| a.start).collect();
         demo.anchor_states(&self.dir.join(DEMO_FILE), &starts).ok()
     }

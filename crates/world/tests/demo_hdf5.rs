@@ -86,7 +86,10 @@ fn truncated_and_corrupt_files_name_the_file() {
         let truncated = what.starts_with("cut") || what == "empty" || what == "garbage";
         match Demo::from_bytes(&path, b) {
             Ok(d) => assert!(!truncated, "{what}: read {} rows", d.states.rows()),
-            Err(e) => assert!(e.to_string().starts_with(&path.display().to_string()), "{what}: {e}"),
+            Err(e) => assert!(
+                e.to_string().starts_with(&path.display().to_string()),
+                "{what}: {e}"
+            ),
         }
     }
 }
@@ -111,4 +114,3 @@ fn missing_and_misshapen_datasets_are_named() {
     let e = Demo::read(&dir.join("absent.hdf5")).unwrap_err();
     assert!(e.to_string().contains("cannot read"), "{e}");
 }
-
