@@ -6,13 +6,17 @@ use std::path::PathBuf;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum SceneError {
-    /// The s-expression is malformed.
-    #[error("line {line}: {message}")]
+    /// The BDDL text does not parse (reported by `cerebra-bddl`).
+    #[error("line {line}, column {col}: {message}{}", hint.as_ref().map(|h| format!(" (hint: {h})")).unwrap_or_default())]
     Syntax {
         /// 1-based line.
         line: u32,
+        /// 1-based column.
+        col: u32,
         /// What is wrong.
         message: String,
+        /// How to fix it, when the parser knows.
+        hint: Option<String>,
     },
     /// An `:init` atom is not understood or names something undeclared.
     #[error("line {line}: {message}")]

@@ -1,110 +1,15 @@
 //! The facts of a BDDL scene the symbolic world needs: objects, fixtures, regions and `:init` atoms.
 //!
-//! The reader here is deliberately small: it tokenizes the s-expression (with `;` comments, case-folded
-//! like LIBERO's `scan_tokens`) and extracts the clauses the symbolic backend uses, keeping the line of
-//! every atom so errors can point at it. Full parsing, printing and vocabulary validation belong to
-//! `cerebra-bddl`; this module only reads.
+//! The file is read by `cerebra-bddl`'s parser (the one BDDL reader of the workspace: strict,
+//! case-folded as LIBERO's `scan_tokens`, errors at line and column with a hint); this module keeps
+//! only the clauses the symbolic backend uses, with the line of every atom so that later errors can
+//! point at it.
 
 use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
 use crate::error::SceneError;
-
-/// A parsed s-expression node with the 1-based line where it starts.
-#[derive(Debug, Clone, PartialEq)]
-enum Sx {
-    Atom(String, u32),
-    List(Vec<Sx>, u32),
-}
-
-impl Sx {
-    fn line(&self) -> u32 {
-        match self {
-            Sx::Atom(_, l) | Sx::List(_, l) => *l,
-        }
-    }
-    fn atom(&self) -> Option<&str> {
-        match self {
-            Sx::Atom(a, _) => Some(a),
-            Sx::List(..) => None,
-        }
-    }
-    fn list(&self) -> Option<&[Sx]> {
-        match self {
-            Sx::List(v, _) => Some(v),
-            Sx::Atom(..) => None,
-        }
-    }
-}
-
-fn tokenize(src: &str) -> Result<Sx, SceneError> {
-    let mut stack: Vec<(Vec<Sx>, u32)> = Vec::new();
-    let mut top: Option<Sx> = None;
-    for (i, raw) in src.lines().enumerate() {
-        let line = i as u32 + 1;
-        let text = raw.split(';').next().unwrap_or("");
-        let mut chars = text.char_indices().peekable();
-        while let Some((start, c)) = chars.next() {
-            match c {
-                '(' => stack.push((Vec::new(), line)),
-                ')' => {
-                    let (items, l) = stack.pop().ok_or(SceneError::Syntax {
-                        line,
-                        message: "unbalanced ')'".into(),
-                    })?;
-                    let node = Sx::List(items, l);
-                    match stack.last_mut() {
-                        Some((parent, _)) => parent.push(node),
-                        None => {
-                            if top.is_some() {
-                                return Err(SceneError::Syntax {
-                                    line,
-                                    message: "more than one top-level expression".into(),
-                                });
-                            }
-                            top = Some(node);
-                        }
-                    }
-                }
-                c if c.is_whitespace() => {}
-                _ => {
-                    let mut end = start + c.len_utf8();
-                    while let Some(&(j, d)) = chars.peek() {
-                        if d.is_whitespace() || d == '(' || d == ')' {
-                            break;
-                        }
-                        end = j + d.len_utf8();
-                        chars.next();
-                    }
-                    let atom = Sx::Atom(text[start..end].to_lowercase(), line);
-                    match stack.last_mut() {
-                        Some((parent, _)) => parent.push(atom),
-                        None => {
-                            return Err(SceneError::Syntax {
-                                line,
-                                message: format!(
-                                    "token '{}' outside any expression",
-                                    &text[start..end]
-                                ),
-                            });
-                        }
-                    }
-                }
-            }
-        }
-    }
-    if let Some((_, l)) = stack.last() {
-        return Err(SceneError::Syntax {
-            line: *l,
-            message: "unclosed '('".into(),
-        });
-    }
-    top.ok_or(SceneError::Syntax {
-        line: 1,
-        message: "empty file".into(),
-    })
-}
 
 /// A region declared in `:regions`, stored under LIBERO's key `<target>_<name>`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -148,72 +53,58 @@ pub struct Scene {
 }
 
 /// Workspace category names: regions that target them are placement zones on a table or the floor.
-pub const WORKSPACES: [&str; 7] = [
-    "main_table",
-    "table",
-    "kitchen_table",
-    "living_room_table",
-    "study_table",
-    "coffee_table",
-    "floor",
-];
+pub use cerebra_bddl::WORKSPACE_CATEGORIES as WORKSPACES;
 
 impl Scene {
     /// Reads the scene facts from BDDL text.
     ///
     /// # Errors
-    /// [`SceneError`] naming the line for syntax errors and malformed clauses.
+    /// [`SceneError::Syntax`] with the line, column and hint of the first problem the parser finds.
     pub fn parse(src: &str) -> Result<Scene, SceneError> {
-        let top = tokenize(src)?;
-        let items = top.list().unwrap_or(&[]);
-        if items.first().and_then(Sx::atom) != Some("define") {
-            return Err(SceneError::Syntax {
-                line: top.line(),
-                message: "top level must be (define ...)".into(),
-            });
+        let p = cerebra_bddl::parse(src).map_err(|e| SceneError::Syntax {
+            line: e.span.line,
+            col: e.span.col,
+            message: e.message,
+            hint: e.hint,
+        })?;
+        Ok(Scene::from_problem(&p))
+    }
+
+    /// The scene facts of a parsed problem.
+    pub fn from_problem(p: &cerebra_bddl::Problem) -> Scene {
+        let instances = |it: &mut dyn Iterator<Item = cerebra_bddl::Instance<'_>>| {
+            it.map(|i| (i.name.name.clone(), i.category.to_string()))
+                .collect()
+        };
+        let atom = |a: &cerebra_bddl::Atom| Atom {
+            words: std::iter::once(&a.predicate)
+                .chain(&a.args)
+                .map(|w| w.name.clone())
+                .collect(),
+            line: a.span.line,
+        };
+        Scene {
+            problem: p.name.name.clone(),
+            language: p.language_instruction(),
+            objects: instances(&mut p.objects()),
+            fixtures: instances(&mut p.fixtures()),
+            regions: p
+                .regions
+                .iter()
+                .map(|r| {
+                    let key = p.region_key(r);
+                    let region = Region {
+                        key: key.clone(),
+                        name: r.name.name.clone(),
+                        target: r.target.name.clone(),
+                        line: r.span.line,
+                    };
+                    (key, region)
+                })
+                .collect(),
+            init: p.init.iter().map(atom).collect(),
+            goal: p.goal_atoms().iter().map(atom).collect(),
         }
-        let mut scene = Scene::default();
-        for clause in &items[1..] {
-            let Some(parts) = clause.list() else {
-                continue;
-            };
-            let Some(head) = parts.first().and_then(Sx::atom) else {
-                continue;
-            };
-            let rest = &parts[1..];
-            match head {
-                "problem" => {
-                    scene.problem = rest.first().and_then(Sx::atom).unwrap_or("").to_string();
-                }
-                ":language" => {
-                    scene.language = rest
-                        .iter()
-                        .filter_map(Sx::atom)
-                        .collect::<Vec<_>>()
-                        .join(" ");
-                }
-                ":objects" => scene.objects = typed_list(rest, "object"),
-                ":fixtures" => scene.fixtures = typed_list(rest, "fixture"),
-                ":regions" => {
-                    for r in rest {
-                        let region = parse_region(r)?;
-                        scene.regions.insert(region.key.clone(), region);
-                    }
-                }
-                ":init" => scene.init = atoms(rest)?,
-                ":goal" => {
-                    let mut g = rest;
-                    if let Some(Sx::List(inner, _)) = rest.first()
-                        && inner.first().and_then(Sx::atom) == Some("and")
-                    {
-                        g = &inner[1..];
-                    }
-                    scene.goal = atoms(g)?;
-                }
-                _ => {}
-            }
-        }
-        Ok(scene)
     }
 
     /// The category of an object or fixture instance.
@@ -250,76 +141,6 @@ impl Scene {
     }
 }
 
-fn typed_list(items: &[Sx], default: &str) -> Vec<(String, String)> {
-    let words: Vec<&str> = items.iter().filter_map(Sx::atom).collect();
-    let mut out = Vec::new();
-    let mut pending: Vec<&str> = Vec::new();
-    let mut i = 0;
-    while i < words.len() {
-        if words[i] == "-" && i + 1 < words.len() {
-            for n in pending.drain(..) {
-                out.push((n.to_string(), words[i + 1].to_string()));
-            }
-            i += 2;
-        } else {
-            pending.push(words[i]);
-            i += 1;
-        }
-    }
-    for n in pending {
-        out.push((n.to_string(), default.to_string()));
-    }
-    out
-}
-
-fn parse_region(r: &Sx) -> Result<Region, SceneError> {
-    let parts = r.list().ok_or(SceneError::Syntax {
-        line: r.line(),
-        message: "a region must be a list".into(),
-    })?;
-    let name = parts.first().and_then(Sx::atom).ok_or(SceneError::Syntax {
-        line: r.line(),
-        message: "a region needs a name".into(),
-    })?;
-    let target = parts[1..]
-        .iter()
-        .filter_map(Sx::list)
-        .find(|l| l.first().and_then(Sx::atom) == Some(":target"))
-        .and_then(|l| l.get(1).and_then(Sx::atom))
-        .ok_or(SceneError::Syntax {
-            line: r.line(),
-            message: format!("region '{name}' has no (:target ...)"),
-        })?;
-    Ok(Region {
-        key: format!("{target}_{name}"),
-        name: name.to_string(),
-        target: target.to_string(),
-        line: r.line(),
-    })
-}
-
-fn atoms(items: &[Sx]) -> Result<Vec<Atom>, SceneError> {
-    items
-        .iter()
-        .map(|a| {
-            let l = a.list().ok_or(SceneError::Syntax {
-                line: a.line(),
-                message: "expected an atom like (On a b)".into(),
-            })?;
-            let words: Option<Vec<String>> =
-                l.iter().map(|w| w.atom().map(str::to_string)).collect();
-            let words = words.filter(|w| !w.is_empty()).ok_or(SceneError::Syntax {
-                line: a.line(),
-                message: "atoms take plain names as arguments".into(),
-            })?;
-            Ok(Atom {
-                words,
-                line: a.line(),
-            })
-        })
-        .collect()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -354,7 +175,17 @@ mod tests {
     fn syntax_errors_name_the_line() {
         let e = Scene::parse("(define\n (problem x)\n (:init (On a b)").unwrap_err();
         assert!(e.to_string().contains("unclosed"), "{e}");
+        assert!(e.to_string().starts_with("line 3, column 2:"), "{e}");
         let e = Scene::parse("(define (problem x)))").unwrap_err();
-        assert!(e.to_string().contains("unbalanced"), "{e}");
+        assert!(
+            e.to_string()
+                .starts_with("line 1, column 21: unexpected \")\""),
+            "{e}"
+        );
+        let e = Scene::parse("(define (problem x)\n  (:objects a -))").unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "line 2, column 15: \"-\" with no type (hint: write `name - category`, e.g. `plate_1 - plate`)"
+        );
     }
 }

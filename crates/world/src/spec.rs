@@ -414,20 +414,7 @@ impl Task {
     /// [`TaskError`] naming the BDDL line for scene problems.
     pub fn from_parts(spec: TaskSpec, bddl: String, dir: &Path) -> Result<Task, TaskError> {
         let bddl_path = dir.join(&spec.scene);
-        let scene = Scene::parse(&bddl).map_err(|e| match cerebra_bddl::parse(&bddl) {
-            // The strict parser locates syntax errors more precisely (line and column, with a hint).
-            Err(p) => TaskError::at(
-                &bddl_path,
-                p.span.line,
-                format!(
-                    "column {}: {}{}",
-                    p.span.col,
-                    p.message,
-                    p.hint.map(|h| format!(" (hint: {h})")).unwrap_or_default()
-                ),
-            ),
-            Ok(_) => scene_err(&bddl_path, &e),
-        })?;
+        let scene = Scene::parse(&bddl).map_err(|e| scene_err(&bddl_path, &e))?;
         let info = Arc::new(SceneInfo::new(&scene));
         let init = WorldState::from_scene(&scene, &info).map_err(|e| scene_err(&bddl_path, &e))?;
         Ok(Task {
@@ -869,9 +856,22 @@ fn demo_err(e: DemoError) -> TaskError {
 fn scene_err(path: &Path, e: &crate::error::SceneError) -> TaskError {
     use crate::error::SceneError as S;
     match e {
-        S::Syntax { line, message } | S::Init { line, message } => {
-            TaskError::at(path, *line, message.clone())
-        }
+        S::Syntax {
+            line,
+            col,
+            message,
+            hint,
+        } => TaskError::at(
+            path,
+            *line,
+            format!(
+                "column {col}: {message}{}",
+                hint.as_ref()
+                    .map(|h| format!(" (hint: {h})"))
+                    .unwrap_or_default()
+            ),
+        ),
+        S::Init { line, message } => TaskError::at(path, *line, message.clone()),
         other => TaskError::new(path, other.to_string()),
     }
 }
