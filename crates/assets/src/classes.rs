@@ -58,7 +58,7 @@ pub enum Affordance {
     Openable,
     /// Can be turned on and off: `turnon` / `turnoff` apply.
     Switchable,
-    /// Holds a liquid that can be poured.
+    /// Holds something that can be poured out: a liquid or sauce, or what a bowl or mug holds.
     Pourable,
     /// Other objects can be put on it (a plate, table, cabinet top).
     Surface,
@@ -336,7 +336,51 @@ pub(crate) enum Art {
     Unimplemented,
 }
 
+/// A door or drawer of an articulated class, as the symbolic world opens and closes it.
+///
+/// LIBERO's `Open`/`Close` predicates name either a region of the instance (a drawer:
+/// `wooden_cabinet_1_top_region`) or the instance itself (a door: `microwave_1`). A closed part hides
+/// the region sites it encloses: objects in them are neither visible nor reachable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct OpenablePart {
+    /// The region site the predicate names (`top_region`), or `None` for the instance itself (a door).
+    pub site: Option<&'static str>,
+    /// The region sites the part encloses when closed (site names, without the instance prefix).
+    pub encloses: &'static [&'static str],
+}
+
+const DRAWERS: &[OpenablePart] = &[
+    OpenablePart {
+        site: Some("top_region"),
+        encloses: &["top_region"],
+    },
+    OpenablePart {
+        site: Some("middle_region"),
+        encloses: &["middle_region"],
+    },
+    OpenablePart {
+        site: Some("bottom_region"),
+        encloses: &["bottom_region"],
+    },
+];
+
 impl Art {
+    /// The doors and drawers of the class (empty for switches and unimplemented models).
+    pub(crate) fn parts(self) -> &'static [OpenablePart] {
+        match self {
+            Art::DrawerCabinet | Art::ShortCabinet => DRAWERS,
+            Art::Microwave => &[OpenablePart {
+                site: None,
+                encloses: &["heating_region"],
+            }],
+            Art::ShortFridge => &[OpenablePart {
+                site: None,
+                encloses: &["upper_region", "middle_region", "lower_region"],
+            }],
+            Art::FlatStove | Art::Unimplemented => &[],
+        }
+    }
+
     pub(crate) fn model(self) -> Articulation {
         let t = |cmp, value| JointTest { cmp, value };
         match self {
@@ -496,10 +540,10 @@ pub(crate) const CLASSES: &[ClassSpec] = &[
     row("popcorn",                      "Popcorn",                   Hope,        Rot::One(X, 0.0, 0.0),              &[Graspable],                      Objects),
     row("salad_dressing",               "SaladDressing",             Hope,        Rot::XzHalfPi,                      &[Graspable, Pourable],            Objects),
     row("new_salad_dressing",           "NewSaladDressing",          Hope,        Rot::XzHalfPi,                      &[Graspable, Pourable],            Objects),
-    row("tomato_sauce",                 "TomatoSauce",               Hope,        Rot::One(Z, HALF_PI, HALF_PI),      &[Graspable],                      Objects),
+    row("tomato_sauce",                 "TomatoSauce",               Hope,        Rot::One(Z, HALF_PI, HALF_PI),      &[Graspable, Pourable],            Objects),
     // --- Google scanned objects (stable_scanned_objects) ---
-    row("akita_black_bowl",             "AkitaBlackBowl",            Scanned,     SCANNED_ROT,                        &[Graspable, Container],           Objects),
-    row("white_bowl",                   "WhiteBowl",                 Scanned,     SCANNED_ROT,                        &[Graspable, Container],           Objects),
+    row("akita_black_bowl",             "AkitaBlackBowl",            Scanned,     SCANNED_ROT,                        &[Graspable, Container, Pourable], Objects),
+    row("white_bowl",                   "WhiteBowl",                 Scanned,     SCANNED_ROT,                        &[Graspable, Container, Pourable], Objects),
     row("plate",                        "Plate",                     Scanned,     SCANNED_ROT,                        &[Graspable, Surface],             Objects),
     row("basket",                       "Basket",                    Scanned,     SCANNED_ROT,                        &[Graspable, Container],           Both),
     row("chefmate_8_frypan",            "Chefmate8Frypan",           Scanned,     SCANNED_ROT,                        &[Graspable, Container],           Objects),
@@ -541,6 +585,78 @@ pub(crate) const CLASSES: &[ClassSpec] = &[
     workspace("floor",             "EmptyArena",           "libero_floor_base_style.xml",                &[],             &["libero_floor_manipulation"]),
 ];
 
+/// The class knowledge of one category, straight from the hand-written table: no file is read, so
+/// it is available without an installation (the symbolic world uses it).
+///
+/// ```
+/// use cerebra_assets::{Affordance, ClassInfo};
+///
+/// let cabinet = ClassInfo::of("wooden_cabinet").unwrap();
+/// assert_eq!(cabinet.openable_parts().len(), 3);
+/// assert!(ClassInfo::of("Main_Table").unwrap().affords(Affordance::Surface));
+/// assert!(ClassInfo::of("moka_pot").unwrap().affords(Affordance::Pourable));
+/// assert!(ClassInfo::of("flat_stove").unwrap().is_switch());
+/// assert!(ClassInfo::of("no_such_thing").is_none());
+/// ```
+#[derive(Debug, Clone, Copy)]
+pub struct ClassInfo {
+    spec: &'static ClassSpec,
+}
+
+impl ClassInfo {
+    /// The row of a category or alias (ASCII case-insensitive).
+    pub fn of(category: &str) -> Option<ClassInfo> {
+        let category = category.trim();
+        CLASSES
+            .iter()
+            .find(|c| {
+                c.name.eq_ignore_ascii_case(category)
+                    || c.aliases.iter().any(|a| a.eq_ignore_ascii_case(category))
+            })
+            .map(|spec| ClassInfo { spec })
+    }
+
+    /// The category name.
+    pub fn name(&self) -> &'static str {
+        self.spec.name
+    }
+
+    /// LIBERO's Python class (the arena class for workspaces).
+    pub fn class_name(&self) -> &'static str {
+        self.spec.class
+    }
+
+    /// The asset family.
+    pub fn kind(&self) -> AssetKind {
+        self.spec.kind
+    }
+
+    /// What it affords.
+    pub fn affordances(&self) -> &'static [Affordance] {
+        self.spec.affordances
+    }
+
+    /// Whether it affords `a`.
+    pub fn affords(&self, a: Affordance) -> bool {
+        self.spec.affordances.contains(&a)
+    }
+
+    /// LIBERO's articulation model, when the class has joints.
+    pub fn articulation(&self) -> Option<Articulation> {
+        self.spec.articulation.map(Art::model)
+    }
+
+    /// The doors and drawers that `open`/`close` act on, and what each hides when closed.
+    pub fn openable_parts(&self) -> &'static [OpenablePart] {
+        self.spec.articulation.map_or(&[], Art::parts)
+    }
+
+    /// Whether `turnon`/`turnoff` apply (an on/off articulation model).
+    pub fn is_switch(&self) -> bool {
+        matches!(self.spec.articulation, Some(a) if matches!(a.model(), Articulation::OnOff { .. }))
+    }
+}
+
 /// LIBERO's category rule: split a CamelCase class name before capitals and digits, lower-case, join with `_`
 /// (`Chefmate8Frypan` → `chefmate_8_frypan`).
 pub fn category_of_class(class: &str) -> String {
@@ -567,6 +683,38 @@ mod tests {
         for spec in CLASSES.iter().filter(|s| s.kind != Workspace) {
             assert_eq!(category_of_class(spec.class), spec.name, "{}", spec.class);
         }
+    }
+
+    #[test]
+    fn parts_belong_to_open_close_models() {
+        for spec in CLASSES {
+            let info = ClassInfo::of(spec.name).unwrap();
+            let open_close = matches!(info.articulation(), Some(Articulation::OpenClose { .. }));
+            assert_eq!(
+                !info.openable_parts().is_empty(),
+                open_close,
+                "{}",
+                spec.name
+            );
+            if !info.openable_parts().is_empty() {
+                assert!(
+                    info.affords(Openable) && info.affords(Container),
+                    "{}",
+                    spec.name
+                );
+            }
+            assert_eq!(
+                info.is_switch(),
+                info.affords(Switchable)
+                    && info
+                        .articulation()
+                        .is_some_and(|a| a != Articulation::Unimplemented),
+                "{}",
+                spec.name
+            );
+        }
+        assert_eq!(ClassInfo::of("table").unwrap().name(), "table");
+        assert_eq!(ClassInfo::of("main_table").unwrap().name(), "table");
     }
 
     #[test]

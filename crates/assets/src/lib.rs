@@ -9,8 +9,9 @@
 //! - [`Catalog`] holds one [`CatalogEntry`] per category: every object and fixture class LIBERO registers
 //!   (HOPE groceries, Google-scanned bowls and plates, Turbosquid models, articulated fixtures) and the
 //!   six workspaces. Class knowledge (family, file rule, sampler rotation, articulation thresholds,
-//!   affordances) is one hand-written table; sites, joints, joint ranges and placement offsets are read
-//!   from the installed MJCF files when the catalog loads.
+//!   affordances, openable parts) is one hand-written table; sites, joints, joint ranges and placement
+//!   offsets are read from the installed MJCF files when the catalog loads. [`ClassInfo`] reads the
+//!   table alone, with no installation (the symbolic world uses it).
 //! - `Catalog` implements [`cerebra_bddl::Vocabulary`], so the BDDL validator can check categories and
 //!   region names against the real assets.
 //! - [`render_list_text`], [`render_show_text`], [`list_report`] and [`show_report`] render the catalog for
@@ -41,8 +42,8 @@ pub mod robocerebra;
 
 pub use catalog::{Catalog, CatalogEntry};
 pub use classes::{
-    Affordance, Articulation, AssetKind, Axis, AxisRotation, Cmp, JointTest, Rotation, Section,
-    category_of_class,
+    Affordance, Articulation, AssetKind, Axis, AxisRotation, ClassInfo, Cmp, JointTest,
+    OpenablePart, Rotation, Section, category_of_class,
 };
 pub use error::{Error, Result, SETUP_HINT};
 pub use install::{

@@ -1,8 +1,7 @@
-//! What the symbolic world knows about articulated fixtures and containers.
-//!
-//! This is the symbolic counterpart of LIBERO's articulated object classes
-//! (`objects/articulated_objects.py`): which parts open and close, which switch on and off, and which
-//! region sites a closed part encloses (objects there are neither visible nor reachable).
+//! What the symbolic world knows about categories, taken from the asset catalog's class table
+//! (`cerebra_assets::ClassInfo`, which reads no file): which parts open and close, which switch on
+//! and off, which region sites a closed part encloses (objects there are neither visible nor
+//! reachable), and which categories can pour.
 //!
 //! | category | part (predicate argument) | encloses | LIBERO joint |
 //! |---|---|---|---|
@@ -14,64 +13,26 @@
 //! As in LIBERO, `Open(inst)` holds when any of an instance's parts is open and `Close(inst)` when all are
 //! closed. Parts that `:init` does not mention start closed (LIBERO leaves such drawers at qpos 0, which
 //! is neither open nor closed by its thresholds; the symbolic world resolves that to closed).
+//! Categories the class table does not know have no parts, no switch and cannot pour.
 
-/// An openable part declared by a category.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct PartSpec {
-    /// Suffix appended as `<inst>_<suffix>`; `None` for the instance itself (a door).
-    pub suffix: Option<&'static str>,
-    /// Region names (without the instance prefix) the part encloses when closed.
-    pub encloses: &'static [&'static str],
-}
+use cerebra_assets::{Affordance, ClassInfo};
 
-/// The openable parts of `category`.
-pub fn parts(category: &str) -> &'static [PartSpec] {
-    const DRAWERS: &[PartSpec] = &[
-        PartSpec {
-            suffix: Some("top_region"),
-            encloses: &["top_region"],
-        },
-        PartSpec {
-            suffix: Some("middle_region"),
-            encloses: &["middle_region"],
-        },
-        PartSpec {
-            suffix: Some("bottom_region"),
-            encloses: &["bottom_region"],
-        },
-    ];
-    const MICROWAVE: &[PartSpec] = &[PartSpec {
-        suffix: None,
-        encloses: &["heating_region"],
-    }];
-    const FRIDGE: &[PartSpec] = &[PartSpec {
-        suffix: None,
-        encloses: &["upper_region", "middle_region", "lower_region"],
-    }];
-    match category {
-        "wooden_cabinet" | "white_cabinet" | "short_cabinet" => DRAWERS,
-        "microwave" => MICROWAVE,
-        "short_fridge" => FRIDGE,
-        _ => &[],
-    }
+pub use cerebra_assets::OpenablePart;
+
+/// The doors and drawers of `category`.
+pub fn parts(category: &str) -> &'static [OpenablePart] {
+    ClassInfo::of(category).map_or(&[], |c| c.openable_parts())
 }
 
 /// Whether instances of `category` have an on/off switch.
 pub fn has_switch(category: &str) -> bool {
-    matches!(category, "flat_stove")
+    ClassInfo::of(category).is_some_and(|c| c.is_switch())
 }
 
-/// Categories that can be poured from (bottles, pots, mugs, bowls).
+/// Whether `category` can be poured from (the class table's `pourable`: bottles, sauces, milk and
+/// juice cartons, bowls, mugs, the moka pot).
 pub fn can_pour(category: &str) -> bool {
-    category.contains("bottle")
-        || category.contains("mug")
-        || category.contains("bowl")
-        || category.contains("moka_pot")
-        || category.contains("juice")
-        || category.contains("milk")
-        || category.contains("ketchup")
-        || category.contains("dressing")
-        || category.contains("sauce")
+    ClassInfo::of(category).is_some_and(|c| c.affords(Affordance::Pourable))
 }
 
 /// A readable name for an instance: `akita_black_bowl_1` → `akita black bowl`.

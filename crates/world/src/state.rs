@@ -74,7 +74,7 @@ impl SceneInfo {
         for inst in &info.fixtures.clone() {
             let cat = info.categories[inst].clone();
             for p in catalog::parts(&cat) {
-                let part = match p.suffix {
+                let part = match p.site {
                     Some(s) => format!("{inst}_{s}"),
                     None => inst.clone(),
                 };

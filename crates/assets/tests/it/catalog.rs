@@ -577,3 +577,22 @@ fn vocabulary_lookup_and_suggestions() {
     let err = catalog.lookup("zzzzzzzzzzzz").unwrap_err();
     assert_eq!(err.to_string(), "unknown category \"zzzzzzzzzzzz\"");
 }
+
+#[test]
+fn openable_parts_name_sites_of_the_files() {
+    let catalog = catalog();
+    let mut with_parts = 0;
+    for e in catalog.entries() {
+        let info = cerebra_assets::ClassInfo::of(&e.name).unwrap();
+        assert_eq!(info.affordances(), e.affordances.as_slice(), "{}", e.name);
+        assert_eq!(info.articulation(), e.articulation, "{}", e.name);
+        for part in info.openable_parts() {
+            for site in part.site.iter().chain(part.encloses) {
+                assert!(e.site(site).is_some(), "{}: no site '{site}'", e.name);
+            }
+        }
+        with_parts += usize::from(!info.openable_parts().is_empty());
+    }
+    // wooden/white/short cabinets, microwave, short fridge.
+    assert_eq!(with_parts, 5);
+}
