@@ -138,9 +138,16 @@ fn chunked_bodies_and_unreachable_servers() {
         c.complete(&msgs()),
         Err(PlannerError::Transport(_)) | Err(PlannerError::Timeout(_))
     ));
-    assert!(
-        matches!(ChatClient::new(cfg("https://api.example/v1")), Err(PlannerError::Config(m)) if m.contains("https"))
-    );
+    let https = ChatClient::new(cfg("https://api.example/v1"));
+    if cerebra_planners::llm::http::HTTPS_SUPPORTED {
+        assert!(https.is_ok(), "{:?}", https.err());
+    } else {
+        assert!(
+            matches!(&https, Err(PlannerError::Config(m)) if m.contains("https") && m.contains("`https` feature")),
+            "{:?}",
+            https.err()
+        );
+    }
 }
 
 #[test]

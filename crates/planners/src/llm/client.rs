@@ -119,7 +119,10 @@ impl ChatClient {
     /// # Errors
     /// [`PlannerError::Config`] for an unusable base URL.
     pub fn new(cfg: LlmConfig) -> Result<ChatClient, PlannerError> {
-        let url = Url::parse(&cfg.base_url).map_err(|e| PlannerError::Config(format!("{e:?}")))?;
+        let url = Url::parse(&cfg.base_url).map_err(|e| match e {
+            HttpError::Url(m) => PlannerError::Config(m),
+            other => PlannerError::Config(format!("{other:?}")),
+        })?;
         let cache = cfg.cache_dir.as_deref().map(Cache::new);
         Ok(ChatClient {
             cfg,
