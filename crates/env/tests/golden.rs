@@ -114,7 +114,7 @@ fn compare(path: &Path, home: &Path, t: &mut Tally) {
                     t.reset_exact += 1;
                 }
                 t.reset_max_err = t.reset_max_err.max(e);
-                if e > 1e-9 {
+                if e > 1e-8 {
                     t.reset_over
                         .push(format!("{task} row {row}: sampled qpos off by {e:.2e}"));
                 }

@@ -303,11 +303,16 @@ pub fn reset_draws(
             return Err(SceneError::Placement(obj.name.clone()));
         }
     }
-    // Objects on sites of objects or fixtures (`SiteRegionRandomSampler`), in (:init) order.
-    for atom in &spec.init {
-        if atom.len() != 3 || atom[0] != "on" {
-            continue;
-        }
+    // Objects on sites of objects or fixtures (`SiteRegionRandomSampler`), in (:init) order,
+    // then objects in such sites (`InSiteRegionRandomSampler`: the site centre, no top offset).
+    let site_atoms: Vec<&Vec<String>> = spec
+        .init
+        .iter()
+        .filter(|a| a.len() == 3 && a[0] == "on")
+        .chain(spec.init.iter().filter(|a| a.len() == 3 && a[0] == "in"))
+        .collect();
+    for atom in site_atoms {
+        let inside = atom[0] == "in";
         let (obj_name, region_key) = (&atom[1], &atom[2]);
         let Some(region) = spec.region(region_key) else {
             continue;
@@ -339,18 +344,16 @@ pub fn reset_draws(
             r3[3] * sp[0] + r3[4] * sp[1] + r3[5] * sp[2],
             r3[6] * sp[0] + r3[7] * sp[1] + r3[8] * sp[2],
         ];
-        let base = [
-            ref_place.pos[0],
-            ref_place.pos[1],
-            ref_place.pos[2] + reference.top_offset[2],
-        ];
+        let top = if inside { 0.0 } else { reference.top_offset[2] };
+        let base = [ref_place.pos[0], ref_place.pos[1], ref_place.pos[2] + top];
         let r = obj.horizontal_radius;
+        let (hx, hy, rb) = if inside { (0.0, 0.0, 0.0) } else { (hx, hy, r) };
         let b = obj.bottom_offset[2];
         let rot = rotation_of(&obj.category);
         let mut done = false;
         for _ in 0..5000 {
-            let x = rng.uniform(-hx / 2.0 + r, hx / 2.0 - r) + base[0] + off[0];
-            let y = rng.uniform(-hy / 2.0 + r, hy / 2.0 - r) + base[1] + off[1];
+            let x = rng.uniform(-hx / 2.0 + rb, hx / 2.0 - rb) + base[0] + off[0];
+            let y = rng.uniform(-hy / 2.0 + rb, hy / 2.0 - rb) + base[1] + off[1];
             let z = 0.0 + base[2] + off[2] - b;
             let valid = placed.iter().all(|(p, ro, top)| {
                 let d = ((x - p[0]).powi(2) + (y - p[1]).powi(2)).sqrt();
@@ -388,7 +391,8 @@ pub fn reset_draws(
         };
         let x = rng.uniform(0.0, 0.0) + ref_place.pos[0];
         let y = rng.uniform(0.0, 0.0) + ref_place.pos[1];
-        let z = ref_place.pos[2] + reference.top_offset[2] - obj.bottom_offset[2];
+        // ObjectBasedSampler's z_offset is 0.01.
+        let z = 0.01 + (ref_place.pos[2] + reference.top_offset[2]) - obj.bottom_offset[2];
         let quat = sample_object_quat(&mut rng, &rotation_of(&obj.category));
         placed.push(([x, y, z], obj.horizontal_radius, obj.top_offset[2]));
         out.placed.push((
