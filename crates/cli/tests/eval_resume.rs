@@ -257,3 +257,38 @@ fn eval_with_an_llm_planner_against_a_local_server() {
     assert_eq!(v["config"]["planner"]["vision"], false);
     assert!(v["config"]["planner"].get("api_key").is_none());
 }
+
+#[test]
+fn a_corrupt_demo_fails_its_episodes_with_the_reason() {
+    let dir = scratch("demo");
+    let out = bin()
+        .args(["task", "export", "suite/starter/Ideal", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let case = dir.join("Ideal/ideal_kitchen_drawer_stove");
+    std::fs::write(case.join("demo.hdf5"), b"\x89HDF\r\n\x1a\n cut short").unwrap();
+    let out = bin().args(["task", "check"]).arg(&dir).output().unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(1), "{text}");
+    assert!(text.contains("demo.hdf5"), "{text}");
+    assert!(
+        text.contains("anchors: symbolic replay"),
+        "the other cases say where their anchors come from: {text}"
+    );
+    let v = eval(&[
+        "--no-journal",
+        "--trials",
+        "1",
+        "--tasks",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(v["overall"]["episodes"], 3);
+    let reasons = v["failure_reasons"].to_string();
+    assert!(
+        reasons.contains("demo.hdf5") && reasons.contains("HDF5"),
+        "{reasons}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

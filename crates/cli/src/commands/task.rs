@@ -83,6 +83,7 @@ pub fn run(_global: &Global, cmd: Cmd) -> anyhow::Result<Status> {
                 ),
                 None => None,
             };
+            let mut lines = String::new();
             let mut n = 0;
             for d in expand(&dirs) {
                 let imp = case_folder::import(&d, ty)?;
@@ -94,10 +95,16 @@ pub fn run(_global: &Global, cmd: Cmd) -> anyhow::Result<Status> {
                 spec_task.spec.scene = "scene.bddl".into();
                 let dest = out.join(t.spec.task_type.dir_name()).join(&t.spec.id);
                 spec_task.save(&dest)?;
+                lines.push_str(&format!(
+                    "{} -> {}: anchors from {}\n",
+                    d.display(),
+                    dest.display(),
+                    t.anchor_source()
+                ));
                 n += 1;
             }
             print_stdout(&format!(
-                "imported {n} case folder(s) into {}\n",
+                "{lines}imported {n} case folder(s) into {}\n",
                 out.display()
             ))?;
             Ok(Status::Success)
@@ -116,6 +123,16 @@ pub fn run(_global: &Global, cmd: Cmd) -> anyhow::Result<Status> {
     }
 }
 
+/// One checked folder.
+struct CheckRow {
+    dir: PathBuf,
+    id: String,
+    problems: Vec<cerebra_world::TaskError>,
+    warnings: Vec<cerebra_world::TaskError>,
+    /// Where its anchor states come from (when it loaded).
+    anchors: Option<cerebra_world::AnchorSource>,
+}
+
 fn check(dirs: &[PathBuf], format: OutputFormat) -> anyhow::Result<Status> {
     let mut rows = Vec::new();
     let mut bad = 0;
@@ -131,43 +148,57 @@ fn check(dirs: &[PathBuf], format: OutputFormat) -> anyhow::Result<Status> {
         p
     };
     for d in expand(dirs) {
-        let (id, problems, warnings) = if d.join("task.json").is_file() {
-            match cerebra_world::Task::load(&d) {
-                Ok(t) => (t.spec.id.clone(), full(&t), vec![]),
-                Err(e) => (String::new(), vec![e], vec![]),
-            }
+        let loaded = if d.join("task.json").is_file() {
+            cerebra_world::Task::load(&d).map(|t| (t, vec![]))
         } else {
-            match case_folder::import(&d, None) {
-                Ok(i) => (i.task.spec.id.clone(), full(&i.task), i.warnings),
-                Err(e) => (String::new(), vec![e], vec![]),
-            }
+            case_folder::import(&d, None).map(|i| (i.task, i.warnings))
         };
-        if !problems.is_empty() {
+        let row = match loaded {
+            Ok((t, warnings)) => CheckRow {
+                id: t.spec.id.clone(),
+                problems: full(&t),
+                warnings,
+                anchors: Some(t.anchor_source()),
+                dir: d,
+            },
+            Err(e) => CheckRow {
+                id: String::new(),
+                problems: vec![e],
+                warnings: vec![],
+                anchors: None,
+                dir: d,
+            },
+        };
+        if !row.problems.is_empty() {
             bad += 1;
         }
-        rows.push((d, id, problems, warnings));
+        rows.push(row);
     }
     match format {
         OutputFormat::Json => print_json(&json!({
             "schema": "cerebra.task-check/1",
-            "tasks": rows.iter().map(|(d, id, p, w)| json!({
-                "path": d.display().to_string(), "id": id, "ok": p.is_empty(),
-                "problems": p.iter().map(|e| json!({"file": e.path.display().to_string(), "line": e.line, "message": e.message})).collect::<Vec<_>>(),
-                "warnings": w.iter().map(|e| e.to_string()).collect::<Vec<_>>(),
+            "tasks": rows.iter().map(|r| json!({
+                "path": r.dir.display().to_string(), "id": r.id, "ok": r.problems.is_empty(),
+                "anchors": r.anchors,
+                "problems": r.problems.iter().map(|e| json!({"file": e.path.display().to_string(), "line": e.line, "message": e.message})).collect::<Vec<_>>(),
+                "warnings": r.warnings.iter().map(|e| e.to_string()).collect::<Vec<_>>(),
             })).collect::<Vec<_>>(),
         }))?,
         OutputFormat::Text => {
             let mut s = String::new();
-            for (d, id, p, w) in &rows {
-                if p.is_empty() {
-                    s.push_str(&format!("ok    {} ({id})\n", d.display()));
+            for r in &rows {
+                if r.problems.is_empty() {
+                    s.push_str(&format!("ok    {} ({})\n", r.dir.display(), r.id));
                 } else {
-                    s.push_str(&format!("FAIL  {}\n", d.display()));
+                    s.push_str(&format!("FAIL  {}\n", r.dir.display()));
                 }
-                for e in p {
+                if let Some(a) = &r.anchors {
+                    s.push_str(&format!("  anchors: {a}\n"));
+                }
+                for e in &r.problems {
                     s.push_str(&format!("  error: {e}\n"));
                 }
-                for e in w {
+                for e in &r.warnings {
                     s.push_str(&format!("  warning: {e}\n"));
                 }
             }
