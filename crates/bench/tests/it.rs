@@ -61,18 +61,37 @@ fn scratch(name: &str) -> PathBuf {
     d
 }
 
+/// The default episode configuration with `protocol` and `switching`.
+fn mode(protocol: Protocol, switching: Switching) -> EpisodeConfig {
+    EpisodeConfig {
+        protocol,
+        switching,
+        ..EpisodeConfig::default()
+    }
+}
+
+/// The default (HPE) episode configuration with `switching`.
+fn switched(switching: Switching) -> EpisodeConfig {
+    mode(Protocol::Hpe, switching)
+}
+
 fn all_modes() -> Vec<EpisodeConfig> {
     let mut v = Vec::new();
     for protocol in [Protocol::GtPlan, Protocol::Planner, Protocol::Hpe] {
         for switching in [Switching::Anchor, Switching::Free] {
-            v.push(EpisodeConfig {
-                protocol,
-                switching,
-                ..EpisodeConfig::default()
-            });
+            v.push(mode(protocol, switching));
         }
     }
     v
+}
+
+/// The starter tasks of the given types.
+fn starter_of(types: &[TaskType]) -> Vec<Task> {
+    starter_tasks()
+        .unwrap()
+        .into_iter()
+        .filter(|t| types.contains(&t.spec.task_type))
+        .collect()
 }
 
 #[test]
@@ -126,10 +145,7 @@ fn gt_scores_100_on_every_starter_task_in_every_mode() {
 fn symbolic_planner_is_perfect_on_ideal_and_explores_in_memory_tasks() {
     let tasks = starter_tasks().unwrap();
     for switching in [Switching::Anchor, Switching::Free] {
-        let ep = EpisodeConfig {
-            switching,
-            ..EpisodeConfig::default()
-        };
+        let ep = switched(switching);
         let cfg = config(&tasks, PlannerChoice::Symbolic { memory: true }, ep, 2);
         let recs = run(&tasks, &cfg, 0);
         let t = by_type(&recs);
@@ -156,15 +172,8 @@ fn symbolic_planner_is_perfect_on_ideal_and_explores_in_memory_tasks() {
 
 #[test]
 fn memory_matters_for_memory_execution() {
-    let tasks: Vec<Task> = starter_tasks()
-        .unwrap()
-        .into_iter()
-        .filter(|t| t.spec.task_type == TaskType::MemoryExecution)
-        .collect();
-    let ep = EpisodeConfig {
-        switching: Switching::Free,
-        ..EpisodeConfig::default()
-    };
+    let tasks = starter_of(&[TaskType::MemoryExecution]);
+    let ep = switched(Switching::Free);
     let with = run(
         &tasks,
         &config(
@@ -197,10 +206,7 @@ fn memory_matters_for_memory_execution() {
 fn poor_planners_score_lower_on_every_type() {
     let tasks = starter_tasks().unwrap();
     for switching in [Switching::Anchor, Switching::Free] {
-        let ep = EpisodeConfig {
-            switching,
-            ..EpisodeConfig::default()
-        };
+        let ep = switched(switching);
         let gt = by_type(&run(
             &tasks,
             &config(&tasks, PlannerChoice::Gt, ep.clone(), 3),
@@ -227,16 +233,8 @@ fn poor_planners_score_lower_on_every_type() {
 
 #[test]
 fn disturbances_separate_closed_loop_from_plan_once() {
-    let tasks: Vec<Task> = starter_tasks()
-        .unwrap()
-        .into_iter()
-        .filter(|t| t.spec.task_type == TaskType::RandomDisturbance)
-        .collect();
-    let free = |protocol| EpisodeConfig {
-        protocol,
-        switching: Switching::Free,
-        ..EpisodeConfig::default()
-    };
+    let tasks = starter_of(&[TaskType::RandomDisturbance]);
+    let free = |protocol| mode(protocol, Switching::Free);
     let hpe = run(
         &tasks,
         &config(
@@ -560,23 +558,10 @@ fn llm(url: &str) -> PlannerChoice {
 
 #[test]
 fn llm_planner_runs_end_to_end_with_faults() {
-    let tasks: Vec<Task> = starter_tasks()
-        .unwrap()
-        .into_iter()
-        .filter(|t| {
-            matches!(
-                t.spec.task_type,
-                TaskType::Ideal | TaskType::MemoryExploration
-            )
-        })
-        .collect();
+    let tasks = starter_of(&[TaskType::Ideal, TaskType::MemoryExploration]);
     let server = oracle(tasks.clone(), true);
     for protocol in [Protocol::Hpe, Protocol::Planner] {
-        let ep = EpisodeConfig {
-            protocol,
-            switching: Switching::Free,
-            ..EpisodeConfig::default()
-        };
+        let ep = mode(protocol, Switching::Free);
         let cfg = config(&tasks, llm(&server.url()), ep, 1);
         let recs = run(&tasks, &cfg, 1);
         assert_eq!(recs.len(), tasks.len());
@@ -629,10 +614,7 @@ fn llm_planner_runs_end_to_end_with_faults() {
 fn llm_answers_that_never_validate_fail_the_episode_with_a_reason() {
     let tasks: Vec<Task> = starter_tasks().unwrap().into_iter().take(2).collect();
     let server = MockServer::start(|_| Reply::chat("no idea", 1, 1)).unwrap();
-    let ep = EpisodeConfig {
-        switching: Switching::Free,
-        ..EpisodeConfig::default()
-    };
+    let ep = switched(Switching::Free);
     let cfg = config(&tasks, llm(&server.url()), ep, 1);
     let recs = run(&tasks, &cfg, 1);
     for r in &recs {
@@ -657,12 +639,18 @@ fn drawer_task() -> Task {
         .unwrap()
 }
 
+/// The symbolic planner (with memory), free-running, on one task.
+fn symbolic_free(task: &Task) -> EpisodeRecord {
+    one(
+        task,
+        PlannerChoice::Symbolic { memory: true },
+        Switching::Free,
+    )
+}
+
 fn one(task: &Task, planner: PlannerChoice, switching: Switching) -> EpisodeRecord {
     let tasks = vec![task.clone()];
-    let ep = EpisodeConfig {
-        switching,
-        ..EpisodeConfig::default()
-    };
+    let ep = switched(switching);
     run(&tasks, &config(&tasks, planner, ep, 1), 1).remove(0)
 }
 
@@ -686,11 +674,7 @@ fn observation_mismatch_object_elsewhere() {
         "{:?}",
         gt.reason
     );
-    let sym = one(
-        &t,
-        PlannerChoice::Symbolic { memory: true },
-        Switching::Free,
-    );
+    let sym = symbolic_free(&t);
     assert_eq!(sym.credited, sym.total, "{sym:?}");
     assert!(
         sym.explore_actions > 0,
@@ -725,10 +709,6 @@ fn a_cue_removed_by_the_scene_needs_a_reopen() {
         "{:?}",
         gt.reason
     );
-    let sym = one(
-        &t,
-        PlannerChoice::Symbolic { memory: true },
-        Switching::Free,
-    );
+    let sym = symbolic_free(&t);
     assert!(sym.success, "{sym:?}");
 }

@@ -44,6 +44,22 @@ fn eval(args: &[&str]) -> Value {
     serde_json::from_slice(&out.stdout).unwrap()
 }
 
+/// The starter suite's Ideal tasks exported as case folders into a fresh scratch folder.
+fn export_ideal(name: &str) -> PathBuf {
+    let dir = scratch(name);
+    let out = bin()
+        .args(["task", "export", "suite/starter/Ideal", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    dir
+}
+
 fn metrics(v: &Value) -> (Value, Value, Value) {
     (
         v["by_type"].clone(),
@@ -177,17 +193,7 @@ fn shards_and_merge_equal_one_run() {
 
 #[test]
 fn task_check_reports_broken_folders() {
-    let dir = scratch("check");
-    let out = bin()
-        .args(["task", "export", "suite/starter/Ideal", "--out"])
-        .arg(&dir)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let dir = export_ideal("check");
     let case = dir.join("Ideal/ideal_kitchen_drawer_stove");
     let g = std::fs::read_to_string(case.join("goal.json")).unwrap();
     std::fs::write(
@@ -260,13 +266,7 @@ fn eval_with_an_llm_planner_against_a_local_server() {
 
 #[test]
 fn a_corrupt_demo_fails_its_episodes_with_the_reason() {
-    let dir = scratch("demo");
-    let out = bin()
-        .args(["task", "export", "suite/starter/Ideal", "--out"])
-        .arg(&dir)
-        .output()
-        .unwrap();
-    assert!(out.status.success());
+    let dir = export_ideal("demo");
     let case = dir.join("Ideal/ideal_kitchen_drawer_stove");
     std::fs::write(case.join("demo.hdf5"), b"\x89HDF\r\n\x1a\n cut short").unwrap();
     let out = bin().args(["task", "check"]).arg(&dir).output().unwrap();

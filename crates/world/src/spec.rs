@@ -440,8 +440,8 @@ impl Task {
             return Ok(());
         }
         let demo = Demo::read(&path).map_err(demo_err)?;
-        let starts: Vec<u64> = self.spec.anchors.iter().map(|a| a.start).collect();
-        demo.anchor_states(&path, &starts).map_err(demo_err)?;
+        demo.anchor_states(&path, &self.start_frames())
+            .map_err(demo_err)?;
         self.demo = Some(Arc::new(demo));
         Ok(())
     }
@@ -465,8 +465,13 @@ impl Task {
             .demo
             .as_ref()
             .filter(|_| !self.spec.anchors.is_empty())?;
-        let starts: Vec<u64> = self.spec.anchors.iter().map(|a| a.start).collect();
-        demo.anchor_states(&self.dir.join(DEMO_FILE), &starts).ok()
+        demo.anchor_states(&self.dir.join(DEMO_FILE), &self.start_frames())
+            .ok()
+    }
+
+    /// Every step's start frame in the demonstration (empty without anchors).
+    fn start_frames(&self) -> Vec<u64> {
+        self.spec.anchors.iter().map(|a| a.start).collect()
     }
 
     /// Loads `dir/task.json` and its scene.

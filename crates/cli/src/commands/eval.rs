@@ -116,15 +116,9 @@ pub struct Args {
     /// JOB_COMPLETION_INDEX with CEREBRA_SHARD_COUNT).
     #[arg(long)]
     pub shard: Option<String>,
-    /// Output format.
-    #[arg(long, value_enum, default_value_t)]
-    pub output_format: OutputFormat,
-    /// Table format for text output.
-    #[arg(long, value_enum, default_value_t)]
-    pub table: TableArg,
-    /// Also write results.json, results.md, results.tex and results.csv into this folder.
-    #[arg(long)]
-    pub report: Option<PathBuf>,
+    /// How results are printed and saved.
+    #[command(flatten)]
+    pub results: ResultsArgs,
     /// LLM: base URL of the OpenAI-compatible server.
     #[arg(
         long,
@@ -156,6 +150,34 @@ pub struct Args {
     /// LLM: do not request `response_format: json_object`.
     #[arg(long)]
     pub no_json_mode: bool,
+}
+
+/// How results are printed and saved (`cerebra eval` and `cerebra merge`).
+#[derive(Debug, clap::Args)]
+pub struct ResultsArgs {
+    /// Output format.
+    #[arg(long, value_enum, default_value_t)]
+    pub output_format: OutputFormat,
+    /// Table format for text output.
+    #[arg(long, value_enum, default_value_t)]
+    pub table: TableArg,
+    /// Also write results.json, results.md, results.tex and results.csv into this folder.
+    #[arg(long)]
+    pub report: Option<PathBuf>,
+}
+
+impl ResultsArgs {
+    /// Writes the report folder when one was asked for, then prints the results.
+    ///
+    /// # Errors
+    /// I/O errors writing the report or stdout.
+    pub fn emit(&self, r: &Results, label: &str) -> anyhow::Result<()> {
+        if let Some(dir) = &self.report {
+            r.write_all(dir)?;
+            eprintln!("report: {}/results.{{json,md,tex,csv}}", dir.display());
+        }
+        print_results(r, self.output_format, self.table, label)
+    }
 }
 
 /// Tasks that failed to load: folder name → (type, error).
@@ -306,7 +328,7 @@ pub fn run(global: &Global, a: Args) -> anyhow::Result<Status> {
             jobs.len()
         );
     }
-    let bar = Bar::new(global.no_progress || a.output_format == OutputFormat::Json);
+    let bar = Bar::new(global.no_progress || a.results.output_format == OutputFormat::Json);
     let opts = ExecOptions {
         threads: a.threads,
         load_errors: errors
@@ -317,11 +339,7 @@ pub fn run(global: &Global, a: Args) -> anyhow::Result<Status> {
     };
     let records = execute(&tasks, &cfg, &jobs, &done, journal.as_ref(), &bar, &opts)?;
     let results = Results::new(cfg.to_json(), &records, all_jobs.len() - records.len());
-    if let Some(dir) = &a.report {
-        results.write_all(dir)?;
-        eprintln!("report: {}/results.{{json,md,tex,csv}}", dir.display());
-    }
-    print_results(&results, a.output_format, a.table, &cfg.planner.label())?;
+    a.results.emit(&results, &cfg.planner.label())?;
     Ok(Status::Success)
 }
 

@@ -5,8 +5,8 @@ use std::path::PathBuf;
 use cerebra_bench::report::Results;
 use cerebra_bench::run::merge;
 
-use super::eval::{TableArg, print_results};
-use crate::output::{Global, OutputFormat, Status};
+use super::eval::ResultsArgs;
+use crate::output::{Global, Status};
 
 /// Arguments of `cerebra merge`.
 #[derive(Debug, clap::Args)]
@@ -14,15 +14,9 @@ pub struct Args {
     /// Journals written by `cerebra eval --shard i/n` (any order; duplicates are harmless).
     #[arg(required = true)]
     pub journals: Vec<PathBuf>,
-    /// Output format.
-    #[arg(long, value_enum, default_value_t)]
-    pub output_format: OutputFormat,
-    /// Table format for text output.
-    #[arg(long, value_enum, default_value_t)]
-    pub table: TableArg,
-    /// Also write results.json, results.md, results.tex and results.csv into this folder.
-    #[arg(long)]
-    pub report: Option<PathBuf>,
+    /// How results are printed and saved.
+    #[command(flatten)]
+    pub results: ResultsArgs,
 }
 
 /// Runs `cerebra merge` (exit 1 when jobs are missing).
@@ -45,11 +39,7 @@ pub fn run(_global: &Global, a: Args) -> anyhow::Result<Status> {
         );
     }
     let r = Results::new(m.config.to_json(), &m.records, m.missing.len());
-    if let Some(dir) = &a.report {
-        r.write_all(dir)?;
-        eprintln!("report: {}/results.{{json,md,tex,csv}}", dir.display());
-    }
-    print_results(&r, a.output_format, a.table, &m.config.planner.label())?;
+    a.results.emit(&r, &m.config.planner.label())?;
     Ok(if m.missing.is_empty() {
         Status::Success
     } else {
