@@ -15,6 +15,12 @@
 //!   cache and token accounting. [`mock_server`] is a local OpenAI-compatible server for tests.
 //!
 //! A planner never knows which backend runs the episode.
+//!
+//! # Features
+//! - `https` (off here, on in the `cerebra` binary): TLS for `https://` model servers through rustls
+//!   with the ring provider and Mozilla's roots (webpki-roots); `SSL_CERT_FILE` adds PEM roots.
+//!   About 45 s more on a cold release build. Without it, an `https://` base URL is refused with an
+//!   error naming the feature ([`llm::http`]).
 
 use std::sync::Arc;
 

@@ -4,7 +4,9 @@
 //! # Overview
 //! - [`TaskSpec`] / [`Task`]: the versioned task format (`task.json` + a BDDL scene), with
 //!   [`Task::check`] running the symbolic verification loop.
-//! - [`case_folder`]: import and export of RoboCerebraBench case folders.
+//! - [`case_folder`]: import and export of RoboCerebraBench case folders; [`demo`]: their
+//!   `demo.hdf5` (pure-Rust HDF5, read and write), whose states at the step start frames are the
+//!   anchor states ([`Task::anchor_source`] says whether a task has them or replays symbolically).
 //! - [`Scene`]: the facts a BDDL file gives the world; [`SceneInfo`]: static knowledge derived from it.
 //! - [`WorldState`]: where each object is, what is open, on or held; [`WorldState::apply`] runs a
 //!   [`Skill`] (one of 12 [`ActionType`]s), [`WorldState::eval`] a [`Predicate`].
