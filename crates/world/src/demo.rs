@@ -12,10 +12,16 @@
 //! `[start, end]` line in `task_description.txt`.
 //!
 //! Reading and writing use `hdf5-pure`, a pure-Rust HDF5 implementation, so no system library is
-//! needed. It reads what h5py writes by default (contiguous datasets, the earliest file format) and
-//! chunked datasets with the gzip (deflate) and shuffle filters; the tests check both against files h5py
-//! made (`tests/fixtures/make_demo_hdf5.py`). [`Demo::write`] writes contiguous, uncompressed datasets,
-//! which h5py and robomimic read.
+//! needed. Checked against files h5py made (`tests/fixtures/make_demo_hdf5.py`), it reads:
+//! - what h5py writes by default (contiguous datasets, the earliest file format);
+//! - chunked datasets with the gzip (deflate) and shuffle filters, partial edge chunks included;
+//! - robomimic's fuller layout (long string attributes, `obs` groups, other demos) in HDF5 1.10's
+//!   format (superblock v3, v2 object headers).
+//!
+//! It does not read chunked datasets that HDF5 2.x writes with `libver="latest"` (data layout
+//! message version 5); such a file gives a clean error naming the file and dataset. A file shorter
+//! than its superblock's end address is reported as truncated. [`Demo::write`] writes contiguous,
+//! uncompressed datasets, which h5py reads.
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;

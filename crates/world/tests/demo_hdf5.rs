@@ -44,6 +44,23 @@ fn reads_gzip_chunked_datasets() {
 }
 
 #[test]
+fn reads_robomimic_layout_in_the_hdf5_1_10_format() {
+    // Superblock v3, long string attributes, an obs group, other datasets and demos around the two
+    // that are read, and chunks that do not divide the datasets evenly.
+    assert_fixture_values(&Demo::read(&fixture("demo_robomimic.hdf5")).unwrap());
+}
+
+#[test]
+fn hdf5_2_newest_layout_is_a_clean_error() {
+    // HDF5 2.x with libver="latest" writes chunked datasets with data layout messages v5, which
+    // hdf5-pure cannot read (contiguous ones it writes as before, and those read fine).
+    let e = Demo::read(&fixture("demo_layout_v5.hdf5")).unwrap_err();
+    assert_eq!(e.dataset, Some(STATES), "{e}");
+    assert!(e.to_string().contains("demo_layout_v5.hdf5"), "{e}");
+    assert!(e.to_string().contains("layout version"), "{e}");
+}
+
+#[test]
 fn write_then_read_is_the_identity() {
     let d = Demo::read(&fixture("demo_gzip.hdf5")).unwrap();
     let path = scratch("roundtrip").join("demo.hdf5");
