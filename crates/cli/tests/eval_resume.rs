@@ -30,32 +30,33 @@ fn episodes(journal: &Path) -> usize {
         .count()
 }
 
-fn eval(args: &[&str]) -> Value {
-    let out = bin()
-        .args(["eval", "--no-progress", "--output-format", "json"])
-        .args(args)
-        .output()
-        .unwrap();
+/// Runs `cmd`, which must succeed (its stderr is shown otherwise), and returns its stdout.
+fn succeed(cmd: &mut Command) -> Vec<u8> {
+    let out = cmd.output().unwrap();
     assert!(
         out.status.success(),
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    serde_json::from_slice(&out.stdout).unwrap()
+    out.stdout
+}
+
+fn eval(args: &[&str]) -> Value {
+    let out = succeed(
+        bin()
+            .args(["eval", "--no-progress", "--output-format", "json"])
+            .args(args),
+    );
+    serde_json::from_slice(&out).unwrap()
 }
 
 /// The starter suite's Ideal tasks exported as case folders into a fresh scratch folder.
 fn export_ideal(name: &str) -> PathBuf {
     let dir = scratch(name);
-    let out = bin()
-        .args(["task", "export", "suite/starter/Ideal", "--out"])
-        .arg(&dir)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    succeed(
+        bin()
+            .args(["task", "export", "suite/starter/Ideal", "--out"])
+            .arg(&dir),
     );
     dir
 }
@@ -165,17 +166,12 @@ fn shards_and_merge_equal_one_run() {
         );
         paths.push(p);
     }
-    let out = bin()
-        .args(["merge", "--output-format", "json"])
-        .args(&paths)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let out = succeed(
+        bin()
+            .args(["merge", "--output-format", "json"])
+            .args(&paths),
     );
-    let merged: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let merged: Value = serde_json::from_slice(&out).unwrap();
     let whole = eval(&[&["--no-journal"][..], &common[..]].concat());
     assert_eq!(metrics(&merged), metrics(&whole));
     let out = bin()
