@@ -151,10 +151,28 @@ pub fn run(
     }
     // Reset from a state: fixture placement (NumPy stream), controller, init row.
     {
-        let n = 50;
+        let n = 10;
         let t = Instant::now();
         for _ in 0..n {
             let _ = task.reset_with_controller(0, Some(&row))?;
+        }
+        push(
+            "reset from an init state, fresh (new data, fixture placement)",
+            t.elapsed().as_secs_f64() * 1e3 / n as f64,
+            "ms",
+        );
+        let mut env = crate::Env::new(
+            task.clone(),
+            crate::EnvConfig {
+                cameras: Vec::new(),
+                ..Default::default()
+            },
+        );
+        env.reset(0, Some(&row))?;
+        let n = 200;
+        let t = Instant::now();
+        for _ in 0..n {
+            env.reset(0, Some(&row))?;
         }
         push(
             "reset from an init state",

@@ -142,7 +142,11 @@ impl Controller {
     /// One 20 Hz control step of a 7-D action (translation, axis-angle, gripper).
     pub fn step(&mut self, sim: &mut Sim, action: &[f64; 7]) {
         for k in 0..SUBSTEPS {
-            sim.forward();
+            // robosuite runs mj_forward, computes the controls, then mj_step (which repeats the
+            // forward pass). mj_step1 / controls / mj_step2 gives the same result with one pass:
+            // forward is a pure function of the state, and qacc_warmstart is only written when
+            // the step integrates.
+            sim.step1();
             if self.new_update {
                 self.cached = self.ids.arm_state(sim, &mut self.mass_buf);
                 self.new_update = false;
@@ -170,7 +174,7 @@ impl Controller {
             }
             ctrl[self.ids.grip_act[0]] = g[0];
             ctrl[self.ids.grip_act[1]] = g[1];
-            sim.step();
+            sim.step2();
         }
     }
 }

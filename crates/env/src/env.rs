@@ -55,7 +55,17 @@ impl Task {
     /// LIBERO's benchmark flow up to the state: `seed(seed)`, `reset()` (fixture poses from the
     /// NumPy stream), then, if given, `set_init_state(row)`; otherwise the sampled object poses.
     pub fn reset(&self, seed: u32, init_row: Option<&[f64]>) -> Result<Sim, EnvError> {
+        let draws = self.draws(seed)?;
         let mut sim = Sim::new(&self.model)?;
+        self.apply_draws(&mut sim, &draws, true)?;
+        if let Some(row) = init_row {
+            sim.set_flat_state(row)?;
+        }
+        Ok(sim)
+    }
+
+    /// The reset draws of `seed` (fixture poses, object poses, articulation joint values).
+    pub fn draws(&self, seed: u32) -> Result<cerebra_scene::placement::ResetDraws, EnvError> {
         // LIBERO reads site positions for site samplers with fixtures still at the origin.
         let mut scratch: Option<Sim> = None;
         let model = &self.model;
@@ -76,17 +86,28 @@ impl Task {
             s.forward();
             s.site_xpos(model.id(ObjKind::Site, site)?)
         };
-        let draws = reset_draws(&self.scene, seed, 2, &mut site_pos)?;
-        let mut poses = Vec::new();
-        for (name, p, fixture) in &draws.placed {
-            let Some(body) = body_of(&sim, name) else {
-                continue;
-            };
-            if *fixture {
-                poses.push((body, p.pos, p.quat));
+        Ok(reset_draws(&self.scene, seed, 2, &mut site_pos)?)
+    }
+
+    /// Writes reset draws into `sim`: fixture body poses (when `fixtures`; this copies the
+    /// model), the robot's initial joints and gripper, articulation joints and object poses,
+    /// then `mj_forward`.
+    pub fn apply_draws(
+        &self,
+        sim: &mut Sim,
+        draws: &cerebra_scene::placement::ResetDraws,
+        fixtures: bool,
+    ) -> Result<(), EnvError> {
+        if fixtures {
+            let mut poses = Vec::new();
+            for (name, p, fixture) in &draws.placed {
+                if let (true, Some(body)) = (*fixture, body_of(sim, name)) {
+                    poses.push((body, p.pos, p.quat));
+                }
             }
+            sim.set_body_poses(&poses)?;
         }
-        sim.set_body_poses(&poses)?;
+        sim.reset();
         // Robot at its initial joints, gripper at its initial opening.
         let init_q = [
             0.0,
@@ -123,11 +144,9 @@ impl Task {
                 q[adr + 3..adr + 7].copy_from_slice(&p.quat);
             }
         }
+        sim.ctrl_mut().iter_mut().for_each(|c| *c = 0.0);
         sim.forward();
-        if let Some(row) = init_row {
-            sim.set_flat_state(row)?;
-        }
-        Ok(sim)
+        Ok(())
     }
 
     /// Like [`Task::reset`], also returning the controller LIBERO creates at reset (goal and

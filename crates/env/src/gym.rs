@@ -81,6 +81,7 @@ pub struct Env {
     ctl: Option<Controller>,
     renderers: Vec<(usize, Renderer)>,
     steps: usize,
+    last_draws: Option<(u32, cerebra_scene::placement::ResetDraws)>,
 }
 
 impl std::fmt::Debug for Env {
@@ -101,6 +102,7 @@ impl Env {
             ctl: None,
             renderers: Vec::new(),
             steps: 0,
+            last_draws: None,
         }
     }
 
@@ -115,9 +117,30 @@ impl Env {
         seed: u32,
         init_state: Option<&[f64]>,
     ) -> Result<Observation, EnvError> {
-        let (sim, ctl) = self.task.reset_with_controller(seed, init_state)?;
-        self.sim = Some(sim);
-        self.ctl = Some(ctl);
+        // The same seed gives the same fixture poses: reuse the placed model and only reset the
+        // data (LIBERO rebuilds everything; the result is the same state, in well under 1 ms).
+        match (self.sim.as_mut(), &self.last_draws) {
+            (Some(sim), Some((s, draws))) if *s == seed => {
+                self.task.apply_draws(sim, draws, false)?;
+                let ctl = Controller::new(sim)?;
+                if let Some(row) = init_state {
+                    sim.set_flat_state(row)?;
+                }
+                self.ctl = Some(ctl);
+            }
+            _ => {
+                let draws = self.task.draws(seed)?;
+                let mut sim = Sim::new(&self.task.model)?;
+                self.task.apply_draws(&mut sim, &draws, true)?;
+                let ctl = Controller::new(&mut sim)?;
+                if let Some(row) = init_state {
+                    sim.set_flat_state(row)?;
+                }
+                self.sim = Some(sim);
+                self.ctl = Some(ctl);
+                self.last_draws = Some((seed, draws));
+            }
+        }
         self.steps = 0;
         if self.renderers.is_empty() {
             for name in self.config.cameras.clone() {

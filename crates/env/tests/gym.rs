@@ -57,4 +57,16 @@ fn reset_step_observe_and_state_round_trip() {
     let s = env.flat_state().unwrap();
     env.set_flat_state(&s).unwrap();
     assert_eq!(env.flat_state().unwrap(), s);
+    // A second reset with the same seed reuses the placed model: same state, same rollout.
+    let again = env.reset(0, Some(&row)).unwrap();
+    assert_eq!(again.vectors, obs.vectors);
+    let mut last2 = None;
+    for _ in 0..5 {
+        last2 = Some(env.step([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -1.0]).unwrap());
+    }
+    assert_eq!(
+        last2.unwrap().obs.vectors,
+        r.obs.vectors,
+        "reset is not reproducible"
+    );
 }
