@@ -9,7 +9,7 @@ use cerebra_bench::progress::Bar;
 use cerebra_bench::report::Results;
 use cerebra_bench::run::{ExecOptions, PlannerChoice, RunConfig, Shard, TaskRef, execute};
 use cerebra_planners::llm::{LlmConfig, Secret};
-use cerebra_world::{Task, TaskType};
+use cerebra_world::{AnchorSource, Task, TaskType};
 
 use crate::output::{Global, OutputFormat, Status, print_json, print_stdout};
 
@@ -238,6 +238,17 @@ pub fn run(global: &Global, a: Args) -> anyhow::Result<Status> {
     let (tasks, errors) = load_tasks(&a.tasks, &a.types)?;
     if tasks.is_empty() && errors.is_empty() {
         anyhow::bail!("no tasks to evaluate");
+    }
+    let with_demo = tasks
+        .iter()
+        .filter(|t| matches!(t.anchor_source(), AnchorSource::Demo { .. }))
+        .count();
+    if with_demo > 0 {
+        eprintln!(
+            "note: {with_demo} of {} task(s) carry demo.hdf5 anchor states; the symbolic backend \
+             uses its own anchors, replayed from the canonical plan",
+            tasks.len()
+        );
     }
     let planner = match a.planner {
         PlannerArg::Gt => PlannerChoice::Gt,
