@@ -105,8 +105,14 @@ fn bddl_check_reports_problems_with_position_and_exit_one() {
     ]);
     assert_eq!(json.status.code(), Some(1));
     let v: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
-    assert_eq!(v["files"][0]["diagnostics"][0]["span"]["line"], 4);
-    assert_eq!(v["files"][0]["diagnostics"][0]["code"], "unknown-category");
+    let diagnostics = v["files"][0]["diagnostics"].as_array().unwrap();
+    let unknown = diagnostics
+        .iter()
+        .find(|d| d["code"] == "unknown-category")
+        .expect("an unknown-category diagnostic");
+    assert_eq!(unknown["severity"], "error");
+    assert_eq!(unknown["span"]["line"], 4);
+    assert_eq!(unknown["span"]["col"], 22);
 }
 
 #[test]
