@@ -128,6 +128,14 @@ pub fn inv(m: &Mat) -> Option<Mat> {
 /// Pseudo-inverse of a symmetric matrix through a Jacobi eigendecomposition, with NumPy's
 /// cutoff (singular values below 1e-15 × the largest are dropped).
 pub fn pinv_sym(m: &Mat) -> Mat {
+    // Full rank and well conditioned (the usual case away from singularities): the
+    // pseudo-inverse is the inverse. Gauss-Jordan is far cheaper than the eigen route.
+    if let Some(i) = inv(m) {
+        let norm = |a: &Mat| a.d.iter().fold(0.0f64, |x, y| x.max(y.abs()));
+        if norm(m) * norm(&i) < 1e10 {
+            return i;
+        }
+    }
     let n = m.r;
     let mut a = m.clone();
     let mut v = Mat::eye(n);

@@ -66,15 +66,28 @@ pub fn run(
         });
     };
 
-    // Raw physics: mj_step with constant controls, expressed per control step (25 substeps).
+    // Raw physics: replay the controls the control loop produced, substep by substep, with
+    // plain mj_step: the same trajectory and contacts, without the controller. Expressed per
+    // control step (25 substeps).
     {
-        let (mut sim, _) = task.reset_with_controller(0, Some(&row))?;
-        let n = steps * SUBSTEPS;
-        let t = Instant::now();
-        for _ in 0..n {
-            sim.step();
+        let (mut sim, mut ctl) = task.reset_with_controller(0, Some(&row))?;
+        let mut recorded: Vec<Vec<f64>> = Vec::with_capacity(steps * SUBSTEPS);
+        for k in 0..steps {
+            ctl.step_observed(&mut sim, &actions[k % actions.len()], &mut |c| {
+                recorded.push(c.to_vec())
+            });
         }
-        let s = t.elapsed().as_secs_f64();
+        let n = steps * SUBSTEPS;
+        let mut s = f64::INFINITY;
+        for _ in 0..3 {
+            let (mut sim, _) = task.reset_with_controller(0, Some(&row))?;
+            let t = Instant::now();
+            for c in &recorded {
+                sim.ctrl_mut().copy_from_slice(c);
+                sim.step();
+            }
+            s = s.min(t.elapsed().as_secs_f64());
+        }
         push(
             "raw mj_step (physics limit)",
             steps as f64 / s,
@@ -83,35 +96,64 @@ pub fn run(
         push("raw mj_step", n as f64 / s, "mj_step/s");
     }
     // Control loop, no rendering.
-    let control = |steps: usize| -> Result<f64, EnvError> {
+    // Returns (wall steps/s, steps per CPU-second of this thread).
+    let control = |steps: usize| -> Result<(f64, f64), EnvError> {
         let (mut sim, mut ctl) = task.reset_with_controller(0, Some(&row))?;
         let t = Instant::now();
+        let c0 = thread_cpu_ns();
         for k in 0..steps {
             ctl.step(&mut sim, &actions[k % actions.len()]);
         }
-        Ok(steps as f64 / t.elapsed().as_secs_f64())
+        let cpu = (thread_cpu_ns().saturating_sub(c0)) as f64 * 1e-9;
+        Ok((
+            steps as f64 / t.elapsed().as_secs_f64(),
+            if cpu > 0.0 { steps as f64 / cpu } else { 0.0 },
+        ))
     };
+    // Best of three on this shared machine (as for the raw rate).
+    let (mut one, mut one_cpu) = (0.0f64, 0.0f64);
+    for _ in 0..3 {
+        let (w, c) = control(steps)?;
+        one = one.max(w);
+        one_cpu = one_cpu.max(c);
+    }
+    push("control, no rendering, 1 thread", one, "control steps/s");
     push(
-        "control, no rendering, 1 thread",
-        control(steps)?,
-        "control steps/s",
+        "control, no rendering, 1 thread, per CPU-second",
+        one_cpu,
+        "steps/cpu-s",
     );
     {
         let t = Instant::now();
-        let results: Vec<Result<f64, EnvError>> = std::thread::scope(|s| {
+        let results: Vec<Result<(f64, f64), EnvError>> = std::thread::scope(|s| {
             let hs: Vec<_> = (0..2).map(|_| s.spawn(|| control(steps))).collect();
             hs.into_iter()
-                .map(|h| h.join().unwrap_or(Ok(0.0)))
+                .map(|h| h.join().unwrap_or(Ok((0.0, 0.0))))
                 .collect()
         });
+        let mut cpu_rates = Vec::new();
         for r in results {
-            r?;
+            cpu_rates.push(r?.1);
         }
         push(
             "control, no rendering, 2 threads (aggregate)",
             2.0 * steps as f64 / t.elapsed().as_secs_f64(),
             "control steps/s",
         );
+        // Scaling the machine would give with two free cores: the sum of per-CPU-second rates.
+        let sum: f64 = cpu_rates.iter().sum();
+        push(
+            "control, 2 threads, sum of per-CPU-second rates",
+            sum,
+            "steps/cpu-s",
+        );
+        if one_cpu > 0.0 {
+            push(
+                "2-thread scaling on free cores (per-CPU-second)",
+                sum / one_cpu,
+                "x",
+            );
+        }
     }
     // With cameras.
     for (label, settings) in [
@@ -199,4 +241,13 @@ pub fn run(
         nq: task.model.nq(),
         figures,
     })
+}
+
+/// CPU time of the calling thread in nanoseconds (Linux `/proc/thread-self/schedstat`), 0 if
+/// unavailable.
+fn thread_cpu_ns() -> u64 {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|s| s.split_whitespace().next().and_then(|t| t.parse().ok()))
+        .unwrap_or(0)
 }

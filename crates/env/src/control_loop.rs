@@ -141,6 +141,17 @@ impl Controller {
 
     /// One 20 Hz control step of a 7-D action (translation, axis-angle, gripper).
     pub fn step(&mut self, sim: &mut Sim, action: &[f64; 7]) {
+        self.step_observed(sim, action, &mut |_| {});
+    }
+
+    /// Like [`Controller::step`], calling `on_substep` with the controls of every substep just
+    /// before the physics advances (for recording or replay).
+    pub fn step_observed(
+        &mut self,
+        sim: &mut Sim,
+        action: &[f64; 7],
+        on_substep: &mut dyn FnMut(&[f64]),
+    ) {
         for k in 0..SUBSTEPS {
             // robosuite runs mj_forward, computes the controls, then mj_step (which repeats the
             // forward pass). mj_step1 / controls / mj_step2 gives the same result with one pass:
@@ -174,6 +185,7 @@ impl Controller {
             }
             ctrl[self.ids.grip_act[0]] = g[0];
             ctrl[self.ids.grip_act[1]] = g[1];
+            on_substep(sim.ctrl());
             sim.step2();
         }
     }
