@@ -264,7 +264,7 @@ fn run(dir: &Path) -> Tally {
     for f in t.reset_over.iter().take(20) {
         eprintln!("  reset: {f}");
     }
-    for f in t.act_over.iter().take(20) {
+    for f in t.act_over.iter().take(200) {
         eprintln!("  over: {f}");
     }
     for f in t.failures.iter().take(40) {
