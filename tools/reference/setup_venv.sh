@@ -7,7 +7,7 @@
 set -euo pipefail
 CEREBRA_HOME=${CEREBRA_HOME:-$HOME/.cache/cerebra}
 REF=${CEREBRA_REF:-$HOME/.cache/cerebra-ref}
-WHEELS=${CEREBRA_WHEELS:-/tmp/wheels}
+WHEELS=${CEREBRA_WHEELS:-/tmp/wheels}   # optional local wheelhouse; else the package registry
 VENV=$REF/venv
 PY=${PYTHON:-python3.11}
 mkdir -p "$REF"
@@ -22,7 +22,11 @@ P=$VENV/bin/pip
   "gymnasium==0.29.1" "easydict==1.13" "future==1.0.0" "cloudpickle==3.0.0" \
   "matplotlib==3.8.4"
 # robosuite and LIBERO themselves, without their (heavy, unused) dependency lists.
-"$P" install --quiet --no-deps --no-index --find-links "$WHEELS" "robosuite==1.4.1" "hf-libero==0.1.4"
+if [ -d "$WHEELS" ] && ls "$WHEELS"/robosuite-1.4.1-*.whl "$WHEELS"/hf_libero-0.1.4-*.whl >/dev/null 2>&1; then
+  "$P" install --quiet --no-deps --no-index --find-links "$WHEELS" "robosuite==1.4.1" "hf-libero==0.1.4"
+else
+  "$P" install --quiet --no-deps "robosuite==1.4.1" "hf-libero==0.1.4"
+fi
 SITE=$("$VENV/bin/python" -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')
 ln -sfn "$CEREBRA_HOME/libero/assets" "$SITE/libero/libero/assets"
 # LIBERO asks interactively for a config on first import; write one.
