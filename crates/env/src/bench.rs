@@ -48,11 +48,13 @@ fn fixed_actions() -> Vec<[f64; 7]> {
 }
 
 /// Runs the benchmark on `bddl` with its `.pruned_init` row 0, `steps` control steps each.
+/// With `control_only`, only the raw physics and control-loop figures (no cameras, no resets).
 pub fn run(
     bddl: &Path,
     init: &Path,
     assets: &AssetPaths,
     steps: usize,
+    control_only: bool,
 ) -> Result<SimBench, EnvError> {
     let task = Task::load(bddl, assets)?;
     let row = init_row(init, 0)?;
@@ -95,20 +97,13 @@ pub fn run(
         );
         push("raw mj_step", n as f64 / s, "mj_step/s");
     }
-    // Control loop, no rendering.
+    // Control loop, no rendering. Resets stay outside every timed window: a fresh reset
+    // (fixture placement, model copy, new data) costs about half as much as 400 control steps.
     // Returns (wall steps/s, steps per CPU-second of this thread).
     let control = |steps: usize| -> Result<(f64, f64), EnvError> {
         let (mut sim, mut ctl) = task.reset_with_controller(0, Some(&row))?;
-        let t = Instant::now();
-        let c0 = thread_cpu_ns();
-        for k in 0..steps {
-            ctl.step(&mut sim, &actions[k % actions.len()]);
-        }
-        let cpu = (thread_cpu_ns().saturating_sub(c0)) as f64 * 1e-9;
-        Ok((
-            steps as f64 / t.elapsed().as_secs_f64(),
-            if cpu > 0.0 { steps as f64 / cpu } else { 0.0 },
-        ))
+        let run = timed_steps(&mut sim, &mut ctl, &actions, steps);
+        Ok((steps as f64 / run.wall(), run.per_cpu_second(steps)))
     };
     // Best of three on this shared machine (as for the raw rate).
     let (mut one, mut one_cpu) = (0.0f64, 0.0f64);
@@ -124,24 +119,68 @@ pub fn run(
         "steps/cpu-s",
     );
     {
-        let t = Instant::now();
-        let results: Vec<Result<(f64, f64), EnvError>> = std::thread::scope(|s| {
-            let hs: Vec<_> = (0..2).map(|_| s.spawn(|| control(steps))).collect();
-            hs.into_iter()
-                .map(|h| h.join().unwrap_or(Ok((0.0, 0.0))))
-                .collect()
-        });
-        let mut cpu_rates = Vec::new();
-        for r in results {
-            cpu_rates.push(r?.1);
+        // Two workers, each with its own data (and its own model copy, from the fixture
+        // placement). Each resets first; a barrier starts both timed loops together, and the
+        // wall clock runs from the earlier start to the later end. Best of three.
+        let (mut agg, mut sum) = (0.0f64, 0.0f64);
+        // Where the off-CPU time of the best run went: waiting for a core (other load on the
+        // machine) or blocked (locks, I/O, page faults).
+        let (mut waiting, mut blocked) = (0.0f64, 0.0f64);
+        for _ in 0..3 {
+            let barrier = std::sync::Barrier::new(2);
+            let runs: Vec<Result<Run, EnvError>> = std::thread::scope(|s| {
+                let hs: Vec<_> = (0..2)
+                    .map(|_| {
+                        s.spawn(|| {
+                            let ready = task.reset_with_controller(0, Some(&row));
+                            // Wait even on error, or the other worker would wait forever.
+                            barrier.wait();
+                            let (mut sim, mut ctl) = ready?;
+                            Ok(timed_steps(&mut sim, &mut ctl, &actions, steps))
+                        })
+                    })
+                    .collect();
+                hs.into_iter()
+                    .map(|h| h.join().unwrap_or(Err(EnvError::Worker)))
+                    .collect()
+            });
+            let runs = runs.into_iter().collect::<Result<Vec<Run>, EnvError>>()?;
+            let (Some(t0), Some(t1)) = (
+                runs.iter().map(|r| r.start).min(),
+                runs.iter().map(|r| r.end).max(),
+            ) else {
+                continue;
+            };
+            let wall = (t1 - t0).as_secs_f64();
+            let rate = 2.0 * steps as f64 / wall;
+            if rate > agg {
+                agg = rate;
+                let cpu: f64 = runs.iter().map(|r| r.cpu).sum();
+                let wait: f64 = runs.iter().map(|r| r.wait).sum();
+                waiting = wait / (2.0 * wall);
+                blocked = (1.0 - (cpu + wait) / (2.0 * wall)).max(0.0);
+            }
+            sum = sum.max(runs.iter().map(|r| r.per_cpu_second(steps)).sum());
         }
         push(
             "control, no rendering, 2 threads (aggregate)",
-            2.0 * steps as f64 / t.elapsed().as_secs_f64(),
+            agg,
             "control steps/s",
         );
+        if one > 0.0 {
+            push("2-thread scaling (wall clock)", agg / one, "x");
+        }
+        push(
+            "2 threads, share of wall time waiting for a core",
+            100.0 * waiting,
+            "%",
+        );
+        push(
+            "2 threads, share of wall time blocked (locks, I/O)",
+            100.0 * blocked,
+            "%",
+        );
         // Scaling the machine would give with two free cores: the sum of per-CPU-second rates.
-        let sum: f64 = cpu_rates.iter().sum();
         push(
             "control, 2 threads, sum of per-CPU-second rates",
             sum,
@@ -154,6 +193,13 @@ pub fn run(
                 "x",
             );
         }
+    }
+    if control_only {
+        return Ok(SimBench {
+            task: task_name(bddl),
+            nq: task.model.nq(),
+            figures,
+        });
     }
     // With cameras.
     for (label, settings) in [
@@ -233,21 +279,68 @@ pub fn run(
         );
     }
     Ok(SimBench {
-        task: bddl
-            .file_stem()
-            .and_then(|s| s.to_str())
-            .unwrap_or("")
-            .to_string(),
+        task: task_name(bddl),
         nq: task.model.nq(),
         figures,
     })
 }
 
-/// CPU time of the calling thread in nanoseconds (Linux `/proc/thread-self/schedstat`), 0 if
-/// unavailable.
-fn thread_cpu_ns() -> u64 {
-    std::fs::read_to_string("/proc/thread-self/schedstat")
-        .ok()
-        .and_then(|s| s.split_whitespace().next().and_then(|t| t.parse().ok()))
-        .unwrap_or(0)
+fn task_name(bddl: &Path) -> String {
+    bddl.file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("")
+        .to_string()
+}
+
+/// One timed run of the control loop.
+struct Run {
+    start: Instant,
+    end: Instant,
+    /// CPU seconds of the running thread.
+    cpu: f64,
+    /// Seconds it was runnable but waited for a core.
+    wait: f64,
+}
+
+impl Run {
+    fn wall(&self) -> f64 {
+        (self.end - self.start).as_secs_f64()
+    }
+
+    fn per_cpu_second(&self, steps: usize) -> f64 {
+        if self.cpu > 0.0 {
+            steps as f64 / self.cpu
+        } else {
+            0.0
+        }
+    }
+}
+
+/// `steps` control steps of the fixed action cycle, timed (wall and thread CPU).
+fn timed_steps(
+    sim: &mut cerebra_sim::Sim,
+    ctl: &mut crate::Controller,
+    actions: &[[f64; 7]],
+    steps: usize,
+) -> Run {
+    let start = Instant::now();
+    let (c0, w0) = thread_sched_ns();
+    for k in 0..steps {
+        ctl.step(sim, &actions[k % actions.len()]);
+    }
+    let (c1, w1) = thread_sched_ns();
+    Run {
+        start,
+        end: Instant::now(),
+        cpu: c1.saturating_sub(c0) as f64 * 1e-9,
+        wait: w1.saturating_sub(w0) as f64 * 1e-9,
+    }
+}
+
+/// CPU time and run-queue wait (runnable, but another task held the core) of the calling
+/// thread in nanoseconds (Linux `/proc/thread-self/schedstat`), zeros if unavailable.
+fn thread_sched_ns() -> (u64, u64) {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").unwrap_or_default();
+    let mut it = text.split_whitespace().map(|t| t.parse().unwrap_or(0));
+    (it.next().unwrap_or(0), it.next().unwrap_or(0))
 }

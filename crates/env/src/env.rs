@@ -33,6 +33,9 @@ pub enum EnvError {
     /// A predicate names something the scene lacks.
     #[error("goal atom {0:?} names an unknown object or region")]
     Atom(String),
+    /// A benchmark worker thread panicked.
+    #[error("a benchmark worker thread panicked")]
+    Worker,
 }
 
 /// A composed and compiled task.

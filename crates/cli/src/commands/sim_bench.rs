@@ -19,6 +19,10 @@ pub struct Args {
     /// Control steps per measurement without rendering.
     #[arg(long, default_value_t = 400)]
     steps: usize,
+    /// Only the raw physics and control-loop figures (no cameras, no resets): seconds, not
+    /// minutes, for repeated scaling checks.
+    #[arg(long)]
+    control_only: bool,
     /// JSON from `tools/reference/bench.py` (LIBERO's figures) to print ratios against.
     #[arg(long)]
     reference: Option<PathBuf>,
@@ -46,9 +50,14 @@ pub fn run(args: Args) -> anyhow::Result<Status> {
             .join(suite)
             .join(format!("{stem}.pruned_init"))
     });
-    let report =
-        cerebra_env::bench::run(&bddl, &init, &AssetPaths::under(&home), args.steps.max(10))
-            .with_context(|| format!("benchmark of {} failed", bddl.display()))?;
+    let report = cerebra_env::bench::run(
+        &bddl,
+        &init,
+        &AssetPaths::under(&home),
+        args.steps.max(10),
+        args.control_only,
+    )
+    .with_context(|| format!("benchmark of {} failed", bddl.display()))?;
     let reference: Option<serde_json::Value> = match &args.reference {
         Some(p) => Some(serde_json::from_str(
             &std::fs::read_to_string(p)
