@@ -138,9 +138,16 @@ def dump_one(bddl, suite, row, actions, args):
             env.env.sim.forward()
             env.env._get_observations(force_update=True)
         rec["render_ms_per_step_two_cameras"] = (time.time() - t1) / n * 1e3
+    obs = None
     for a in actions:
-        env.step(np.asarray(a, dtype=np.float64))
+        obs, _, _, _ = env.step(np.asarray(a, dtype=np.float64))
     rec["after_actions"] = measure(env, names)
+    # What step() returned: LIBERO samples observables on a timer, so these need not be the
+    # final sim state (libero-platform.md 6.2).
+    keys = ["robot0_eef_pos", "robot0_eef_quat", "robot0_gripper_qpos", "robot0_joint_pos"]
+    for n in e.objects_dict.keys():
+        keys += [n + "_pos", n + "_quat"]
+    rec["obs_after_actions"] = {k: r(obs[k]) for k in keys if obs is not None and k in obs}
     rec["n_actions"] = len(actions)
     if args.xml:
         with open(os.path.join(args.out, f"{suite}__{task}.xml"), "w") as f:

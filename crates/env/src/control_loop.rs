@@ -152,6 +152,29 @@ impl Controller {
         action: &[f64; 7],
         on_substep: &mut dyn FnMut(&[f64]),
     ) {
+        self.run_substeps(sim, action, on_substep, &mut |_, _| {});
+    }
+
+    /// Like [`Controller::step`], calling `after_substep(k, sim)` once substep `k` (0-based) has
+    /// integrated. As MuJoCo's `mj_step` leaves it, `sim`'s qpos and qvel are then the new
+    /// ones while kinematic quantities (body and site poses, what a camera sees) are still
+    /// those of the substep's start: this is where robosuite's observables sample.
+    pub fn step_sampled(
+        &mut self,
+        sim: &mut Sim,
+        action: &[f64; 7],
+        after_substep: &mut dyn FnMut(usize, &mut Sim),
+    ) {
+        self.run_substeps(sim, action, &mut |_| {}, after_substep);
+    }
+
+    fn run_substeps(
+        &mut self,
+        sim: &mut Sim,
+        action: &[f64; 7],
+        on_substep: &mut dyn FnMut(&[f64]),
+        after_substep: &mut dyn FnMut(usize, &mut Sim),
+    ) {
         for k in 0..SUBSTEPS {
             // robosuite runs mj_forward, computes the controls, then mj_step (which repeats the
             // forward pass). mj_step1 / controls / mj_step2 gives the same result with one pass:
@@ -175,9 +198,6 @@ impl Controller {
             }
             let tau = self.osc.torques(&st, &self.ids.lo, &self.ids.hi);
             self.new_update = true;
-            if std::env::var_os("CEREBRA_TRACE_OSC").is_some() {
-                eprintln!("sub {:?} {:?} {:?}", &tau[..3], st.ee_pos, &st.qd[..2]);
-            }
             let g = self.gripper.step(action[6], self.ids.grip_ranges);
             let ctrl = sim.ctrl_mut();
             for i in 0..7 {
@@ -187,6 +207,7 @@ impl Controller {
             ctrl[self.ids.grip_act[1]] = g[1];
             on_substep(sim.ctrl());
             sim.step2();
+            after_substep(k, sim);
         }
     }
 }

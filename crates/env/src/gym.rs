@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 
 use cerebra_sim::{ObjKind, RenderSettings, Renderer, Sim};
 
-use crate::{Controller, EnvError, GoalValue, Task, body_of};
+use crate::{Controller, EnvError, GoalValue, SUBSTEPS, Task, body_of};
 
 /// Environment settings.
 #[derive(Debug, Clone, PartialEq)]
@@ -22,6 +22,29 @@ pub struct EnvConfig {
     pub opengl_rows: bool,
     /// Episode length; `step` after it is an error (LIBERO: 1000).
     pub horizon: usize,
+    /// When within a step the observation is taken (default: LIBERO's timing).
+    pub observation: ObsTiming,
+}
+
+/// When [`Env::step`] samples its observation.
+///
+/// robosuite's observables sample on a timer of one control period (0.05 s) advanced by every
+/// 2 ms substep and by every forced update, which `reset()` and `set_init_state()` each do.
+/// After `reset()` alone the sample falls after substep 25 of 25; after `reset()` +
+/// `set_init_state()` (the benchmark flow) after substep 24; each further state load moves it
+/// one substep earlier. The sample is read straight after `mj_step`, so joint positions and
+/// velocities are the integrated ones while body and site poses (eef pose, object poses,
+/// images) are those of that substep's start. LIBERO's datasets, and policies trained on them,
+/// see exactly this.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ObsTiming {
+    /// LIBERO's: sampled after the substep robosuite's timer picks, read as `mj_step` leaves
+    /// the data.
+    #[default]
+    Libero,
+    /// After the last substep, with kinematics recomputed for the final state (`mj_forward`):
+    /// every key describes the state the next step starts from.
+    EndOfStep,
 }
 
 impl Default for EnvConfig {
@@ -33,6 +56,7 @@ impl Default for EnvConfig {
             render: RenderSettings::fast(),
             opengl_rows: true,
             horizon: 1000,
+            observation: ObsTiming::Libero,
         }
     }
 }
@@ -82,6 +106,8 @@ pub struct Env {
     renderers: Vec<(usize, Renderer)>,
     steps: usize,
     last_draws: Option<(u32, cerebra_scene::placement::ResetDraws)>,
+    /// The 1-based substep whose end [`ObsTiming::Libero`] samples at (robosuite's timer phase).
+    sample_substep: usize,
 }
 
 impl std::fmt::Debug for Env {
@@ -103,6 +129,7 @@ impl Env {
             renderers: Vec::new(),
             steps: 0,
             last_draws: None,
+            sample_substep: SUBSTEPS,
         }
     }
 
@@ -142,6 +169,12 @@ impl Env {
             }
         }
         self.steps = 0;
+        // reset()'s forced observable update leaves the timer phase at the period's end; the
+        // forced update of set_init_state() moves it one substep on.
+        self.sample_substep = SUBSTEPS;
+        if init_state.is_some() {
+            self.sample_substep = SUBSTEPS - 1;
+        }
         if self.renderers.is_empty() {
             for name in self.config.cameras.clone() {
                 let cam = self.task.model.require(ObjKind::Camera, &name)?;
@@ -166,10 +199,29 @@ impl Env {
         let (Some(sim), Some(ctl)) = (self.sim.as_mut(), self.ctl.as_mut()) else {
             return Err(EnvError::NotReset);
         };
-        ctl.step(sim, &action);
+        let mut sampled = None;
+        match self.config.observation {
+            ObsTiming::Libero => {
+                let at = self.sample_substep - 1;
+                let (task, config, renderers) = (&self.task, &self.config, &mut self.renderers);
+                ctl.step_sampled(sim, &action, &mut |k, sim| {
+                    if k == at {
+                        sampled = Some(observe(task, config, renderers, sim));
+                    }
+                });
+            }
+            ObsTiming::EndOfStep => ctl.step(sim, &action),
+        }
         self.steps += 1;
+        // LIBERO checks success on the data as the last mj_step leaves it.
         let info = self.task.evaluate_goal(sim)?;
-        let obs = self.observe()?;
+        let obs = match sampled {
+            Some(obs) => obs?,
+            None => {
+                sim.forward();
+                self.observe()?
+            }
+        };
         Ok(StepResult {
             obs,
             terminated: info.success,
@@ -184,11 +236,18 @@ impl Env {
     }
 
     /// Loads `[time, qpos…, qvel…]` (LIBERO's `set_init_state`; the controller is untouched).
+    /// Like LIBERO's forced observable update, this moves [`ObsTiming::Libero`]'s sample one
+    /// substep earlier.
     pub fn set_flat_state(&mut self, state: &[f64]) -> Result<Observation, EnvError> {
         self.sim
             .as_mut()
             .ok_or(EnvError::NotReset)?
             .set_flat_state(state)?;
+        self.sample_substep = if self.sample_substep > 1 {
+            self.sample_substep - 1
+        } else {
+            SUBSTEPS
+        };
         self.observe()
     }
 
@@ -199,6 +258,18 @@ impl Env {
 
     fn observe(&mut self) -> Result<Observation, EnvError> {
         let sim = self.sim.as_mut().ok_or(EnvError::NotReset)?;
+        observe(&self.task, &self.config, &mut self.renderers, sim)
+    }
+}
+
+/// LIBERO's observation keys, read from `sim` as it stands (no forward pass).
+fn observe(
+    task: &Task,
+    config: &EnvConfig,
+    renderers: &mut [(usize, Renderer)],
+    sim: &mut Sim,
+) -> Result<Observation, EnvError> {
+    {
         let mut obs = Observation::default();
         let q = sim.qpos().to_vec();
         let v = sim.qvel().to_vec();
@@ -227,7 +298,7 @@ impl Env {
             .insert("robot0_gripper_qpos".into(), q[7..9].to_vec());
         obs.vectors
             .insert("robot0_gripper_qvel".into(), v[7..9].to_vec());
-        for o in self.task.scene.movables() {
+        for o in task.scene.movables() {
             if let Some(b) = body_of(sim, &o.name) {
                 let p = sim.xpos(b).unwrap_or_default();
                 let w = sim.xquat(b).unwrap_or_default();
@@ -236,12 +307,12 @@ impl Env {
                     .insert(format!("{}_quat", o.name), vec![w[1], w[2], w[3], w[0]]);
             }
         }
-        let markers = crate::visual_markers(&self.task, sim);
-        for (cam, r) in &mut self.renderers {
+        let markers = crate::visual_markers(task, sim);
+        for (cam, r) in renderers.iter_mut() {
             r.render_with_markers(sim, *cam, &markers)?;
             let mut rgb = r.rgb().to_vec();
-            let mut depth = self.config.depth.then(|| r.depth().to_vec());
-            if self.config.opengl_rows {
+            let mut depth = config.depth.then(|| r.depth().to_vec());
+            if config.opengl_rows {
                 cerebra_sim::flip_rows(&mut rgb, r.width() * 3);
                 if let Some(d) = depth.as_mut() {
                     cerebra_sim::flip_rows(d, r.width());
