@@ -182,6 +182,15 @@ impl Renderer {
         })
     }
 
+    /// Writes the last depth image as a 16-bit grey PNG, normalised to its own nearest and
+    /// farthest pixel (black = nearest); returns that range in metres. Needs depth enabled.
+    pub fn save_depth_png(&self, path: &std::path::Path) -> Result<(f32, f32), SimError> {
+        self.inner.save_depth(path, true).map_err(|e| SimError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })
+    }
+
     /// The last depth image in metres, `height × width`, top row first (empty if depth is off).
     pub fn depth(&self) -> &[f32] {
         self.inner.depth_flat().unwrap_or(&[])

@@ -57,6 +57,10 @@ pub enum Cmd {
         /// Output PNG.
         #[arg(short, long)]
         output: PathBuf,
+        /// Also write the depth image beside it (`NAME_depth.png`, 16-bit grey, normalised to
+        /// the frame's nearest and farthest pixel).
+        #[arg(long)]
+        depth: bool,
     },
     /// Print the composed MJCF.
     ExportMjcf {
@@ -163,6 +167,7 @@ pub fn run(_global: &Global, cmd: Cmd) -> anyhow::Result<Status> {
             size,
             libero_quality,
             output,
+            depth,
         } => {
             let task = load(&bddl)?;
             let mut sim = state(&task, &bddl, &s)?;
@@ -172,10 +177,22 @@ pub fn run(_global: &Global, cmd: Cmd) -> anyhow::Result<Status> {
             } else {
                 RenderSettings::fast()
             };
-            let mut r = Renderer::new(sim.model(), size, size, settings, false)?;
+            let mut r = Renderer::new(sim.model(), size, size, settings, depth)?;
             let markers = cerebra_env::visual_markers(&task, &sim);
             r.render_with_markers(&mut sim, cam, &markers)?;
             r.save_png(&output)?;
+            if depth {
+                let stem = output
+                    .file_stem()
+                    .and_then(|s| s.to_str())
+                    .unwrap_or("image");
+                let path = output.with_file_name(format!("{stem}_depth.png"));
+                let (near, far) = r.save_depth_png(&path)?;
+                eprintln!(
+                    "depth: {} ({near:.3} m black to {far:.3} m white)",
+                    path.display()
+                );
+            }
             Ok(Status::Success)
         }
         Cmd::ExportMjcf { bddl } => {
