@@ -50,6 +50,7 @@ pub fn run(args: Args) -> anyhow::Result<Status> {
             .join(suite)
             .join(format!("{stem}.pruned_init"))
     });
+    let load_before = loadavg();
     let report = cerebra_env::bench::run(
         &bddl,
         &init,
@@ -106,6 +107,8 @@ pub fn run(args: Args) -> anyhow::Result<Status> {
     let value = serde_json::json!({
         "schema": "cerebra.bench/1", "backend": "physical", "task": report.task, "nq": report.nq,
         "mujoco": cerebra_sim::mujoco_version(), "figures": rows,
+        "machine": machine(), "commit": commit(),
+        "load_average_before": load_before, "load_average_after": loadavg(),
     });
     match args.output_format {
         OutputFormat::Json => print_json(&value)?,
@@ -138,8 +141,52 @@ pub fn run(args: Args) -> anyhow::Result<Status> {
                     f(&r["fraction_of_physics_limit"], 2)
                 );
             }
+            t += &format!(
+                "machine: {}; commit {}; load average {} before, {} after\n",
+                value["machine"].as_str().unwrap_or(""),
+                value["commit"].as_str().unwrap_or("unknown"),
+                value["load_average_before"],
+                value["load_average_after"]
+            );
             print_stdout(&t)?;
         }
     }
     Ok(Status::Success)
+}
+
+/// The 1-minute load average (other work on the machine bounds the 2-thread figure).
+fn loadavg() -> Option<f64> {
+    std::fs::read_to_string("/proc/loadavg")
+        .ok()?
+        .split_whitespace()
+        .next()?
+        .parse()
+        .ok()
+}
+
+/// Host name, CPU model and logical CPU count.
+fn machine() -> String {
+    let host = std::fs::read_to_string("/etc/hostname").unwrap_or_default();
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|t| {
+            t.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split(':').nth(1))
+                .map(|m| m.trim().to_string())
+        })
+        .unwrap_or_default();
+    let n = std::thread::available_parallelism().map_or(0, |n| n.get());
+    format!("{}, {cpu}, {n} CPUs", host.trim())
+}
+
+/// The checked-out commit, when run inside the repository.
+fn commit() -> Option<String> {
+    let out = std::process::Command::new("git")
+        .args(["rev-parse", "--short", "HEAD"])
+        .output()
+        .ok()?;
+    out.status
+        .success()
+        .then(|| String::from_utf8_lossy(&out.stdout).trim().to_string())
 }
