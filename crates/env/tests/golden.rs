@@ -2,6 +2,11 @@
 //! `tools/reference/dump.py` from robosuite 1.4.1 + hf-libero 0.1.4 (MuJoCo 3.2.7) after
 //! `seed(0)`, `reset()`, `set_init_state(row)`. Set `CEREBRA_REF_DUMPS` to a folder of such
 //! dumps to compare all of them (the test prints the agreement figures).
+//!
+//! `*.mj317.json` are the same dumps made with LIBERO running on MuJoCo 3.17.0, Cerebra's own
+//! version (`tools/reference/libero_on_mujoco317.py`), for rows that diverge against 3.2.7. They
+//! must agree within the usual tolerances with no `KNOWN_DIVERGENT` exemption: the divergence is
+//! the MuJoCo version, not Cerebra.
 
 use std::path::{Path, PathBuf};
 
@@ -62,6 +67,7 @@ struct Tally {
     reset_max_err: f64,
     reset_over: Vec<String>,
     failures: Vec<String>,
+    mj317_states: usize,
 }
 
 fn arr(v: &Value) -> Vec<f64> {
@@ -204,12 +210,16 @@ fn compare(path: &Path, home: &Path, t: &mut Tally) {
             }
         }
     }
-    let known = KNOWN_DIVERGENT
-        .iter()
-        .any(|(k, r, _)| *k == task && *r == row);
+    let mj317 = path.to_string_lossy().ends_with(".mj317.json");
+    t.mj317_states += mj317 as usize;
+    let known = !mj317
+        && KNOWN_DIVERGENT
+            .iter()
+            .any(|(k, r, _)| *k == task && *r == row);
     if eef > 1e-3 || (worst > 5e-3 && !known) {
+        let tag = if mj317 { " (LIBERO on MuJoCo 3.17)" } else { "" };
         t.act_over.push(format!(
-            "{task} row {row}: eef {eef:.2e} m, worst object {worst_name} {worst:.2e} m"
+            "{task} row {row}{tag}: eef {eef:.2e} m, worst object {worst_name} {worst:.2e} m"
         ));
     }
     for (mine, theirs) in q
@@ -277,7 +287,7 @@ fn run(dir: &Path) -> Tally {
 fn committed_golden_states_match_libero() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden");
     let t = run(&dir);
-    assert!(t.states > 0);
+    assert!(t.states > 0 && t.mj317_states > 0);
     assert!(t.failures.is_empty(), "{} disagreements", t.failures.len());
     assert!(
         t.act_eef_max < 1e-3,
