@@ -1,6 +1,7 @@
 //! BDDL problem + LIBERO assets → MJCF text, with LIBERO's merge, naming and qpos layout.
 //!
-//! - [`TaskSpec`] reads what scene building needs from a BDDL file.
+//! - [`TaskSpec`] is the flat view of a BDDL problem that scene building needs, read with
+//!   `cerebra-bddl` (the one BDDL parser of the workspace).
 //! - [`compose`] / [`Scene::from_bddl_file`] build the MJCF the way robosuite 1.4 and LIBERO
 //!   merge arena, robot, gripper, mount, objects and fixtures.
 //! - [`init_file`] reads LIBERO's `.init` / `.pruned_init` files without Python.

@@ -1,8 +1,7 @@
 //! The parts of a LIBERO BDDL problem that scene building needs.
 //!
-//! This is a small reader of LIBERO's BDDL with LIBERO's own semantics (the file is
-//! lower-cased, `;` starts a comment, clause order does not matter). The full parser with
-//! spans and diagnostics is `cerebra-bddl`; this reader only feeds the MJCF builder.
+//! The file is read by `cerebra-bddl` (the project's one BDDL parser); [`TaskSpec`] is the
+//! flat, lower-cased view of it that the MJCF builder, the samplers and the predicates use.
 
 use crate::SceneError;
 
@@ -47,237 +46,67 @@ pub struct TaskSpec {
     pub goal: Vec<Vec<String>>,
 }
 
-#[derive(Debug, Clone)]
-enum Sx {
-    Atom(String),
-    List(Vec<Sx>),
-}
-
-impl Sx {
-    fn atom(&self) -> Option<&str> {
-        match self {
-            Sx::Atom(a) => Some(a),
-            Sx::List(_) => None,
-        }
-    }
-    fn list(&self) -> &[Sx] {
-        match self {
-            Sx::List(l) => l,
-            Sx::Atom(_) => &[],
-        }
-    }
-}
-
-fn tokenize(src: &str) -> Vec<String> {
-    let mut toks = Vec::new();
-    for line in src.lines() {
-        let line = line.split(';').next().unwrap_or("").to_lowercase();
-        let mut cur = String::new();
-        for ch in line.chars() {
-            if ch == '(' || ch == ')' || ch.is_whitespace() {
-                if !cur.is_empty() {
-                    toks.push(std::mem::take(&mut cur));
-                }
-                if !ch.is_whitespace() {
-                    toks.push(ch.to_string());
-                }
-            } else {
-                cur.push(ch);
-            }
-        }
-        if !cur.is_empty() {
-            toks.push(cur);
-        }
-    }
-    toks
-}
-
-fn build(toks: &[String], i: &mut usize, origin: &str) -> Result<Sx, SceneError> {
-    let bad = |m: &str| SceneError::Bddl {
-        path: origin.to_string(),
-        message: m.to_string(),
-    };
-    let t = toks.get(*i).ok_or_else(|| bad("unexpected end of file"))?;
-    *i += 1;
-    if t == "(" {
-        let mut items = Vec::new();
-        loop {
-            match toks.get(*i).map(String::as_str) {
-                None => return Err(bad("unbalanced parentheses")),
-                Some(")") => {
-                    *i += 1;
-                    return Ok(Sx::List(items));
-                }
-                Some(_) => items.push(build(toks, i, origin)?),
-            }
-        }
-    } else if t == ")" {
-        Err(bad("unexpected ')'"))
-    } else {
-        Ok(Sx::Atom(t.clone()))
-    }
-}
-
-fn eval_number(s: &str) -> Option<f64> {
-    // LIBERO evaluates these tokens with Python's eval and `pi` defined.
-    let s = s.trim();
-    if let Ok(v) = s.parse::<f64>() {
-        return Some(v);
-    }
-    let pi = std::f64::consts::PI;
-    if s == "pi" {
-        return Some(pi);
-    }
-    if s == "-pi" {
-        return Some(-pi);
-    }
-    if let Some((a, b)) = s.split_once('/') {
-        return Some(eval_number(a)? / eval_number(b)?);
-    }
-    if let Some((a, b)) = s.split_once('*') {
-        return Some(eval_number(a)? * eval_number(b)?);
-    }
-    None
-}
-
-fn typed_list(items: &[Sx], default: &str) -> Vec<(String, String)> {
-    let mut out = Vec::new();
-    let mut pending: Vec<String> = Vec::new();
-    let mut k = 0;
-    while k < items.len() {
-        let a = items[k].atom().unwrap_or("");
-        if a == "-" {
-            let cat = items.get(k + 1).and_then(Sx::atom).unwrap_or(default);
-            for n in pending.drain(..) {
-                out.push((n, cat.to_string()));
-            }
-            k += 2;
-        } else {
-            pending.push(a.to_string());
-            k += 1;
-        }
-    }
-    for n in pending {
-        out.push((n, default.to_string()));
-    }
-    out
-}
-
-fn atoms(items: &[Sx]) -> Vec<Vec<String>> {
-    items
-        .iter()
-        .map(|a| {
-            a.list()
-                .iter()
-                .filter_map(|x| x.atom().map(str::to_string))
-                .collect()
-        })
-        .collect()
-}
-
 impl TaskSpec {
-    /// Reads a BDDL problem from text; `origin` names it in errors.
+    /// Reads a BDDL problem from text with `cerebra-bddl`'s parser; `origin` names it in
+    /// errors (rendered with line, column and hint).
     pub fn parse(src: &str, origin: &str) -> Result<TaskSpec, SceneError> {
-        let toks = tokenize(src);
-        let mut i = 0;
-        let top = build(&toks, &mut i, origin)?;
-        let bad = |m: String| SceneError::Bddl {
+        let problem = cerebra_bddl::parse(src).map_err(|e| SceneError::Bddl {
             path: origin.to_string(),
-            message: m,
+            message: e.to_diagnostic().render(origin, Some(src)),
+        })?;
+        Ok(TaskSpec::from_problem(&problem))
+    }
+
+    /// The scene builder's view of a parsed problem: lower-cased names (LIBERO's), untyped
+    /// instances under `fixture` / `object`, a missing yaw range as `(0 0)` and a missing
+    /// colour as `(0 0 1 0)`, as LIBERO reads them.
+    pub fn from_problem(problem: &cerebra_bddl::Problem) -> TaskSpec {
+        let pairs = |it: &mut dyn Iterator<Item = cerebra_bddl::Instance<'_>>| {
+            it.map(|i| (i.name.name.clone(), i.category.to_string()))
+                .collect::<Vec<_>>()
         };
-        let items = top.list();
-        if items.first().and_then(Sx::atom) != Some("define") {
-            return Err(bad("top level must be (define …)".into()));
-        }
-        let mut spec = TaskSpec::default();
-        for clause in &items[1..] {
-            let l = clause.list();
-            let Some(head) = l.first().and_then(Sx::atom) else {
-                continue;
-            };
-            match head {
-                "problem" => {
-                    spec.problem = l.get(1).and_then(Sx::atom).unwrap_or("").to_string();
-                }
-                ":language" => {
-                    spec.language = l[1..]
+        let atom = |a: &cerebra_bddl::Atom| -> Vec<String> {
+            std::iter::once(a.predicate.name.clone())
+                .chain(a.args.iter().map(|x| x.name.clone()))
+                .collect()
+        };
+        TaskSpec {
+            problem: problem.name.name.clone(),
+            language: problem.language_instruction(),
+            regions: problem
+                .regions
+                .iter()
+                .map(|r| RegionSpec {
+                    name: r.name.name.clone(),
+                    target: r.target.name.clone(),
+                    ranges: r
+                        .ranges
                         .iter()
-                        .filter_map(Sx::atom)
-                        .collect::<Vec<_>>()
-                        .join(" ");
-                }
-                ":fixtures" => spec.fixtures = typed_list(&l[1..], "fixture"),
-                ":objects" => spec.objects = typed_list(&l[1..], "object"),
-                ":init" => spec.init = atoms(&l[1..]),
-                ":goal" => {
-                    let g = l.get(1).map(Sx::list).unwrap_or(&[]);
-                    if g.first().and_then(Sx::atom) == Some("and") {
-                        spec.goal = atoms(&g[1..]);
-                    } else if !g.is_empty() {
-                        spec.goal = atoms(std::slice::from_ref(&l[1]));
-                    }
-                }
-                ":regions" => {
-                    for r in &l[1..] {
-                        let rl = r.list();
-                        let name = rl.first().and_then(Sx::atom).unwrap_or("").to_string();
-                        let mut reg = RegionSpec {
-                            name,
-                            target: String::new(),
-                            ranges: Vec::new(),
-                            yaw_rotation: vec![[0.0, 0.0]],
-                            rgba: [0.0, 0.0, 1.0, 0.0],
-                        };
-                        for attr in &rl[1..] {
-                            let al = attr.list();
-                            let key = al.first().and_then(Sx::atom).unwrap_or("");
-                            let nums = |x: &Sx| -> Vec<f64> {
-                                x.list()
-                                    .iter()
-                                    .filter_map(|t| t.atom().and_then(eval_number))
-                                    .collect()
-                            };
-                            match key {
-                                ":target" => {
-                                    reg.target =
-                                        al.get(1).and_then(Sx::atom).unwrap_or("").to_string()
-                                }
-                                ":ranges" => {
-                                    for rect in al.get(1).map(Sx::list).unwrap_or(&[]) {
-                                        let v = nums(rect);
-                                        if v.len() == 4 {
-                                            reg.ranges.push([v[0], v[1], v[2], v[3]]);
-                                        }
-                                    }
-                                }
-                                ":yaw_rotation" => {
-                                    reg.yaw_rotation.clear();
-                                    for pair in al.get(1).map(Sx::list).unwrap_or(&[]) {
-                                        let v = nums(pair);
-                                        if v.len() == 2 {
-                                            reg.yaw_rotation.push([v[0], v[1]]);
-                                        }
-                                    }
-                                }
-                                ":rgba" => {
-                                    let v = al.get(1).map(nums).unwrap_or_default();
-                                    if v.len() == 4 {
-                                        reg.rgba = [v[0], v[1], v[2], v[3]];
-                                    }
-                                }
-                                _ => {}
-                            }
-                        }
-                        spec.regions.push(reg);
-                    }
-                }
-                _ => {}
-            }
+                        .map(|q| [q.x_min.value, q.y_min.value, q.x_max.value, q.y_max.value])
+                        .collect(),
+                    yaw_rotation: if r.yaw_rotation.is_empty() {
+                        vec![[0.0, 0.0]]
+                    } else {
+                        r.yaw_rotation
+                            .iter()
+                            .map(|y| [y.lo.value, y.hi.value])
+                            .collect()
+                    },
+                    rgba: r.rgba.as_ref().map_or([0.0, 0.0, 1.0, 0.0], |c| {
+                        [
+                            c.values[0].value,
+                            c.values[1].value,
+                            c.values[2].value,
+                            c.values[3].value,
+                        ]
+                    }),
+                })
+                .collect(),
+            fixtures: pairs(&mut problem.fixtures()),
+            objects: pairs(&mut problem.objects()),
+            init: problem.init.iter().map(atom).collect(),
+            goal: problem.goal_atoms().iter().map(atom).collect(),
         }
-        if spec.problem.is_empty() {
-            return Err(bad("missing (problem NAME)".into()));
-        }
-        Ok(spec)
     }
 
     /// The region with LIBERO key `key`.
