@@ -217,7 +217,11 @@ fn compare(path: &Path, home: &Path, t: &mut Tally) {
             .iter()
             .any(|(k, r, _)| *k == task && *r == row);
     if eef > 1e-3 || (worst > 5e-3 && !known) {
-        let tag = if mj317 { " (LIBERO on MuJoCo 3.17)" } else { "" };
+        let tag = if mj317 {
+            " (LIBERO on MuJoCo 3.17)"
+        } else {
+            ""
+        };
         t.act_over.push(format!(
             "{task} row {row}{tag}: eef {eef:.2e} m, worst object {worst_name} {worst:.2e} m"
         ));
