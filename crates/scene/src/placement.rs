@@ -9,6 +9,7 @@
 
 use std::f64::consts::PI;
 
+use crate::compose::ObjectInfo;
 use crate::rng::RandomState;
 use crate::{ProblemClass, Scene, SceneError};
 
@@ -273,35 +274,17 @@ pub fn reset_draws(
             ));
             continue;
         }
-        let rot = rotation_of(&obj.category);
         let (bx, by) = if boundary { (r, r) } else { (0.0, 0.0) };
-        let mut done = false;
-        for _ in 0..5000 {
-            let x = rng.uniform(rect[0] + bx, rect[2] - bx) + ws_offset[0];
-            let y = rng.uniform(rect[1] + by, rect[3] - by) + ws_offset[1];
-            let z = 0.01 + ws_offset[2] - b;
-            let valid = placed.iter().all(|(p, ro, top)| {
-                let d = ((x - p[0]).powi(2) + (y - p[1]).powi(2)).sqrt();
-                !(d <= ro + r && z - p[2] <= top - b)
-            });
-            if valid {
-                let quat = sample_object_quat(&mut rng, &rot);
-                placed.push(([x, y, z], r, obj.top_offset[2]));
-                out.placed.push((
-                    obj.name.clone(),
-                    Placement {
-                        pos: [x, y, z],
-                        quat,
-                    },
-                    false,
-                ));
-                done = true;
-                break;
-            }
-        }
-        if !done {
-            return Err(SceneError::Placement(obj.name.clone()));
-        }
+        place_by_rejection(
+            &mut rng,
+            obj,
+            [rect[0] + bx, rect[2] - bx],
+            [rect[1] + by, rect[3] - by],
+            [[ws_offset[0], 0.0], [ws_offset[1], 0.0]],
+            0.01 + ws_offset[2] - b,
+            &mut placed,
+            &mut out,
+        )?;
     }
     // Objects on sites of objects or fixtures (`SiteRegionRandomSampler`), in (:init) order,
     // then objects in such sites (`InSiteRegionRandomSampler`: the site centre, no top offset).
@@ -349,34 +332,16 @@ pub fn reset_draws(
         let r = obj.horizontal_radius;
         let (hx, hy, rb) = if inside { (0.0, 0.0, 0.0) } else { (hx, hy, r) };
         let b = obj.bottom_offset[2];
-        let rot = rotation_of(&obj.category);
-        let mut done = false;
-        for _ in 0..5000 {
-            let x = rng.uniform(-hx / 2.0 + rb, hx / 2.0 - rb) + base[0] + off[0];
-            let y = rng.uniform(-hy / 2.0 + rb, hy / 2.0 - rb) + base[1] + off[1];
-            let z = 0.0 + base[2] + off[2] - b;
-            let valid = placed.iter().all(|(p, ro, top)| {
-                let d = ((x - p[0]).powi(2) + (y - p[1]).powi(2)).sqrt();
-                !(d <= ro + r && z - p[2] <= top - b)
-            });
-            if valid {
-                let quat = sample_object_quat(&mut rng, &rot);
-                placed.push(([x, y, z], r, obj.top_offset[2]));
-                out.placed.push((
-                    obj.name.clone(),
-                    Placement {
-                        pos: [x, y, z],
-                        quat,
-                    },
-                    false,
-                ));
-                done = true;
-                break;
-            }
-        }
-        if !done {
-            return Err(SceneError::Placement(obj.name.clone()));
-        }
+        place_by_rejection(
+            &mut rng,
+            obj,
+            [-hx / 2.0 + rb, hx / 2.0 - rb],
+            [-hy / 2.0 + rb, hy / 2.0 - rb],
+            [[base[0], off[0]], [base[1], off[1]]],
+            0.0 + base[2] + off[2] - b,
+            &mut placed,
+            &mut out,
+        )?;
     }
     // Objects stacked on objects (`ObjectBasedSampler`): at the reference's xy, on its top.
     for atom in &spec.init {
@@ -405,4 +370,44 @@ pub fn reset_draws(
         ));
     }
     Ok(out)
+}
+
+/// LIBERO's rejection loop for movable objects: up to 5000 draws of `x = uniform(x_range) + offsets[0][0] +
+/// offsets[0][1]` (and likewise y, added left to right as LIBERO does) at height `z`; the first draw whose
+/// footprint clears everything already placed is kept, then its orientation is drawn.
+#[allow(clippy::too_many_arguments)]
+fn place_by_rejection(
+    rng: &mut RandomState,
+    obj: &ObjectInfo,
+    x_range: [f64; 2],
+    y_range: [f64; 2],
+    offsets: [[f64; 2]; 2],
+    z: f64,
+    placed: &mut Vec<([f64; 3], f64, f64)>,
+    out: &mut ResetDraws,
+) -> Result<(), SceneError> {
+    let (r, b) = (obj.horizontal_radius, obj.bottom_offset[2]);
+    let rot = rotation_of(&obj.category);
+    for _ in 0..5000 {
+        let x = rng.uniform(x_range[0], x_range[1]) + offsets[0][0] + offsets[0][1];
+        let y = rng.uniform(y_range[0], y_range[1]) + offsets[1][0] + offsets[1][1];
+        let valid = placed.iter().all(|(p, ro, top)| {
+            let d = ((x - p[0]).powi(2) + (y - p[1]).powi(2)).sqrt();
+            !(d <= ro + r && z - p[2] <= top - b)
+        });
+        if valid {
+            let quat = sample_object_quat(rng, &rot);
+            placed.push(([x, y, z], r, obj.top_offset[2]));
+            out.placed.push((
+                obj.name.clone(),
+                Placement {
+                    pos: [x, y, z],
+                    quat,
+                },
+                false,
+            ));
+            return Ok(());
+        }
+    }
+    Err(SceneError::Placement(obj.name.clone()))
 }
