@@ -263,15 +263,7 @@ pub fn reset_draws(
             let z = class.z_offset() + ws_offset[2] - b;
             let a = uniform_range(&mut rng, yaw[0], yaw[1]);
             let quat = [(a / 2.0).cos(), 0.0, 0.0, (a / 2.0).sin()];
-            placed.push(([x, y, z], r, obj.top_offset[2]));
-            out.placed.push((
-                obj.name.clone(),
-                Placement {
-                    pos: [x, y, z],
-                    quat,
-                },
-                true,
-            ));
+            record(&mut placed, &mut out, obj, [x, y, z], quat, true);
             continue;
         }
         let (bx, by) = if boundary { (r, r) } else { (0.0, 0.0) };
@@ -359,15 +351,7 @@ pub fn reset_draws(
         // ObjectBasedSampler's z_offset is 0.01.
         let z = 0.01 + (ref_place.pos[2] + reference.top_offset[2]) - obj.bottom_offset[2];
         let quat = sample_object_quat(&mut rng, &rotation_of(&obj.category));
-        placed.push(([x, y, z], obj.horizontal_radius, obj.top_offset[2]));
-        out.placed.push((
-            obj.name.clone(),
-            Placement {
-                pos: [x, y, z],
-                quat,
-            },
-            false,
-        ));
+        record(&mut placed, &mut out, obj, [x, y, z], quat, false);
     }
     Ok(out)
 }
@@ -397,17 +381,24 @@ fn place_by_rejection(
         });
         if valid {
             let quat = sample_object_quat(rng, &rot);
-            placed.push(([x, y, z], r, obj.top_offset[2]));
-            out.placed.push((
-                obj.name.clone(),
-                Placement {
-                    pos: [x, y, z],
-                    quat,
-                },
-                false,
-            ));
+            record(placed, out, obj, [x, y, z], quat, false);
             return Ok(());
         }
     }
     Err(SceneError::Placement(obj.name.clone()))
+}
+
+/// Records a placement: in the validity list (`pos`, horizontal radius, top offset) that later draws
+/// must clear, and in the reset draws (`fixture` marks a fixture body pose rather than a free joint).
+fn record(
+    placed: &mut Vec<([f64; 3], f64, f64)>,
+    out: &mut ResetDraws,
+    obj: &ObjectInfo,
+    pos: [f64; 3],
+    quat: [f64; 4],
+    fixture: bool,
+) {
+    placed.push((pos, obj.horizontal_radius, obj.top_offset[2]));
+    out.placed
+        .push((obj.name.clone(), Placement { pos, quat }, fixture));
 }
