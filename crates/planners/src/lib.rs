@@ -35,7 +35,7 @@ mod symbolic;
 
 pub use memory::MemoryBank;
 pub use poor::{RandomPlanner, TruncatedPlanner};
-pub use symbolic::{SymbolicPlanner, next_action};
+pub use symbolic::{SymbolicPlanner, full_plan, next_action};
 
 /// What a planner is told when an episode starts.
 #[derive(Debug, Clone)]

@@ -362,3 +362,39 @@ impl Planner for SymbolicPlanner {
         Ok(answer_from_history(&info, &self.history, query))
     }
 }
+
+/// The plan the symbolic planner derives for a BDDL scene's `:goal` under full observability
+/// (the true state, nothing hidden): the GT plan of a LIBERO task, which has no step list.
+///
+/// # Errors
+/// A message naming the scene problem or the goal that no action could advance.
+pub fn full_plan(scene: &cerebra_world::Scene) -> Result<Vec<Skill>, String> {
+    let info = SceneInfo::new(scene);
+    let mut state = WorldState::from_scene(scene, &info).map_err(|e| e.to_string())?;
+    let goals: Vec<Predicate> = scene
+        .goal
+        .iter()
+        .map(|a| Predicate::from_words(&a.words).map_err(|e| e.to_string()))
+        .collect::<Result<_, _>>()?;
+    let explored = BTreeSet::new();
+    let mut reached = BTreeSet::new();
+    let mut plan = Vec::new();
+    while !goals.iter().all(|g| state.eval(&info, g)) {
+        if plan.len() > 4 * goals.len() + 8 {
+            return Err(format!("no plan reaches the goal of '{}'", scene.problem));
+        }
+        let a = next_action(&info, &state, &goals, &explored, &mut reached).ok_or_else(|| {
+            let open: Vec<String> = goals
+                .iter()
+                .filter(|g| !state.eval(&info, g))
+                .map(|g| g.words().join(" "))
+                .collect();
+            format!("nothing advances ({}) in '{}'", open.join("), ("), scene.problem)
+        })?;
+        state
+            .apply(&info, &a.skill)
+            .map_err(|e| format!("{}: {e}", a.skill))?;
+        plan.push(a.skill);
+    }
+    Ok(plan)
+}

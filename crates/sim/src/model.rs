@@ -184,6 +184,19 @@ impl Model {
     pub fn site_size(&self, site: usize) -> Option<[f64; 3]> {
         self.raw.site_size().get(site).copied()
     }
+    /// Axis-aligned bounding box of a geom in its own frame: `(centre, half sizes)`.
+    pub fn geom_aabb(&self, geom: usize) -> Option<([f64; 3], [f64; 3])> {
+        let b = self.raw.geom_aabb().get(geom)?;
+        Some(([b[0], b[1], b[2]], [b[3], b[4], b[5]]))
+    }
+    /// Limits of a joint (`[0, 0]` when unlimited).
+    pub fn jnt_range(&self, joint: usize) -> Option<[f64; 2]> {
+        self.raw.jnt_range().get(joint).copied()
+    }
+    /// Mass of a body.
+    pub fn body_mass(&self, body: usize) -> Option<f64> {
+        self.raw.body_mass().get(body).copied()
+    }
     /// `ctrlrange` of an actuator.
     pub fn actuator_ctrlrange(&self, actuator: usize) -> Option<[f64; 2]> {
         self.raw.actuator_ctrlrange().get(actuator).copied()

@@ -158,6 +158,30 @@ impl Sim {
         self.data.site_xmat().get(site).copied()
     }
 
+    /// World position of a geom.
+    pub fn geom_xpos(&self, geom: usize) -> Option<[f64; 3]> {
+        self.data.geom_xpos().get(geom).copied()
+    }
+    /// World rotation matrix (row-major 3×3) of a geom.
+    pub fn geom_xmat(&self, geom: usize) -> Option<[f64; 9]> {
+        self.data.geom_xmat().get(geom).copied()
+    }
+    /// World position of a joint's anchor.
+    pub fn joint_anchor(&self, joint: usize) -> Option<[f64; 3]> {
+        self.data.xanchor().get(joint).copied()
+    }
+    /// World direction of a joint's axis.
+    pub fn joint_axis(&self, joint: usize) -> Option<[f64; 3]> {
+        self.data.xaxis().get(joint).copied()
+    }
+    /// True when MuJoCo flagged the state as numerically bad (NaN/Inf or diverging accelerations)
+    /// since the last reset: the state should not be trusted.
+    pub fn unstable(&self) -> bool {
+        let w = &self.data.ffi().warning;
+        // mjWARN_BADQPOS = 3, mjWARN_BADQVEL = 4, mjWARN_BADQACC = 5.
+        (3..=5).any(|i| w[i].number > 0) || self.data.qpos().iter().any(|x| !x.is_finite())
+    }
+
     /// Translational and rotational Jacobians of a site, each 3×nv row-major (`mj_jacSite`).
     pub fn jac_site(&self, site: usize) -> Result<(Vec<f64>, Vec<f64>), SimError> {
         self.data

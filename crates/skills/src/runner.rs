@@ -1,0 +1,764 @@
+//! One skill as a resumable state machine over closed-loop waypoint following.
+//!
+//! A [`SkillRunner`] is asked for one action per 20 Hz control step. It keeps a queue of
+//! motion operations (move to a pose, hold the pose while the gripper acts) and, between them,
+//! decision points that read the simulator (is the object in the hand, did the drawer move,
+//! does the goal predicate hold) and queue the next operations, retry another grasp, or end
+//! with success or a named [`Failure`].
+
+use std::collections::VecDeque;
+
+use cerebra_env::Task;
+use cerebra_scene::ObjectInfo;
+use cerebra_sim::{ObjKind, Sim};
+use cerebra_world::{ActionType, Skill};
+use serde::{Deserialize, Serialize};
+
+use crate::geometry::{
+    Aabb, Gripper, collision_geoms, joint, joint_q, obstacle_geoms, planar_shape, surface_at,
+    world_bounds,
+};
+use crate::math::{
+    Mat3, add, column, cross, from_columns, mat_mul, norm, rot_z, scale, sub, unit, wrap, yaw_of,
+};
+use crate::servo::{self, Target};
+
+/// Why a skill failed.
+#[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Failure {
+    /// No grasp candidate closed on the object.
+    NoReachableGrasp,
+    /// The object was grasped but fell out of the hand.
+    Slipped,
+    /// The motion could not move the part (drawer, door, knob) far enough.
+    Blocked,
+    /// The skill ran out of control steps.
+    TimedOut,
+    /// A place or pour was asked for with the object not in the hand.
+    NotHolding,
+    /// The motion finished but the skill's predicate does not hold.
+    Missed,
+    /// The skill names something the scene lacks, or an action the controller cannot do here.
+    Unsupported(String),
+}
+
+impl Failure {
+    /// A short stable label (`no_reachable_grasp`, `unsupported`).
+    pub fn label(&self) -> &'static str {
+        match self {
+            Failure::NoReachableGrasp => "no_reachable_grasp",
+            Failure::Slipped => "slipped",
+            Failure::Blocked => "blocked",
+            Failure::TimedOut => "timed_out",
+            Failure::NotHolding => "not_holding",
+            Failure::Missed => "missed",
+            Failure::Unsupported(_) => "unsupported",
+        }
+    }
+}
+
+impl std::fmt::Display for Failure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Failure::Unsupported(why) => write!(f, "unsupported: {why}"),
+            other => f.write_str(other.label()),
+        }
+    }
+}
+
+/// What the runner wants this control step.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Command {
+    /// Send this action.
+    Act([f64; 7]),
+    /// The skill succeeded.
+    Done,
+    /// The skill failed.
+    Failed(Failure),
+}
+
+/// Settings of the scripted controller.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Settings {
+    /// Control steps a skill may take before it times out. Default 600 (30 s).
+    pub max_steps: usize,
+    /// Grasp attempts before a pick gives up. Default 3.
+    pub grasp_attempts: usize,
+    /// Translation speed cap for free moves, in action units. Default 1.
+    pub travel_speed: f64,
+    /// Translation speed cap near contact. Default 0.35.
+    pub contact_speed: f64,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            max_steps: 600,
+            grasp_attempts: 3,
+            travel_speed: 1.0,
+            contact_speed: 0.35,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Stage {
+    Start,
+    Closed,
+    Lifted,
+    Released,
+    Grabbed,
+    Pulled,
+    Turned,
+    Verify,
+}
+
+#[derive(Debug, Clone)]
+enum Op {
+    Move {
+        target: Target,
+        tol: f64,
+        speed: f64,
+        budget: usize,
+    },
+    Hold {
+        grip: f64,
+        steps: usize,
+        at: Option<Target>,
+    },
+    /// Close until the fingers stop moving (at least `min`, at most `max` steps).
+    Squeeze {
+        min: usize,
+        max: usize,
+        at: Option<Target>,
+        last: f64,
+    },
+    Decide(Stage),
+}
+
+const OPEN: f64 = -1.0;
+const CLOSE: f64 = 1.0;
+/// Highest grip-site z the arm is sent to.
+const CEILING: f64 = 1.45;
+
+/// A grasp: grip-site point and hand yaw.
+#[derive(Debug, Clone, Copy)]
+struct Grasp {
+    point: [f64; 3],
+    yaw: f64,
+}
+
+/// Runs one skill.
+#[derive(Debug, Clone)]
+pub struct SkillRunner {
+    skill: Skill,
+    settings: Settings,
+    gripper: Gripper,
+    ops: VecDeque<Op>,
+    steps: usize,
+    op_steps: usize,
+    attempt: usize,
+    grasps: Vec<Grasp>,
+    start_z: f64,
+    /// Hand rotation used for the part being worked (drawers, knobs).
+    work_rot: Option<Mat3>,
+    joint: Option<usize>,
+}
+
+/// The top-down grip-site rotation with the fingers closing along the world direction `yaw`
+/// (the site's x axis; its z axis points down).
+pub fn down(yaw: f64) -> Mat3 {
+    mat_mul(&rot_z(yaw), &[1.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, -1.0])
+}
+
+impl SkillRunner {
+    /// A runner for `skill` in `task`'s scene, as `sim` stands now.
+    pub fn new(task: &Task, sim: &Sim, skill: &Skill, settings: Settings) -> Result<Self, Failure> {
+        let gripper = Gripper::resolve(sim)
+            .ok_or_else(|| Failure::Unsupported("the scene has no Panda gripper".into()))?;
+        for a in &skill.args {
+            if task.scene.object(a).is_none() && sim.model().id(ObjKind::Site, a).is_none() {
+                return Err(Failure::Unsupported(format!(
+                    "'{a}' is neither an object nor a region of this scene"
+                )));
+            }
+        }
+        let mut r = SkillRunner {
+            skill: skill.clone(),
+            settings,
+            gripper,
+            ops: VecDeque::from([Op::Decide(Stage::Start)]),
+            steps: 0,
+            op_steps: 0,
+            attempt: 0,
+            grasps: Vec::new(),
+            start_z: 0.0,
+            work_rot: None,
+            joint: None,
+        };
+        r.ops.clear();
+        r.ops.push_back(Op::Decide(Stage::Start));
+        Ok(r)
+    }
+
+    /// The skill.
+    pub fn skill(&self) -> &Skill {
+        &self.skill
+    }
+
+    /// Control steps taken so far.
+    pub fn steps(&self) -> usize {
+        self.steps
+    }
+
+    /// The next command.
+    pub fn next(&mut self, task: &Task, sim: &Sim) -> Command {
+        loop {
+            if self.steps >= self.settings.max_steps {
+                return Command::Failed(Failure::TimedOut);
+            }
+            let Some(op) = self.ops.front_mut() else {
+                return Command::Done;
+            };
+            let (pos, rot) = self.gripper.pose(sim);
+            match op {
+                Op::Move {
+                    target,
+                    tol,
+                    speed,
+                    budget,
+                } => {
+                    let (ep, er) = servo::error(pos, &rot, target);
+                    if (ep < *tol && er < 0.06) || self.op_steps >= *budget {
+                        self.ops.pop_front();
+                        self.op_steps = 0;
+                        continue;
+                    }
+                    let gain = if ep < 0.03 { 2.0 } else { 1.0 };
+                    let a = servo::action(pos, &rot, target, *speed, gain);
+                    self.op_steps += 1;
+                    self.steps += 1;
+                    return Command::Act(a);
+                }
+                Op::Hold { grip, steps, at } => {
+                    if self.op_steps >= *steps {
+                        self.ops.pop_front();
+                        self.op_steps = 0;
+                        continue;
+                    }
+                    let t = *at.get_or_insert(Target {
+                        pos,
+                        rot,
+                        grip: *grip,
+                    });
+                    let a = servo::action(pos, &rot, &t, self.settings.contact_speed, 2.0);
+                    self.op_steps += 1;
+                    self.steps += 1;
+                    return Command::Act(a);
+                }
+                Op::Squeeze { min, max, at, last } => {
+                    let opening = self.gripper.opening(sim);
+                    let stalled = (*last - opening).abs() < 0.001;
+                    *last = opening;
+                    if self.op_steps >= *max || (self.op_steps >= *min && stalled) {
+                        self.ops.pop_front();
+                        self.op_steps = 0;
+                        continue;
+                    }
+                    let t = *at.get_or_insert(Target {
+                        pos,
+                        rot,
+                        grip: CLOSE,
+                    });
+                    let mut a = servo::action(pos, &rot, &t, self.settings.contact_speed, 2.0);
+                    // Compliant across the fingers: the first finger to touch pushes the hand
+                    // until the other one closes too.
+                    let c = column(&rot, 0);
+                    let along = a[0] * c[0] + a[1] * c[1] + a[2] * c[2];
+                    for i in 0..3 {
+                        a[i] -= along * c[i];
+                    }
+                    if let Some(Op::Squeeze { at: Some(t), .. }) = self.ops.front_mut() {
+                        let d = crate::math::dot(sub(pos, t.pos), c);
+                        t.pos = add(t.pos, scale(c, d));
+                    }
+                    self.op_steps += 1;
+                    self.steps += 1;
+                    return Command::Act(a);
+                }
+                Op::Decide(stage) => {
+                    let stage = *stage;
+                    self.ops.pop_front();
+                    self.op_steps = 0;
+                    if let Some(end) = self.decide(task, sim, stage) {
+                        return end;
+                    }
+                }
+            }
+        }
+    }
+
+    fn object<'a>(&self, task: &'a Task, name: &str) -> Result<&'a ObjectInfo, Failure> {
+        task.scene
+            .object(name)
+            .ok_or_else(|| Failure::Unsupported(format!("'{name}' is not an object")))
+    }
+
+    fn mv(&mut self, pos: [f64; 3], rot: Mat3, grip: f64, tol: f64, speed: f64) {
+        let pos = [pos[0], pos[1], pos[2].min(CEILING)];
+        self.ops.push_back(Op::Move {
+            target: Target { pos, rot, grip },
+            tol,
+            speed,
+            budget: 150,
+        });
+    }
+
+    fn hold(&mut self, grip: f64, steps: usize) {
+        self.ops.push_back(Op::Hold {
+            grip,
+            steps,
+            at: None,
+        });
+    }
+
+    fn squeeze(&mut self) {
+        self.ops.push_back(Op::Squeeze {
+            min: 6,
+            max: 30,
+            at: None,
+            last: f64::INFINITY,
+        });
+    }
+
+    fn then(&mut self, stage: Stage) {
+        self.ops.push_back(Op::Decide(stage));
+    }
+
+    /// Moves at a safe height to above `to` (grip-site xy), rotating to `rot` on the way.
+    fn travel(&mut self, sim: &Sim, task: &Task, to: [f64; 3], rot: Mat3, grip: f64, carry: f64, skip: &[&str]) {
+        let (pos, _) = self.gripper.pose(sim);
+        let obstacles = obstacle_geoms(task, sim, skip);
+        let top = corridor_top(sim, &obstacles, pos, to, 0.07);
+        let z = (top + 0.06 + carry).max(to[2]).max(pos[2].min(to[2] + 0.15));
+        let speed = self.settings.travel_speed;
+        if pos[2] < z - 0.02 {
+            self.mv([pos[0], pos[1], z], rot, grip, 0.02, speed);
+        }
+        self.mv([to[0], to[1], z], rot, grip, 0.015, speed);
+    }
+
+    /// Of `yaw + kπ` (the gripper is symmetric), the one that keeps the wrist joint furthest
+    /// inside its limits while turning least.
+    fn yaw_near_current(&self, sim: &Sim, yaw: f64) -> f64 {
+        let (_, rot) = self.gripper.pose(sim);
+        let cur = yaw_of(column(&rot, 0));
+        let q7 = sim.qpos()[6];
+        let pi = std::f64::consts::PI;
+        let base = cur + wrap(yaw - cur);
+        [base - pi, base, base + pi]
+            .into_iter()
+            .filter(|y| (q7 + (y - cur)).abs() < 2.6)
+            .min_by(|a, b| (a - cur).abs().total_cmp(&(b - cur).abs()))
+            .unwrap_or(base)
+    }
+
+    fn decide(&mut self, task: &Task, sim: &Sim, stage: Stage) -> Option<Command> {
+        let r = match self.skill.action {
+            ActionType::Pick => self.pick(task, sim, stage, 0.15),
+            ActionType::Lift => self.pick(task, sim, stage, 0.30),
+            ActionType::PlaceOn | ActionType::PlaceIn | ActionType::Stack => {
+                self.place(task, sim, stage)
+            }
+            ActionType::Open | ActionType::Close => self.articulate(task, sim, stage),
+            ActionType::TurnOn | ActionType::TurnOff => self.knob(task, sim, stage),
+            ActionType::Push | ActionType::Pull => self.slide(task, sim, stage),
+            ActionType::Pour => self.pour(task, sim, stage),
+        };
+        match r {
+            Ok(Some(c)) => Some(c),
+            Ok(None) => None,
+            Err(f) => Some(Command::Failed(f)),
+        }
+    }
+
+    fn holding(&self, task: &Task, sim: &Sim, name: &str) -> bool {
+        let Some(o) = task.scene.object(name) else {
+            return false;
+        };
+        let g = collision_geoms(sim, o);
+        self.gripper.opening(sim) > 0.003 && self.gripper.touches(sim, &g)
+    }
+
+    fn grasp_candidates(&self, task: &Task, sim: &Sim, name: &str) -> Result<Vec<Grasp>, Failure> {
+        let o = self.object(task, name)?;
+        let (dir, half_long, half_short, centre) =
+            planar_shape(sim, o).ok_or_else(|| Failure::Unsupported(format!("'{name}' has no geometry")))?;
+        let b = world_bounds(sim, &collision_geoms(sim, o));
+        let height = b.max[2] - b.min[2];
+        let mut out = Vec::new();
+        if 2.0 * half_short < 0.075 {
+            let z = (b.max[2] - 0.035).max(b.min[2] + 0.5 * height.min(0.04)).max(b.min[2] + 0.012);
+            let p = [centre[0], centre[1], z];
+            // The fingers close along the grip site's x axis: across the short side.
+            let across = yaw_of(dir) + std::f64::consts::FRAC_PI_2;
+            out.push(Grasp { point: p, yaw: across });
+            if 2.0 * half_long < 0.075 {
+                out.push(Grasp {
+                    point: p,
+                    yaw: yaw_of(dir),
+                });
+            }
+            out.push(Grasp {
+                point: [p[0], p[1], (z - 0.015).max(b.min[2] + 0.01)],
+                yaw: across,
+            });
+        } else {
+            // Too wide to span: straddle the rim nearest the robot, then to either side.
+            let base = robot_base(sim);
+            let toward = unit([base[0] - centre[0], base[1] - centre[1], 0.0]);
+            let rim = half_short.min(half_long) - 0.005;
+            let z = if height < 0.035 {
+                b.max[2] - 0.006
+            } else {
+                b.max[2] - 0.012
+            };
+            for turn in [0.0, 0.6, -0.6] {
+                let r = crate::math::mat_vec(&rot_z(turn), toward);
+                let p = add([centre[0], centre[1], z], scale(r, rim));
+                out.push(Grasp {
+                    point: p,
+                    yaw: yaw_of(r),
+                });
+            }
+        }
+        if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() {
+            eprintln!("{name}: bounds {:?} centre {:?} half {half_long:.3}/{half_short:.3} grasps {:?}", b, centre, out);
+        }
+        Ok(out)
+    }
+
+    fn pick(&mut self, task: &Task, sim: &Sim, stage: Stage, lift: f64) -> Result<Option<Command>, Failure> {
+        let name = self.skill.object().to_string();
+        let o = self.object(task, &name)?;
+        let body = cerebra_env::body_of(sim, &name).ok_or(Failure::Unsupported(format!("'{name}' has no body")))?;
+        let z_now = sim.xpos(body).unwrap_or_default()[2];
+        match stage {
+            Stage::Start => {
+                if self.holding(task, sim, &name) {
+                    let (p, rot) = self.gripper.pose(sim);
+                    self.mv([p[0], p[1], p[2] + lift], rot, CLOSE, 0.02, self.settings.travel_speed);
+                    self.start_z = z_now;
+                    self.then(Stage::Lifted);
+                    return Ok(None);
+                }
+                if self.attempt == 0 {
+                    self.grasps = self.grasp_candidates(task, sim, &name)?;
+                }
+                if self.attempt >= self.settings.grasp_attempts.min(self.grasps.len().max(1)) {
+                    return Err(Failure::NoReachableGrasp);
+                }
+                let g = self.grasps[self.attempt % self.grasps.len()];
+                self.attempt += 1;
+                self.start_z = z_now;
+                let rot = down(self.yaw_near_current(sim, g.yaw));
+                let above = [g.point[0], g.point[1], g.point[2] + 0.10];
+                let (p, prot) = self.gripper.pose(sim);
+                if self.gripper.opening(sim) < 0.07 {
+                    self.mv([p[0], p[1], p[2] + 0.04], prot, OPEN, 0.01, self.settings.contact_speed);
+                    self.hold(OPEN, 6);
+                }
+                self.travel(sim, task, above, rot, OPEN, 0.0, &[o.name.as_str()]);
+                self.mv(above, rot, OPEN, 0.008, self.settings.travel_speed);
+                self.mv(g.point, rot, OPEN, 0.006, self.settings.contact_speed);
+                self.hold(OPEN, 2);
+                self.squeeze();
+                self.then(Stage::Closed);
+            }
+            Stage::Closed => {
+                if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() {
+                    let m = sim.model();
+                    for c in sim.contacts() {
+                        if self.gripper.geoms.contains(&c.geom1) || self.gripper.geoms.contains(&c.geom2) {
+                            eprintln!("contact {:?} {:?} {:.4} at {:?}", m.name(ObjKind::Geom, c.geom1), m.name(ObjKind::Geom, c.geom2), c.dist, self.gripper.pose(sim).0);
+                        }
+                    }
+                }
+                if self.gripper.opening(sim) < 0.003 {
+                    self.ops.clear();
+                    return self.pick(task, sim, Stage::Start, lift);
+                }
+                let (p, rot) = self.gripper.pose(sim);
+                self.mv([p[0], p[1], p[2] + lift], rot, CLOSE, 0.02, 0.6);
+                self.then(Stage::Lifted);
+            }
+            Stage::Lifted => {
+                if self.holding(task, sim, &name) && z_now > self.start_z + 0.5 * lift {
+                    return Ok(Some(Command::Done));
+                }
+                if self.attempt < self.grasps.len().min(self.settings.grasp_attempts) {
+                    let (p, rot) = self.gripper.pose(sim);
+                    self.hold(OPEN, 6);
+                    self.mv([p[0], p[1], p[2] + 0.05], rot, OPEN, 0.02, 0.6);
+                    self.then(Stage::Start);
+                    return Ok(None);
+                }
+                return Err(if self.gripper.opening(sim) < 0.003 {
+                    Failure::NoReachableGrasp
+                } else {
+                    Failure::Slipped
+                });
+            }
+            _ => return Ok(Some(Command::Done)),
+        }
+        Ok(None)
+    }
+
+    /// Where a held object goes: `(origin xy target, surface z)`.
+    fn place_target(&self, task: &Task, sim: &Sim, target: &str) -> Result<([f64; 2], f64), Failure> {
+        if let Some(t) = task.scene.object(target) {
+            let b = cerebra_env::body_of(sim, target).ok_or(Failure::Unsupported(format!("'{target}' has no body")))?;
+            let p = sim.xpos(b).unwrap_or_default();
+            let geoms = collision_geoms(sim, t);
+            let top = surface_at(sim, &geoms, p[0], p[1], 0.0)
+                .unwrap_or_else(|| world_bounds(sim, &geoms).max[2]);
+            return Ok(([p[0], p[1]], top));
+        }
+        let site = sim
+            .model()
+            .id(ObjKind::Site, target)
+            .ok_or(Failure::Unsupported(format!("'{target}' is not a region")))?;
+        let p = sim.site_xpos(site).unwrap_or_default();
+        let owner = task
+            .scene
+            .objects
+            .iter()
+            .find(|o| o.sites.iter().any(|s| s.name == target));
+        let surface = match owner {
+            Some(o) => {
+                let geoms = collision_geoms(sim, o);
+                surface_at(sim, &geoms, p[0], p[1], 0.0).unwrap_or(p[2])
+            }
+            None => p[2],
+        };
+        // A region box: never aim below its floor.
+        let h = sim.model().site_size(site).unwrap_or_default();
+        let r = sim.site_xmat(site).unwrap_or_default();
+        let zext = (0..3).map(|i| (r[6 + i] * h[i]).abs()).sum::<f64>();
+        let floor = if owner.is_some() { p[2] - zext } else { p[2] };
+        Ok(([p[0], p[1]], surface.min(p[2] + zext).max(floor)))
+    }
+
+    fn place(&mut self, task: &Task, sim: &Sim, stage: Stage) -> Result<Option<Command>, Failure> {
+        let name = self.skill.object().to_string();
+        let target = self.skill.target().unwrap_or_default().to_string();
+        match stage {
+            Stage::Start => {
+                if !self.holding(task, sim, &name) {
+                    return Err(Failure::NotHolding);
+                }
+                let o = self.object(task, &name)?;
+                let ob = world_bounds(sim, &collision_geoms(sim, o));
+                let body = cerebra_env::body_of(sim, &name).ok_or(Failure::NotHolding)?;
+                let origin = sim.xpos(body).unwrap_or_default();
+                let (p, rot) = self.gripper.pose(sim);
+                let (xy, surface) = self.place_target(task, sim, &target)?;
+                let off = sub(origin, p);
+                let hang = p[2] - ob.min[2];
+                let release = [xy[0] - off[0], xy[1] - off[1], surface + 0.02 + hang];
+                let skip = [name.as_str()];
+                self.travel(sim, task, [release[0], release[1], release[2] + 0.06], rot, CLOSE, hang, &skip);
+                self.mv([release[0], release[1], release[2] + 0.06], rot, CLOSE, 0.01, self.settings.travel_speed);
+                self.mv(release, rot, CLOSE, 0.008, self.settings.contact_speed);
+                self.hold(CLOSE, 3);
+                self.hold(OPEN, 8);
+                self.then(Stage::Released);
+            }
+            Stage::Released => {
+                let (p, rot) = self.gripper.pose(sim);
+                self.mv([p[0], p[1], p[2] + 0.10], rot, OPEN, 0.02, 0.6);
+                self.hold(OPEN, 4);
+                self.then(Stage::Verify);
+            }
+            _ => return self.verify(task, sim),
+        }
+        Ok(None)
+    }
+
+    fn verify(&self, task: &Task, sim: &Sim) -> Result<Option<Command>, Failure> {
+        let atom = self.skill.effect().words();
+        match cerebra_env::predicates::eval_atom(&task.scene, sim, &atom) {
+            Ok(true) => Ok(Some(Command::Done)),
+            Ok(false) => Err(Failure::Missed),
+            Err(e) => Err(Failure::Unsupported(e.to_string())),
+        }
+    }
+
+    /// The joint that moves a part (the region's joint, or the object's first).
+    fn part_joint(&self, task: &Task, sim: &Sim, part: &str) -> Result<(usize, String), Failure> {
+        for o in &task.scene.objects {
+            if let Some(s) = o.sites.iter().find(|s| s.name == part) {
+                if let Some(j) = s.joints.first().and_then(|j| joint(sim, j)) {
+                    return Ok((j, o.category.clone()));
+                }
+            }
+        }
+        if let Some(o) = task.scene.object(part) {
+            if let Some(j) = o.joints.first().and_then(|j| joint(sim, j)) {
+                return Ok((j, o.category.clone()));
+            }
+        }
+        Err(Failure::Unsupported(format!("'{part}' has no joint to move")))
+    }
+
+    fn articulate(&mut self, task: &Task, sim: &Sim, stage: Stage) -> Result<Option<Command>, Failure> {
+        let part = self.skill.object().to_string();
+        let (j, category) = self.part_joint(task, sim, &part)?;
+        let opening = self.skill.action == ActionType::Open;
+        let m = sim.model();
+        if m.jnt_type(j) != Some(2) {
+            return self.door(task, sim, stage, j, &category, opening);
+        }
+        // Drawers: LIBERO's open is q < −0.14 (pulled towards −axis), closed q > 0.
+        let axis = unit(sim.joint_axis(j).unwrap_or_default());
+        let pull = scale(axis, -1.0);
+        match stage {
+            Stage::Start => {
+                let body = m.jnt_body(j).unwrap_or(0);
+                let geoms = crate::geometry::geoms_below(sim, body);
+                // The handle: the geom furthest along the pull direction.
+                let handle = geoms
+                    .iter()
+                    .map(|&g| world_bounds(sim, &[g]))
+                    .max_by(|a, b| {
+                        crate::math::dot(a.center(), pull).total_cmp(&crate::math::dot(b.center(), pull))
+                    })
+                    .ok_or(Failure::Unsupported(format!("'{part}' has no handle geometry")))?;
+                let h = handle.center();
+                if opening {
+                    // Horizontal approach into the handle, fingers closing vertically.
+                    let z_axis = scale(pull, -1.0);
+                    let x_axis = [0.0, 0.0, 1.0];
+                    let y_axis = cross(z_axis, x_axis);
+                    let rot = from_columns(x_axis, y_axis, z_axis);
+                    self.work_rot = Some(rot);
+                    let pre = add(h, scale(pull, 0.10));
+                    let grab = add(h, scale(pull, -0.004));
+                    let (p, prot) = self.gripper.pose(sim);
+                    self.mv([p[0], p[1], p[2].max(h[2] + 0.05)], prot, OPEN, 0.02, 1.0);
+                    self.mv(add(pre, [0.0, 0.0, 0.05]), rot, OPEN, 0.015, 1.0);
+                    self.mv(pre, rot, OPEN, 0.008, 0.6);
+                    self.mv(grab, rot, OPEN, 0.006, self.settings.contact_speed);
+                    self.squeeze();
+                    self.then(Stage::Grabbed);
+                } else {
+                    // Push the front in with the closed hand pointing down.
+                    let rot = down(self.yaw_near_current(sim, yaw_of(pull)));
+                    self.work_rot = Some(rot);
+                    let front = add(h, scale(pull, 0.04));
+                    let (p, prot) = self.gripper.pose(sim);
+                    self.mv([p[0], p[1], p[2].max(h[2] + 0.12)], prot, CLOSE, 0.02, 1.0);
+                    self.mv([front[0], front[1], h[2] + 0.10], rot, CLOSE, 0.015, 1.0);
+                    self.mv([front[0], front[1], h[2]], rot, CLOSE, 0.008, 0.6);
+                    let q = joint_q(sim, j).unwrap_or(0.0);
+                    let push = add([front[0], front[1], h[2]], scale(pull, q - 0.03));
+                    self.ops.push_back(Op::Move {
+                        target: Target { pos: push, rot, grip: CLOSE },
+                        tol: 0.005,
+                        speed: 0.5,
+                        budget: 120,
+                    });
+                    self.then(Stage::Pulled);
+                }
+            }
+            Stage::Grabbed => {
+                let rot = self.work_rot.unwrap_or_else(|| self.gripper.pose(sim).1);
+                let (p, _) = self.gripper.pose(sim);
+                let q = joint_q(sim, j).unwrap_or(0.0);
+                let to = add(p, scale(pull, (0.16 + q).max(0.02) + 0.01));
+                self.ops.push_back(Op::Move {
+                    target: Target { pos: to, rot, grip: CLOSE },
+                    tol: 0.005,
+                    speed: 0.5,
+                    budget: 120,
+                });
+                self.then(Stage::Pulled);
+            }
+            Stage::Pulled => {
+                let (p, rot) = self.gripper.pose(sim);
+                self.hold(OPEN, 6);
+                let back = if opening { add(p, scale(pull, 0.08)) } else { add(p, scale(pull, 0.05)) };
+                self.mv(back, rot, OPEN, 0.02, 0.6);
+                self.mv(add(back, [0.0, 0.0, 0.08]), rot, OPEN, 0.02, 0.8);
+                let _ = category;
+                self.then(Stage::Verify);
+            }
+            _ => {
+                let q = joint_q(sim, j).unwrap_or(0.0);
+                let ok = if opening { q < -0.14 } else { q > 0.0 };
+                if let Ok(Some(c)) = self.verify(task, sim) {
+                    return Ok(Some(c));
+                }
+                if ok {
+                    return Ok(Some(Command::Done));
+                }
+                self.attempt += 1;
+                if self.attempt < 2 {
+                    self.then(Stage::Start);
+                    return Ok(None);
+                }
+                return Err(Failure::Blocked);
+            }
+        }
+        Ok(None)
+    }
+
+    fn door(&mut self, _task: &Task, _sim: &Sim, _stage: Stage, _j: usize, category: &str, _opening: bool) -> Result<Option<Command>, Failure> {
+        Err(Failure::Unsupported(format!("hinged parts of '{category}' are not scripted yet")))
+    }
+
+    fn knob(&mut self, _task: &Task, _sim: &Sim, _stage: Stage) -> Result<Option<Command>, Failure> {
+        Err(Failure::Unsupported("knobs are not scripted yet".into()))
+    }
+
+    fn slide(&mut self, _task: &Task, _sim: &Sim, _stage: Stage) -> Result<Option<Command>, Failure> {
+        Err(Failure::Unsupported("push and pull are not scripted yet".into()))
+    }
+
+    fn pour(&mut self, _task: &Task, _sim: &Sim, _stage: Stage) -> Result<Option<Command>, Failure> {
+        Err(Failure::Unsupported("pour is not scripted yet".into()))
+    }
+}
+
+/// The robot base position (`robot0_base`).
+fn robot_base(sim: &Sim) -> [f64; 3] {
+    sim.model()
+        .id(ObjKind::Body, "robot0_base")
+        .and_then(|b| sim.xpos(b))
+        .unwrap_or([-0.66, 0.0, 0.9])
+}
+
+/// The highest top among `geoms` whose footprint comes within `width` of the segment `a → b`
+/// (xy only).
+fn corridor_top(sim: &Sim, geoms: &[usize], a: [f64; 3], b: [f64; 3], width: f64) -> f64 {
+    let mut top = f64::NEG_INFINITY;
+    for &g in geoms {
+        let bb: Aabb = world_bounds(sim, &[g]);
+        if bb.is_empty() {
+            continue;
+        }
+        // Sample the segment.
+        let d = norm(sub(b, a));
+        let n = ((d / 0.02).ceil() as usize).max(1);
+        let hit = (0..=n).any(|i| {
+            let t = i as f64 / n as f64;
+            let p = add(a, scale(sub(b, a), t));
+            bb.covers_xy(p[0], p[1], width)
+        });
+        if hit {
+            top = top.max(bb.max[2]);
+        }
+    }
+    top
+}
