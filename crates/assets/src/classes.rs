@@ -585,6 +585,38 @@ pub(crate) const CLASSES: &[ClassSpec] = &[
     workspace("floor",             "EmptyArena",           "libero_floor_base_style.xml",                &[],             &["libero_floor_manipulation"]),
 ];
 
+/// What people call a category beyond its own name, for grounding instructions ("the stove",
+/// "the wine", "the white mug"). The category's name and its trailing words (`akita_black_bowl`
+/// → "black bowl", "bowl") need no entry; these are the other words: LIBERO's `:language` lines
+/// and RoboCerebraBench's step strings use them.
+#[rustfmt::skip]
+const NOUNS: &[(&str, &[&str])] = &[
+    ("bbq_sauce",           &["barbecue sauce"]),
+    ("cookies",             &["cookie box", "cookie"]),
+    ("cream_cheese",        &["cream cheese box"]),
+    ("macaroni_and_cheese", &["macaroni", "mac and cheese"]),
+    ("milk",                &["milk carton", "carton of milk"]),
+    ("orange_juice",        &["juice carton", "orange juice carton"]),
+    ("plate",               &["dish"]),
+    ("chefmate_8_frypan",   &["frying pan", "pan", "skillet"]),
+    ("wine_bottle",         &["wine"]),
+    ("dining_set_group",    &["dining set"]),
+    ("moka_pot",            &["moka", "coffee pot"]),
+    ("red_coffee_mug",      &["red mug"]),
+    ("porcelain_mug",       &["white mug"]),
+    ("white_yellow_mug",    &["yellow and white mug", "white and yellow mug", "yellow white mug"]),
+    ("microwave",           &["microwave oven", "oven"]),
+    ("short_fridge",        &["fridge", "refrigerator"]),
+    ("faucet",              &["tap"]),
+    ("basin_faucet",        &["tap"]),
+    ("flat_stove",          &["burner", "cooktop"]),
+    // LIBERO's language calls the drawer cabinets "the drawer" and the shelf "the cabinet".
+    ("wooden_cabinet",      &["drawer"]),
+    ("white_cabinet",       &["drawer"]),
+    ("short_cabinet",       &["drawer"]),
+    ("wooden_two_layer_shelf", &["cabinet"]),
+];
+
 /// The class knowledge of one category, straight from the hand-written table: no file is read, so
 /// it is available without an installation (the symbolic world uses it).
 ///
@@ -651,6 +683,15 @@ impl ClassInfo {
         self.spec.articulation.map_or(&[], Art::parts)
     }
 
+    /// Other words for the category in instructions ("wine" for `wine_bottle`, "white mug" for
+    /// `porcelain_mug`); its own name and trailing words are not repeated here.
+    pub fn nouns(&self) -> &'static [&'static str] {
+        NOUNS
+            .iter()
+            .find(|(c, _)| *c == self.spec.name)
+            .map_or(&[], |(_, n)| n)
+    }
+
     /// Whether `turnon`/`turnoff` apply (an on/off articulation model).
     pub fn is_switch(&self) -> bool {
         matches!(self.spec.articulation, Some(a) if matches!(a.model(), Articulation::OnOff { .. }))
@@ -715,6 +756,15 @@ mod tests {
         }
         assert_eq!(ClassInfo::of("table").unwrap().name(), "table");
         assert_eq!(ClassInfo::of("main_table").unwrap().name(), "table");
+    }
+
+    #[test]
+    fn nouns_name_known_categories() {
+        for (c, _) in NOUNS {
+            assert!(CLASSES.iter().any(|s| s.name == *c), "{c}");
+        }
+        assert_eq!(ClassInfo::of("wine_bottle").unwrap().nouns(), ["wine"]);
+        assert!(ClassInfo::of("ketchup").unwrap().nouns().is_empty());
     }
 
     #[test]

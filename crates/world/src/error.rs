@@ -130,3 +130,49 @@ impl TaskError {
         }
     }
 }
+
+/// A step's text could not be grounded into a skill of the scene (the "cannot ground" failure).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("cannot ground '{text}': {reason}")]
+pub struct GroundError {
+    /// The step text given.
+    pub text: String,
+    /// What could not be resolved.
+    pub reason: GroundReason,
+}
+
+/// Why a step's text could not be grounded.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum GroundReason {
+    /// No action verb was recognised.
+    #[error(
+        "no action recognised (expected pick, place, put, stack, open, close, turn on/off, pour, push, pull or lift)"
+    )]
+    NoAction,
+    /// The text holds more than one step.
+    #[error("it holds more than one step ('{0}' starts another); ground one step at a time")]
+    SeveralSteps(String),
+    /// A required phrase is missing (the object, or where it goes).
+    #[error("no {0} given")]
+    Missing(&'static str),
+    /// A phrase names nothing of that kind in the scene.
+    #[error("'{phrase}' names no {role} in the scene")]
+    Unknown {
+        /// The phrase, as written.
+        phrase: String,
+        /// What it should have named (`movable object`, `door or drawer`, ...).
+        role: &'static str,
+    },
+    /// A phrase fits several scene names equally well.
+    #[error("'{phrase}' is ambiguous: it could be {}", candidates.join(", "))]
+    Ambiguous {
+        /// The phrase, as written.
+        phrase: String,
+        /// The scene names it fits.
+        candidates: Vec<String>,
+    },
+    /// The canonical call syntax is malformed.
+    #[error("{0}")]
+    Call(String),
+}

@@ -10,6 +10,8 @@
 //! - [`Scene`]: the facts a BDDL file gives the world; [`SceneInfo`]: static knowledge derived from it.
 //! - [`WorldState`]: where each object is, what is open, on or held; [`WorldState::apply`] runs a
 //!   [`Skill`] (one of 12 [`ActionType`]s), [`WorldState::eval`] a [`Predicate`].
+//! - [`ground`]: step text (call syntax, Cerebra's phrasing, RoboCerebraBench's and LIBERO's
+//!   step strings) to a [`Skill`] of the scene, or a [`GroundError`].
 //! - [`View`]: what a planner can see (objects in closed containers are absent).
 //! - [`Monitor`]: RoboCerebra's ordered per-object goal monitor.
 //!
@@ -38,6 +40,7 @@ pub mod case_folder;
 pub mod catalog;
 pub mod demo;
 mod error;
+mod ground;
 mod monitor;
 mod predicate;
 mod scene;
@@ -45,7 +48,10 @@ mod skill;
 mod spec;
 mod state;
 
-pub use error::{PredicateError, SceneError, SkillError, SkillParseError, TaskError};
+pub use error::{
+    GroundError, GroundReason, PredicateError, SceneError, SkillError, SkillParseError, TaskError,
+};
+pub use ground::ground;
 pub use monitor::{GoalEntry, GoalItem, Monitor};
 pub use predicate::Predicate;
 pub use scene::{Atom, Region, Scene, WORKSPACES};
