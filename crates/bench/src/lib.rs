@@ -17,5 +17,7 @@ pub mod metrics;
 pub mod progress;
 pub mod report;
 pub mod run;
+pub mod skills_bench;
 pub mod speed;
 pub mod starter;
+pub mod video;

@@ -1,5 +1,6 @@
 //! `cerebra bench symbolic`: throughput of the symbolic backend.
 //! `cerebra bench sim`: control steps/s of the physical backend (see `sim_bench.rs`).
+//! `cerebra bench skills`: GT plans of LIBERO under the scripted System 1 (`skills_bench.rs`).
 
 use std::path::PathBuf;
 
@@ -28,12 +29,16 @@ pub enum Cmd {
     },
     /// Physical backend: control steps/s with and without cameras, raw mj_step, resets.
     Sim(super::sim_bench::Args),
+    /// GT plans of the LIBERO suites under the scripted System 1: success per suite and per
+    /// skill, failure reasons, videos of failures.
+    Skills(super::skills_bench::Args),
 }
 
 /// Runs a benchmark.
 pub fn run(_global: &Global, cmd: Cmd) -> anyhow::Result<Status> {
     let (tasks, seconds, out, output_format) = match cmd {
         Cmd::Sim(args) => return super::sim_bench::run(args),
+        Cmd::Skills(args) => return super::skills_bench::run(args),
         Cmd::Symbolic {
             tasks,
             seconds,

@@ -8,4 +8,5 @@ pub mod eval;
 pub mod merge;
 pub mod scene;
 pub mod sim_bench;
+pub mod skills_bench;
 pub mod task;

@@ -1,0 +1,198 @@
+//! System 1 as a policy.
+//!
+//! A [`Policy`] receives, every control step, the observation and the step being executed
+//! ([`StepCommand`]: its instruction text and, where known, its grounded skill) and returns one
+//! or a chunk of 7-D OSC_POSE actions, with a status: still acting, done, or failed with a
+//! reason. [`Policy::reset`] is called at every subgoal switch. The episode engine never knows
+//! which policy runs: the scripted controller ([`ScriptedPolicy`]) is the first
+//! implementation; network clients for learned policies implement the same trait.
+
+use std::sync::Arc;
+
+use cerebra_env::{Observation, Task};
+use cerebra_sim::Sim;
+use cerebra_skills::{Command, Failure, Settings, SkillRunner};
+use cerebra_world::{SceneInfo, Skill};
+use serde::{Deserialize, Serialize};
+
+/// The step System 1 is asked to execute.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StepCommand {
+    /// The instruction text a language-conditioned policy reads (the step, or the whole task
+    /// for the VLA-only baseline).
+    pub instruction: String,
+    /// The grounded skill, when the caller has one.
+    pub skill: Option<Skill>,
+}
+
+impl StepCommand {
+    /// A command from a skill, with its canonical phrasing as the instruction.
+    pub fn from_skill(skill: &Skill) -> StepCommand {
+        StepCommand {
+            instruction: skill.phrase(),
+            skill: Some(skill.clone()),
+        }
+    }
+}
+
+/// What a policy sees each control step.
+#[derive(Debug, Clone, Copy)]
+pub struct PolicyInput<'a> {
+    /// The observation with LIBERO's keys.
+    pub obs: &'a Observation,
+    /// The task (scene facts).
+    pub task: &'a Task,
+    /// The simulation, for privileged policies (the scripted controller); learned policies use
+    /// only `obs`.
+    pub sim: &'a Sim,
+}
+
+/// Where the policy stands after this call.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(tag = "status", content = "reason", rename_all = "snake_case")]
+pub enum PolicyStatus {
+    /// Still working on the step.
+    Acting,
+    /// It considers the step done.
+    Done,
+    /// It gave up, with a reason.
+    Failed(String),
+}
+
+/// The actions to run (in order, open loop) and the status.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PolicyOutput {
+    /// 7-D actions in [−1, 1] (may be empty when the status is final).
+    pub actions: Vec<[f64; 7]>,
+    /// Status.
+    pub status: PolicyStatus,
+}
+
+/// Errors a policy cannot recover from within the episode.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum PolicyError {
+    /// The policy was asked to act before `reset`.
+    #[error("the policy was asked to act before a step was given")]
+    NoStep,
+    /// The policy's backend (a server, a model) failed.
+    #[error("policy backend failed: {0}")]
+    Backend(String),
+}
+
+/// System 1.
+pub trait Policy {
+    /// A short name for results (`scripted`, `openpi`).
+    fn name(&self) -> String;
+    /// Starts a new step (a subgoal switch); forgets the previous one.
+    fn reset(&mut self, step: &StepCommand) -> Result<(), PolicyError>;
+    /// One query: the next action or chunk.
+    fn act(&mut self, input: &PolicyInput<'_>) -> Result<PolicyOutput, PolicyError>;
+}
+
+/// The scripted controller as a policy: the step's skill (or its text, grounded against the
+/// scene) runs as a [`SkillRunner`], one action per call.
+#[derive(Debug, Clone)]
+pub struct ScriptedPolicy {
+    settings: Settings,
+    info: Option<Arc<SceneInfo>>,
+    step: Option<StepCommand>,
+    runner: Option<SkillRunner>,
+    /// A failure found at reset (cannot ground), reported at the first `act`.
+    pending: Option<String>,
+}
+
+impl ScriptedPolicy {
+    /// A scripted policy; `info` lets it ground steps that carry only text.
+    pub fn new(settings: Settings, info: Option<Arc<SceneInfo>>) -> ScriptedPolicy {
+        ScriptedPolicy {
+            settings,
+            info,
+            step: None,
+            runner: None,
+            pending: None,
+        }
+    }
+
+    /// The skill being executed, once grounded.
+    pub fn skill(&self) -> Option<&Skill> {
+        self.runner.as_ref().map(SkillRunner::skill)
+    }
+
+    /// Control steps the current skill has taken.
+    pub fn steps(&self) -> usize {
+        self.runner.as_ref().map_or(0, SkillRunner::steps)
+    }
+}
+
+impl Policy for ScriptedPolicy {
+    fn name(&self) -> String {
+        "scripted".into()
+    }
+
+    fn reset(&mut self, step: &StepCommand) -> Result<(), PolicyError> {
+        self.step = Some(step.clone());
+        self.runner = None;
+        self.pending = None;
+        Ok(())
+    }
+
+    fn act(&mut self, input: &PolicyInput<'_>) -> Result<PolicyOutput, PolicyError> {
+        let failed = |reason: String| PolicyOutput {
+            actions: Vec::new(),
+            status: PolicyStatus::Failed(reason),
+        };
+        if let Some(reason) = &self.pending {
+            return Ok(failed(reason.clone()));
+        }
+        if self.runner.is_none() {
+            let step = self.step.as_ref().ok_or(PolicyError::NoStep)?;
+            let skill = match (&step.skill, &self.info) {
+                (Some(s), _) => s.clone(),
+                (None, Some(info)) => match cerebra_world::ground(&step.instruction, info) {
+                    Ok(s) => s,
+                    Err(e) => {
+                        self.pending = Some(format!("cannot_ground: {e}"));
+                        return Ok(failed(format!("cannot_ground: {e}")));
+                    }
+                },
+                (None, None) => {
+                    let why = format!("cannot_ground: '{}' (no scene to ground against)", step.instruction);
+                    self.pending = Some(why.clone());
+                    return Ok(failed(why));
+                }
+            };
+            match SkillRunner::new(input.task, input.sim, &skill, self.settings.clone()) {
+                Ok(r) => self.runner = Some(r),
+                Err(f) => {
+                    let why = reason(&f);
+                    self.pending = Some(why.clone());
+                    return Ok(failed(why));
+                }
+            }
+        }
+        let Some(runner) = self.runner.as_mut() else {
+            return Err(PolicyError::NoStep);
+        };
+        Ok(match runner.next(input.task, input.sim) {
+            Command::Act(a) => PolicyOutput {
+                actions: vec![a],
+                status: PolicyStatus::Acting,
+            },
+            Command::Done => PolicyOutput {
+                actions: Vec::new(),
+                status: PolicyStatus::Done,
+            },
+            Command::Failed(f) => {
+                let why = reason(&f);
+                self.pending = Some(why.clone());
+                failed(why)
+            }
+        })
+    }
+}
+
+/// `label: detail` for a skill failure.
+fn reason(f: &Failure) -> String {
+    f.to_string()
+}
