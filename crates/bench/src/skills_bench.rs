@@ -306,9 +306,36 @@ fn episode(
     rec
 }
 
+/// Runs one episode of `suite/task` (a BDDL file stem) at init row `row`.
+pub fn run_one(
+    home: &Path,
+    suite: &str,
+    task: &str,
+    row: usize,
+    settings: &Settings,
+) -> Result<EpisodeRecord, String> {
+    let job = Job {
+        suite: suite.to_string(),
+        bddl: home
+            .join("libero/bddl_files")
+            .join(suite)
+            .join(format!("{task}.bddl")),
+        init: home
+            .join("libero/init_files")
+            .join(suite)
+            .join(format!("{task}.pruned_init")),
+        row,
+    };
+    let t = Task::load(&job.bddl, &cerebra_scene::AssetPaths::under(home))
+        .map_err(|e| format!("{}: {e}", job.bddl.display()))?;
+    let mut env = Env::new(t.clone(), env_config(false));
+    Ok(episode(&job, &t, &mut env, settings, None))
+}
+
 fn plan_of(bddl: &Path) -> Result<Vec<Skill>, String> {
     let text = std::fs::read_to_string(bddl).map_err(|e| format!("{}: {e}", bddl.display()))?;
-    let scene = cerebra_world::Scene::parse(&text).map_err(|e| format!("{}: {e}", bddl.display()))?;
+    let scene =
+        cerebra_world::Scene::parse(&text).map_err(|e| format!("{}: {e}", bddl.display()))?;
     cerebra_planners::full_plan(&scene)
 }
 
@@ -344,7 +371,9 @@ pub fn run(cfg: &Config) -> Result<Report, String> {
                     let Some(job) = jobs.get(i) else { break };
                     if cached.as_ref().is_none_or(|(p, _, _)| p != &job.bddl) {
                         cached = match Task::load(&job.bddl, &assets) {
-                            Ok(t) => Some((job.bddl.clone(), t.clone(), Env::new(t, env_config(false)))),
+                            Ok(t) => {
+                                Some((job.bddl.clone(), t.clone(), Env::new(t, env_config(false))))
+                            }
                             Err(e) => {
                                 let rec = EpisodeRecord {
                                     suite: job.suite.clone(),
@@ -364,7 +393,9 @@ pub fn run(cfg: &Config) -> Result<Report, String> {
                             }
                         };
                     }
-                    let Some((_, task, env)) = cached.as_mut() else { continue };
+                    let Some((_, task, env)) = cached.as_mut() else {
+                        continue;
+                    };
                     let rec = episode(job, task, env, &cfg.settings, None);
                     if let Ok(mut o) = ok.lock() {
                         o.0 += usize::from(rec.success);
@@ -420,7 +451,13 @@ fn bar(len: u64, quiet: bool) -> indicatif::ProgressBar {
 /// Per-suite figures of `episodes`.
 pub fn summarise(episodes: &[EpisodeRecord]) -> BTreeMap<String, SuiteSummary> {
     let mut out = BTreeMap::new();
-    let pct = |a: usize, b: usize| if b == 0 { 0.0 } else { 100.0 * a as f64 / b as f64 };
+    let pct = |a: usize, b: usize| {
+        if b == 0 {
+            0.0
+        } else {
+            100.0 * a as f64 / b as f64
+        }
+    };
     let mut suites: Vec<&str> = episodes.iter().map(|e| e.suite.as_str()).collect();
     suites.dedup();
     suites.sort();
@@ -438,7 +475,9 @@ pub fn summarise(episodes: &[EpisodeRecord]) -> BTreeMap<String, SuiteSummary> {
                 c.1 += usize::from(s.ok);
                 if let Some(r) = &s.reason {
                     let label = r.split(':').next().unwrap_or(r).to_string();
-                    *failures.entry(format!("{}: {label}", s.action)).or_default() += 1;
+                    *failures
+                        .entry(format!("{}: {label}", s.action))
+                        .or_default() += 1;
                 }
             }
             if let Some(err) = &e.error {
@@ -446,7 +485,9 @@ pub fn summarise(episodes: &[EpisodeRecord]) -> BTreeMap<String, SuiteSummary> {
                 *failures.entry(format!("episode: {label}")).or_default() += 1;
             }
             if e.error.is_none() && !e.success && e.skills.iter().all(|s| s.ok) {
-                *failures.entry("plan done, goal false".to_string()).or_default() += 1;
+                *failures
+                    .entry("plan done, goal false".to_string())
+                    .or_default() += 1;
             }
         }
         out.insert(
@@ -463,7 +504,10 @@ pub fn summarise(episodes: &[EpisodeRecord]) -> BTreeMap<String, SuiteSummary> {
                 mean_steps_success: if won.is_empty() {
                     0.0
                 } else {
-                    won.iter().map(|e| e.success_step.unwrap_or(0) as f64).sum::<f64>() / won.len() as f64
+                    won.iter()
+                        .map(|e| e.success_step.unwrap_or(0) as f64)
+                        .sum::<f64>()
+                        / won.len() as f64
                 },
                 by_skill: by
                     .into_iter()
@@ -510,7 +554,8 @@ fn record_failures(
         let mut frames = Frames::new();
         episode(job, &task, &mut env, &cfg.settings, Some(&mut frames));
         let path = dir.join(format!("{}--{}--row{}.mp4", job.suite, rec.task, job.row));
-        crate::video::write_mp4(&path, &frames, 20).map_err(|e| format!("{}: {e}", path.display()))?;
+        crate::video::write_mp4(&path, &frames, 20)
+            .map_err(|e| format!("{}: {e}", path.display()))?;
         out.push(path);
     }
     Ok(out)
@@ -522,7 +567,11 @@ pub fn markdown(report: &Report) -> String {
         "| suite | episodes | success % | within LIBERO horizon % | mean steps | failures |\n|---|---:|---:|---:|---:|---|\n",
     );
     for (name, x) in &report.suites {
-        let f: Vec<String> = x.failures.iter().map(|(k, v)| format!("{k} ×{v}")).collect();
+        let f: Vec<String> = x
+            .failures
+            .iter()
+            .map(|(k, v)| format!("{k} ×{v}"))
+            .collect();
         s.push_str(&format!(
             "| {name} | {} | {:.1} | {:.1} | {:.0} | {} |\n",
             x.episodes,
@@ -535,7 +584,10 @@ pub fn markdown(report: &Report) -> String {
     s.push_str("\n| suite | skill | attempts | success % |\n|---|---|---:|---:|\n");
     for (name, x) in &report.suites {
         for (k, v) in &x.by_skill {
-            s.push_str(&format!("| {name} | {k} | {} | {:.1} |\n", v.attempts, v.success_rate));
+            s.push_str(&format!(
+                "| {name} | {k} | {} | {:.1} |\n",
+                v.attempts, v.success_rate
+            ));
         }
     }
     s

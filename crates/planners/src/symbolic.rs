@@ -389,7 +389,11 @@ pub fn full_plan(scene: &cerebra_world::Scene) -> Result<Vec<Skill>, String> {
                 .filter(|g| !state.eval(&info, g))
                 .map(|g| g.words().join(" "))
                 .collect();
-            format!("nothing advances ({}) in '{}'", open.join("), ("), scene.problem)
+            format!(
+                "nothing advances ({}) in '{}'",
+                open.join("), ("),
+                scene.problem
+            )
         })?;
         state
             .apply(&info, &a.skill)

@@ -157,7 +157,10 @@ impl Policy for ScriptedPolicy {
                     }
                 },
                 (None, None) => {
-                    let why = format!("cannot_ground: '{}' (no scene to ground against)", step.instruction);
+                    let why = format!(
+                        "cannot_ground: '{}' (no scene to ground against)",
+                        step.instruction
+                    );
                     self.pending = Some(why.clone());
                     return Ok(failed(why));
                 }

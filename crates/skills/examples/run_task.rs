@@ -7,7 +7,9 @@ use cerebra_skills::{Command, Settings, SkillRunner};
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let home = cerebra_scene::cache_home();
-    let bddl = home.join("libero/bddl_files").join(format!("{}.bddl", args[1]));
+    let bddl = home
+        .join("libero/bddl_files")
+        .join(format!("{}.bddl", args[1]));
     let row: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(0);
     let verbose = args.get(3).is_some();
     let (suite, name) = args[1].split_once('/').unwrap();
@@ -33,14 +35,32 @@ fn main() {
     {
         let sim = env.sim().unwrap();
         let m = sim.model();
-        let site = m.id(cerebra_sim::ObjKind::Site, "gripper0_grip_site").unwrap();
-        println!("site xmat {:?}", sim.site_xmat(site).unwrap().map(|x| (x * 1000.0).round() / 1000.0));
+        let site = m
+            .id(cerebra_sim::ObjKind::Site, "gripper0_grip_site")
+            .unwrap();
+        println!(
+            "site xmat {:?}",
+            sim.site_xmat(site)
+                .unwrap()
+                .map(|x| (x * 1000.0).round() / 1000.0)
+        );
         for j in ["gripper0_finger_joint1", "gripper0_finger_joint2"] {
             let id = m.id(cerebra_sim::ObjKind::Joint, j).unwrap();
-            println!("{j} axis {:?}", sim.joint_axis(id).unwrap().map(|x| (x * 1000.0).round() / 1000.0));
+            println!(
+                "{j} axis {:?}",
+                sim.joint_axis(id)
+                    .unwrap()
+                    .map(|x| (x * 1000.0).round() / 1000.0)
+            );
         }
     }
-    println!("plan: {}", plan.iter().map(|s| s.to_string()).collect::<Vec<_>>().join(" ; "));
+    println!(
+        "plan: {}",
+        plan.iter()
+            .map(|s| s.to_string())
+            .collect::<Vec<_>>()
+            .join(" ; ")
+    );
     let mut total = 0;
     for skill in &plan {
         let mut r = match SkillRunner::new(&task, env.sim().unwrap(), skill, Settings::default()) {
@@ -56,11 +76,31 @@ fn main() {
                     let res = env.step(a).unwrap();
                     if verbose && r.steps() % 5 == 0 {
                         let p = &res.obs.vectors["robot0_eef_pos"];
-                        let rot = env.sim().unwrap().site_xmat(env.sim().unwrap().model().id(cerebra_sim::ObjKind::Site, "gripper0_grip_site").unwrap()).unwrap();
-                        print!("yaw {:.2} q7 {:.2}", rot[3].atan2(rot[0]), env.sim().unwrap().qpos()[6]);
-                        println!("  {:4} eef ({:.3} {:.3} {:.3}) grip {:.3} a {:?}", r.steps(), p[0], p[1], p[2],
+                        let rot = env
+                            .sim()
+                            .unwrap()
+                            .site_xmat(
+                                env.sim()
+                                    .unwrap()
+                                    .model()
+                                    .id(cerebra_sim::ObjKind::Site, "gripper0_grip_site")
+                                    .unwrap(),
+                            )
+                            .unwrap();
+                        print!(
+                            "yaw {:.2} q7 {:.2}",
+                            rot[3].atan2(rot[0]),
+                            env.sim().unwrap().qpos()[6]
+                        );
+                        println!(
+                            "  {:4} eef ({:.3} {:.3} {:.3}) grip {:.3} a {:?}",
+                            r.steps(),
+                            p[0],
+                            p[1],
+                            p[2],
                             env.sim().unwrap().qpos()[7] - env.sim().unwrap().qpos()[8],
-                            a.map(|x| (x * 100.0).round() / 100.0));
+                            a.map(|x| (x * 100.0).round() / 100.0)
+                        );
                     }
                 }
                 c => break c,
@@ -73,5 +113,12 @@ fn main() {
         }
     }
     let goal = task.evaluate_goal(env.sim().unwrap()).unwrap();
-    println!("goal {} after {total} steps: {:?}", goal.success, goal.atoms.iter().map(|a| (a.pred.clone(), a.args.clone(), a.value)).collect::<Vec<_>>());
+    println!(
+        "goal {} after {total} steps: {:?}",
+        goal.success,
+        goal.atoms
+            .iter()
+            .map(|a| (a.pred.clone(), a.args.clone(), a.value))
+            .collect::<Vec<_>>()
+    );
 }

@@ -4,17 +4,32 @@ use std::collections::BTreeMap;
 fn main() {
     let home = cerebra_scene::cache_home();
     let mut seen = BTreeMap::new();
-    for suite in ["libero_spatial", "libero_object", "libero_goal", "libero_10", "libero_90"] {
+    for suite in [
+        "libero_spatial",
+        "libero_object",
+        "libero_goal",
+        "libero_10",
+        "libero_90",
+    ] {
         let dir = home.join("libero/bddl_files").join(suite);
-        let mut files: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).filter(|p| p.extension().is_some_and(|e| e == "bddl")).collect();
+        let mut files: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|e| e == "bddl"))
+            .collect();
         files.sort();
         for f in files {
             let task = Task::load(&f, &cerebra_scene::AssetPaths::under(&home)).unwrap();
             let sim = task.reset(0, None).unwrap();
             for o in task.scene.movables() {
-                if seen.contains_key(&o.category) { continue; }
+                if seen.contains_key(&o.category) {
+                    continue;
+                }
                 let (dir, hl, hs, c) = cerebra_skills::geometry::planar_shape(&sim, o).unwrap();
-                let b = cerebra_skills::geometry::world_bounds(&sim, &cerebra_skills::geometry::collision_geoms(&sim, o));
+                let b = cerebra_skills::geometry::world_bounds(
+                    &sim,
+                    &cerebra_skills::geometry::collision_geoms(&sim, o),
+                );
                 let body = cerebra_env::body_of(&sim, &o.name).unwrap();
                 let p = sim.xpos(body).unwrap();
                 seen.insert(o.category.clone(), format!("long {:.3} short {:.3} h {:.3} origin-bottom {:.3} centre-origin ({:.3},{:.3}) ngeoms {} dir ({:.2},{:.2})",
@@ -22,5 +37,7 @@ fn main() {
             }
         }
     }
-    for (k, v) in seen { println!("{k:28} {v}"); }
+    for (k, v) in seen {
+        println!("{k:28} {v}");
+    }
 }

@@ -91,11 +91,9 @@ pub fn geoms_below(sim: &Sim, root: usize) -> Vec<usize> {
 
 /// Corners of a geom's bounding box in world coordinates.
 fn corners(sim: &Sim, g: usize) -> Vec<[f64; 3]> {
-    let (Some((c, h)), Some(p), Some(r)) = (
-        sim.model().geom_aabb(g),
-        sim.geom_xpos(g),
-        sim.geom_xmat(g),
-    ) else {
+    let (Some((c, h)), Some(p), Some(r)) =
+        (sim.model().geom_aabb(g), sim.geom_xpos(g), sim.geom_xmat(g))
+    else {
         return Vec::new();
     };
     let mut out = Vec::with_capacity(8);
@@ -161,9 +159,7 @@ pub fn planar_shape(sim: &Sim, obj: &ObjectInfo) -> Option<([f64; 3], f64, f64, 
     };
     let half = local.half();
     // The body axes closest to horizontal carry the footprint.
-    let mut axes: Vec<(usize, f64)> = (0..3)
-        .map(|i| (i, column(&rot, i)[2].abs()))
-        .collect();
+    let mut axes: Vec<(usize, f64)> = (0..3).map(|i| (i, column(&rot, i)[2].abs())).collect();
     axes.sort_by(|a, b| a.1.total_cmp(&b.1));
     let (a, b) = (axes[0].0, axes[1].0);
     let (long, short) = if half[a] >= half[b] { (a, b) } else { (b, a) };

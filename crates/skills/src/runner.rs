@@ -121,6 +121,8 @@ enum Op {
         tol: f64,
         speed: f64,
         budget: usize,
+        /// Best position error so far and the step it was reached (stall detection).
+        best: (f64, usize),
     },
     Hold {
         grip: f64,
@@ -163,13 +165,17 @@ pub struct SkillRunner {
     start_z: f64,
     /// Hand rotation used for the part being worked (drawers, knobs).
     work_rot: Option<Mat3>,
-    joint: Option<usize>,
+    /// The handle of the part being worked.
+    handle: Option<Aabb>,
 }
 
 /// The top-down grip-site rotation with the fingers closing along the world direction `yaw`
 /// (the site's x axis; its z axis points down).
 pub fn down(yaw: f64) -> Mat3 {
-    mat_mul(&rot_z(yaw), &[1.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, -1.0])
+    mat_mul(
+        &rot_z(yaw),
+        &[1.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, -1.0],
+    )
 }
 
 impl SkillRunner {
@@ -195,7 +201,7 @@ impl SkillRunner {
             grasps: Vec::new(),
             start_z: 0.0,
             work_rot: None,
-            joint: None,
+            handle: None,
         };
         r.ops.clear();
         r.ops.push_back(Op::Decide(Stage::Start));
@@ -228,9 +234,15 @@ impl SkillRunner {
                     tol,
                     speed,
                     budget,
+                    best,
                 } => {
                     let (ep, er) = servo::error(pos, &rot, target);
-                    if (ep < *tol && er < 0.06) || self.op_steps >= *budget {
+                    if ep < best.0 - 0.001 {
+                        *best = (ep, self.op_steps);
+                    }
+                    // Blocked: no progress for 15 steps once the rotation is done.
+                    let stalled = self.op_steps > best.1 + 15 && er < 0.1;
+                    if (ep < *tol && er < 0.06) || self.op_steps >= *budget || stalled {
                         self.ops.pop_front();
                         self.op_steps = 0;
                         continue;
@@ -312,6 +324,7 @@ impl SkillRunner {
             tol,
             speed,
             budget: 150,
+            best: (f64::INFINITY, 0),
         });
     }
 
@@ -337,11 +350,22 @@ impl SkillRunner {
     }
 
     /// Moves at a safe height to above `to` (grip-site xy), rotating to `rot` on the way.
-    fn travel(&mut self, sim: &Sim, task: &Task, to: [f64; 3], rot: Mat3, grip: f64, carry: f64, skip: &[&str]) {
+    fn travel(
+        &mut self,
+        sim: &Sim,
+        task: &Task,
+        to: [f64; 3],
+        rot: Mat3,
+        grip: f64,
+        carry: f64,
+        skip: &[&str],
+    ) {
         let (pos, _) = self.gripper.pose(sim);
         let obstacles = obstacle_geoms(task, sim, skip);
         let top = corridor_top(sim, &obstacles, pos, to, 0.07);
-        let z = (top + 0.06 + carry).max(to[2]).max(pos[2].min(to[2] + 0.15));
+        let z = (top + 0.06 + carry)
+            .max(to[2])
+            .max(pos[2].min(to[2] + 0.15));
         let speed = self.settings.travel_speed;
         if pos[2] < z - 0.02 {
             self.mv([pos[0], pos[1], z], rot, grip, 0.02, speed);
@@ -354,12 +378,13 @@ impl SkillRunner {
     fn yaw_near_current(&self, sim: &Sim, yaw: f64) -> f64 {
         let (_, rot) = self.gripper.pose(sim);
         let cur = yaw_of(column(&rot, 0));
+        // The hand's yaw turns against the wrist joint: q7 ≈ const − yaw.
         let q7 = sim.qpos()[6];
         let pi = std::f64::consts::PI;
         let base = cur + wrap(yaw - cur);
         [base - pi, base, base + pi]
             .into_iter()
-            .filter(|y| (q7 + (y - cur)).abs() < 2.6)
+            .filter(|y| (q7 - (y - cur)).abs() < 2.6)
             .min_by(|a, b| (a - cur).abs().total_cmp(&(b - cur).abs()))
             .unwrap_or(base)
     }
@@ -393,17 +418,22 @@ impl SkillRunner {
 
     fn grasp_candidates(&self, task: &Task, sim: &Sim, name: &str) -> Result<Vec<Grasp>, Failure> {
         let o = self.object(task, name)?;
-        let (dir, half_long, half_short, centre) =
-            planar_shape(sim, o).ok_or_else(|| Failure::Unsupported(format!("'{name}' has no geometry")))?;
+        let (dir, half_long, half_short, centre) = planar_shape(sim, o)
+            .ok_or_else(|| Failure::Unsupported(format!("'{name}' has no geometry")))?;
         let b = world_bounds(sim, &collision_geoms(sim, o));
         let height = b.max[2] - b.min[2];
         let mut out = Vec::new();
         if 2.0 * half_short < 0.075 {
-            let z = (b.max[2] - 0.035).max(b.min[2] + 0.5 * height.min(0.04)).max(b.min[2] + 0.012);
+            let z = (b.max[2] - 0.035)
+                .max(b.min[2] + 0.5 * height.min(0.04))
+                .max(b.min[2] + 0.012);
             let p = [centre[0], centre[1], z];
             // The fingers close along the grip site's x axis: across the short side.
             let across = yaw_of(dir) + std::f64::consts::FRAC_PI_2;
-            out.push(Grasp { point: p, yaw: across });
+            out.push(Grasp {
+                point: p,
+                yaw: across,
+            });
             if 2.0 * half_long < 0.075 {
                 out.push(Grasp {
                     point: p,
@@ -434,21 +464,37 @@ impl SkillRunner {
             }
         }
         if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() {
-            eprintln!("{name}: bounds {:?} centre {:?} half {half_long:.3}/{half_short:.3} grasps {:?}", b, centre, out);
+            eprintln!(
+                "{name}: bounds {:?} centre {:?} half {half_long:.3}/{half_short:.3} grasps {:?}",
+                b, centre, out
+            );
         }
         Ok(out)
     }
 
-    fn pick(&mut self, task: &Task, sim: &Sim, stage: Stage, lift: f64) -> Result<Option<Command>, Failure> {
+    fn pick(
+        &mut self,
+        task: &Task,
+        sim: &Sim,
+        stage: Stage,
+        lift: f64,
+    ) -> Result<Option<Command>, Failure> {
         let name = self.skill.object().to_string();
         let o = self.object(task, &name)?;
-        let body = cerebra_env::body_of(sim, &name).ok_or(Failure::Unsupported(format!("'{name}' has no body")))?;
+        let body = cerebra_env::body_of(sim, &name)
+            .ok_or(Failure::Unsupported(format!("'{name}' has no body")))?;
         let z_now = sim.xpos(body).unwrap_or_default()[2];
         match stage {
             Stage::Start => {
                 if self.holding(task, sim, &name) {
                     let (p, rot) = self.gripper.pose(sim);
-                    self.mv([p[0], p[1], p[2] + lift], rot, CLOSE, 0.02, self.settings.travel_speed);
+                    self.mv(
+                        [p[0], p[1], p[2] + lift],
+                        rot,
+                        CLOSE,
+                        0.02,
+                        self.settings.travel_speed,
+                    );
                     self.start_z = z_now;
                     self.then(Stage::Lifted);
                     return Ok(None);
@@ -466,7 +512,13 @@ impl SkillRunner {
                 let above = [g.point[0], g.point[1], g.point[2] + 0.10];
                 let (p, prot) = self.gripper.pose(sim);
                 if self.gripper.opening(sim) < 0.07 {
-                    self.mv([p[0], p[1], p[2] + 0.04], prot, OPEN, 0.01, self.settings.contact_speed);
+                    self.mv(
+                        [p[0], p[1], p[2] + 0.04],
+                        prot,
+                        OPEN,
+                        0.01,
+                        self.settings.contact_speed,
+                    );
                     self.hold(OPEN, 6);
                 }
                 self.travel(sim, task, above, rot, OPEN, 0.0, &[o.name.as_str()]);
@@ -480,8 +532,16 @@ impl SkillRunner {
                 if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() {
                     let m = sim.model();
                     for c in sim.contacts() {
-                        if self.gripper.geoms.contains(&c.geom1) || self.gripper.geoms.contains(&c.geom2) {
-                            eprintln!("contact {:?} {:?} {:.4} at {:?}", m.name(ObjKind::Geom, c.geom1), m.name(ObjKind::Geom, c.geom2), c.dist, self.gripper.pose(sim).0);
+                        if self.gripper.geoms.contains(&c.geom1)
+                            || self.gripper.geoms.contains(&c.geom2)
+                        {
+                            eprintln!(
+                                "contact {:?} {:?} {:.4} at {:?}",
+                                m.name(ObjKind::Geom, c.geom1),
+                                m.name(ObjKind::Geom, c.geom2),
+                                c.dist,
+                                self.gripper.pose(sim).0
+                            );
                         }
                     }
                 }
@@ -516,9 +576,15 @@ impl SkillRunner {
     }
 
     /// Where a held object goes: `(origin xy target, surface z)`.
-    fn place_target(&self, task: &Task, sim: &Sim, target: &str) -> Result<([f64; 2], f64), Failure> {
+    fn place_target(
+        &self,
+        task: &Task,
+        sim: &Sim,
+        target: &str,
+    ) -> Result<([f64; 2], f64), Failure> {
         if let Some(t) = task.scene.object(target) {
-            let b = cerebra_env::body_of(sim, target).ok_or(Failure::Unsupported(format!("'{target}' has no body")))?;
+            let b = cerebra_env::body_of(sim, target)
+                .ok_or(Failure::Unsupported(format!("'{target}' has no body")))?;
             let p = sim.xpos(b).unwrap_or_default();
             let geoms = collision_geoms(sim, t);
             let top = surface_at(sim, &geoms, p[0], p[1], 0.0)
@@ -568,8 +634,22 @@ impl SkillRunner {
                 let hang = p[2] - ob.min[2];
                 let release = [xy[0] - off[0], xy[1] - off[1], surface + 0.02 + hang];
                 let skip = [name.as_str()];
-                self.travel(sim, task, [release[0], release[1], release[2] + 0.06], rot, CLOSE, hang, &skip);
-                self.mv([release[0], release[1], release[2] + 0.06], rot, CLOSE, 0.01, self.settings.travel_speed);
+                self.travel(
+                    sim,
+                    task,
+                    [release[0], release[1], release[2] + 0.06],
+                    rot,
+                    CLOSE,
+                    hang,
+                    &skip,
+                );
+                self.mv(
+                    [release[0], release[1], release[2] + 0.06],
+                    rot,
+                    CLOSE,
+                    0.01,
+                    self.settings.travel_speed,
+                );
                 self.mv(release, rot, CLOSE, 0.008, self.settings.contact_speed);
                 self.hold(CLOSE, 3);
                 self.hold(OPEN, 8);
@@ -609,10 +689,17 @@ impl SkillRunner {
                 return Ok((j, o.category.clone()));
             }
         }
-        Err(Failure::Unsupported(format!("'{part}' has no joint to move")))
+        Err(Failure::Unsupported(format!(
+            "'{part}' has no joint to move"
+        )))
     }
 
-    fn articulate(&mut self, task: &Task, sim: &Sim, stage: Stage) -> Result<Option<Command>, Failure> {
+    fn articulate(
+        &mut self,
+        task: &Task,
+        sim: &Sim,
+        stage: Stage,
+    ) -> Result<Option<Command>, Failure> {
         let part = self.skill.object().to_string();
         let (j, category) = self.part_joint(task, sim, &part)?;
         let opening = self.skill.action == ActionType::Open;
@@ -632,26 +719,32 @@ impl SkillRunner {
                     .iter()
                     .map(|&g| world_bounds(sim, &[g]))
                     .max_by(|a, b| {
-                        crate::math::dot(a.center(), pull).total_cmp(&crate::math::dot(b.center(), pull))
+                        crate::math::dot(a.center(), pull)
+                            .total_cmp(&crate::math::dot(b.center(), pull))
                     })
-                    .ok_or(Failure::Unsupported(format!("'{part}' has no handle geometry")))?;
+                    .ok_or(Failure::Unsupported(format!(
+                        "'{part}' has no handle geometry"
+                    )))?;
                 let h = handle.center();
+                self.handle = Some(handle);
+                if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() {
+                    eprintln!(
+                        "{part}: handle {handle:?} pull {pull:?} q {:?}",
+                        joint_q(sim, j)
+                    );
+                }
                 if opening {
-                    // Horizontal approach into the handle, fingers closing vertically.
-                    let z_axis = scale(pull, -1.0);
-                    let x_axis = [0.0, 0.0, 1.0];
-                    let y_axis = cross(z_axis, x_axis);
-                    let rot = from_columns(x_axis, y_axis, z_axis);
+                    // Top-down over the handle bar, fingers closing along the pull direction
+                    // and opened just enough for the rear one to pass behind the bar.
+                    let rot = down(self.yaw_near_current(sim, yaw_of(pull)));
                     self.work_rot = Some(rot);
-                    let pre = add(h, scale(pull, 0.10));
-                    let grab = add(h, scale(pull, -0.004));
                     let (p, prot) = self.gripper.pose(sim);
-                    self.mv([p[0], p[1], p[2].max(h[2] + 0.05)], prot, OPEN, 0.02, 1.0);
-                    self.mv(add(pre, [0.0, 0.0, 0.05]), rot, OPEN, 0.015, 1.0);
-                    self.mv(pre, rot, OPEN, 0.008, 0.6);
-                    self.mv(grab, rot, OPEN, 0.006, self.settings.contact_speed);
-                    self.squeeze();
-                    self.then(Stage::Grabbed);
+                    let up = p[2].max(h[2] + 0.12);
+                    self.mv([p[0], p[1], up], prot, CLOSE, 0.02, 1.0);
+                    self.hold(CLOSE, 8);
+                    self.hold(OPEN, 3);
+                    self.hold(0.0, 8);
+                    self.then(Stage::Turned);
                 } else {
                     // Push the front in with the closed hand pointing down.
                     let rot = down(self.yaw_near_current(sim, yaw_of(pull)));
@@ -664,33 +757,105 @@ impl SkillRunner {
                     let q = joint_q(sim, j).unwrap_or(0.0);
                     let push = add([front[0], front[1], h[2]], scale(pull, q - 0.03));
                     self.ops.push_back(Op::Move {
-                        target: Target { pos: push, rot, grip: CLOSE },
+                        target: Target {
+                            pos: push,
+                            rot,
+                            grip: CLOSE,
+                        },
                         tol: 0.005,
                         speed: 0.5,
                         budget: 120,
+                        best: (f64::INFINITY, 0),
                     });
                     self.then(Stage::Pulled);
                 }
             }
+            Stage::Turned => {
+                // Offset along the pull so the rear finger's inner face sits 10.5 mm behind the
+                // handle's centre: behind the bar, in front of the fixture's edge above it.
+                let handle = self.handle.ok_or(Failure::Blocked)?;
+                let h = handle.center();
+                let o = 0.5 * self.gripper.opening(sim) - 0.0105;
+                let c = add(h, scale(pull, o));
+                let rot = self.work_rot.unwrap_or_else(|| self.gripper.pose(sim).1);
+                let (p, _) = self.gripper.pose(sim);
+                let up = p[2].max(h[2] + 0.13);
+                if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() {
+                    eprintln!(
+                        "aligning: opening {:.4} o {o:.4} c {c:?} from {p:?} up {up:.3}",
+                        self.gripper.opening(sim)
+                    );
+                }
+                self.mv([c[0], c[1], up], rot, 0.0, 0.01, 1.0);
+                self.mv([c[0], c[1], up], rot, 0.0, 0.002, 0.3);
+                self.mv(
+                    [c[0], c[1], h[2] - 0.004],
+                    rot,
+                    0.0,
+                    0.004,
+                    self.settings.contact_speed,
+                );
+                self.squeeze();
+                self.then(Stage::Grabbed);
+            }
             Stage::Grabbed => {
+                if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() {
+                    let m = sim.model();
+                    eprintln!(
+                        "grabbed: opening {:.4} at {:?}",
+                        self.gripper.opening(sim),
+                        self.gripper.pose(sim).0
+                    );
+                    for c in sim.contacts() {
+                        if self.gripper.geoms.contains(&c.geom1)
+                            || self.gripper.geoms.contains(&c.geom2)
+                        {
+                            eprintln!(
+                                "  contact {:?} {:?}",
+                                m.name(ObjKind::Geom, c.geom1),
+                                m.name(ObjKind::Geom, c.geom2)
+                            );
+                        }
+                    }
+                }
+                if self.gripper.opening(sim) < 0.004 {
+                    // Closed on nothing: the fingers never got round the handle.
+                    self.attempt += 1;
+                    if self.attempt >= 3 {
+                        return Err(Failure::Blocked);
+                    }
+                    let (p, rot) = self.gripper.pose(sim);
+                    self.mv(add(p, [0.0, 0.0, 0.06]), rot, CLOSE, 0.02, 0.6);
+                    self.then(Stage::Start);
+                    return Ok(None);
+                }
                 let rot = self.work_rot.unwrap_or_else(|| self.gripper.pose(sim).1);
                 let (p, _) = self.gripper.pose(sim);
                 let q = joint_q(sim, j).unwrap_or(0.0);
                 let to = add(p, scale(pull, (0.16 + q).max(0.02) + 0.01));
                 self.ops.push_back(Op::Move {
-                    target: Target { pos: to, rot, grip: CLOSE },
+                    target: Target {
+                        pos: to,
+                        rot,
+                        grip: CLOSE,
+                    },
                     tol: 0.005,
-                    speed: 0.5,
+                    speed: 0.4,
                     budget: 120,
+                    best: (f64::INFINITY, 0),
                 });
                 self.then(Stage::Pulled);
             }
             Stage::Pulled => {
                 let (p, rot) = self.gripper.pose(sim);
                 self.hold(OPEN, 6);
-                let back = if opening { add(p, scale(pull, 0.08)) } else { add(p, scale(pull, 0.05)) };
+                let back = if opening {
+                    add(p, [0.0, 0.0, 0.10])
+                } else {
+                    add(p, scale(pull, 0.05))
+                };
                 self.mv(back, rot, OPEN, 0.02, 0.6);
-                self.mv(add(back, [0.0, 0.0, 0.08]), rot, OPEN, 0.02, 0.8);
+                self.mv(add(back, [0.0, 0.0, 0.06]), rot, OPEN, 0.02, 0.8);
                 let _ = category;
                 self.then(Stage::Verify);
             }
@@ -714,19 +879,46 @@ impl SkillRunner {
         Ok(None)
     }
 
-    fn door(&mut self, _task: &Task, _sim: &Sim, _stage: Stage, _j: usize, category: &str, _opening: bool) -> Result<Option<Command>, Failure> {
-        Err(Failure::Unsupported(format!("hinged parts of '{category}' are not scripted yet")))
+    fn door(
+        &mut self,
+        _task: &Task,
+        _sim: &Sim,
+        _stage: Stage,
+        _j: usize,
+        category: &str,
+        _opening: bool,
+    ) -> Result<Option<Command>, Failure> {
+        Err(Failure::Unsupported(format!(
+            "hinged parts of '{category}' are not scripted yet"
+        )))
     }
 
-    fn knob(&mut self, _task: &Task, _sim: &Sim, _stage: Stage) -> Result<Option<Command>, Failure> {
+    fn knob(
+        &mut self,
+        _task: &Task,
+        _sim: &Sim,
+        _stage: Stage,
+    ) -> Result<Option<Command>, Failure> {
         Err(Failure::Unsupported("knobs are not scripted yet".into()))
     }
 
-    fn slide(&mut self, _task: &Task, _sim: &Sim, _stage: Stage) -> Result<Option<Command>, Failure> {
-        Err(Failure::Unsupported("push and pull are not scripted yet".into()))
+    fn slide(
+        &mut self,
+        _task: &Task,
+        _sim: &Sim,
+        _stage: Stage,
+    ) -> Result<Option<Command>, Failure> {
+        Err(Failure::Unsupported(
+            "push and pull are not scripted yet".into(),
+        ))
     }
 
-    fn pour(&mut self, _task: &Task, _sim: &Sim, _stage: Stage) -> Result<Option<Command>, Failure> {
+    fn pour(
+        &mut self,
+        _task: &Task,
+        _sim: &Sim,
+        _stage: Stage,
+    ) -> Result<Option<Command>, Failure> {
         Err(Failure::Unsupported("pour is not scripted yet".into()))
     }
 }

@@ -28,10 +28,14 @@ pub struct Target {
 pub fn action(pos: [f64; 3], rot: &Mat3, target: &Target, speed: f64, gain: f64) -> [f64; 7] {
     let e = sub(target.pos, pos);
     let mut t = scale(e, gain / POS_SCALE);
-    let n = norm(t);
-    if n > speed {
-        t = scale(t, speed / n);
+    // Horizontal and vertical parts are capped separately, so that a long descent still
+    // corrects a small horizontal error.
+    let h = (t[0] * t[0] + t[1] * t[1]).sqrt();
+    if h > speed {
+        t[0] *= speed / h;
+        t[1] *= speed / h;
     }
+    t[2] = t[2].clamp(-speed, speed);
     let w = axis_angle(&mat_mul(&target.rot, &transpose(rot)));
     let mut r = scale(w, 1.0 / ROT_SCALE);
     let rn = norm(r);
