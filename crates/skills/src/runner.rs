@@ -18,9 +18,7 @@ use crate::geometry::{
     Aabb, Gripper, collision_geoms, joint, joint_q, obstacle_geoms, planar_shape, surface_at,
     world_bounds,
 };
-use crate::math::{
-    Mat3, add, column, cross, from_columns, mat_mul, norm, rot_z, scale, sub, unit, wrap, yaw_of,
-};
+use crate::math::{Mat3, add, column, mat_mul, norm, rot_z, scale, sub, unit, wrap, yaw_of};
 use crate::servo::{self, Target};
 
 /// Why a skill failed.
@@ -350,6 +348,7 @@ impl SkillRunner {
     }
 
     /// Moves at a safe height to above `to` (grip-site xy), rotating to `rot` on the way.
+    #[allow(clippy::too_many_arguments)]
     fn travel(
         &mut self,
         sim: &Sim,
@@ -678,16 +677,22 @@ impl SkillRunner {
     /// The joint that moves a part (the region's joint, or the object's first).
     fn part_joint(&self, task: &Task, sim: &Sim, part: &str) -> Result<(usize, String), Failure> {
         for o in &task.scene.objects {
-            if let Some(s) = o.sites.iter().find(|s| s.name == part) {
-                if let Some(j) = s.joints.first().and_then(|j| joint(sim, j)) {
-                    return Ok((j, o.category.clone()));
-                }
-            }
-        }
-        if let Some(o) = task.scene.object(part) {
-            if let Some(j) = o.joints.first().and_then(|j| joint(sim, j)) {
+            if let Some(j) = o
+                .sites
+                .iter()
+                .find(|s| s.name == part)
+                .and_then(|s| s.joints.first())
+                .and_then(|j| joint(sim, j))
+            {
                 return Ok((j, o.category.clone()));
             }
+        }
+        if let Some((j, o)) = task
+            .scene
+            .object(part)
+            .and_then(|o| Some((joint(sim, o.joints.first()?)?, o)))
+        {
+            return Ok((j, o.category.clone()));
         }
         Err(Failure::Unsupported(format!(
             "'{part}' has no joint to move"
