@@ -108,7 +108,6 @@ enum Stage {
     Released,
     Grabbed,
     Pulled,
-    Turned,
     Verify,
 }
 
@@ -165,6 +164,22 @@ pub struct SkillRunner {
     work_rot: Option<Mat3>,
     /// The handle of the part being worked.
     handle: Option<Aabb>,
+}
+
+/// Downward pitch of the approach to a drawer handle.
+const DRAWER_PITCH: f64 = 0.45;
+
+/// The grip-site rotation that approaches a handle against `pull` (horizontal), pitched down
+/// by `pitch`, with the fingers closing in the vertical plane.
+pub fn front_grasp(pull: [f64; 3], pitch: f64) -> Mat3 {
+    let back = unit([-pull[0], -pull[1], 0.0]);
+    let (s, c) = pitch.sin_cos();
+    let z = [back[0] * c, back[1] * c, -s];
+    // Closing axis: in the vertical plane of the approach, perpendicular to it, pointing down.
+    let x = [back[0] * s, back[1] * s, c];
+    let x = scale(x, -1.0);
+    let y = crate::math::cross(z, x);
+    crate::math::from_columns(x, y, z)
 }
 
 /// The top-down grip-site rotation with the fingers closing along the world direction `yaw`
@@ -453,8 +468,8 @@ impl SkillRunner {
             } else {
                 b.max[2] - 0.012
             };
-            for turn in [0.0, 0.6, -0.6] {
-                let r = crate::math::mat_vec(&rot_z(turn), toward);
+            for k in 0..8 {
+                let r = crate::math::mat_vec(&rot_z(k as f64 * std::f64::consts::FRAC_PI_4), toward);
                 let p = add([centre[0], centre[1], z], scale(r, rim));
                 out.push(Grasp {
                     point: p,
@@ -462,6 +477,30 @@ impl SkillRunner {
                 });
             }
         }
+        // Dry run: candidates whose hand would hit another object go last; among the clear
+        // ones the original order (preference) holds. At most three are tried.
+        let obstacles = obstacle_geoms(task, sim, &[name]);
+        let mut scored: Vec<(usize, f64, Grasp)> = out
+            .into_iter()
+            .enumerate()
+            .map(|(i, g)| {
+                let rot = down(self.yaw_near_current(sim, g.yaw));
+                (i, hand_overlap(sim, &obstacles, g.point, &rot), g)
+            })
+            .collect();
+        scored.sort_by(|a, b| {
+            (a.1 > 1e-4)
+                .cmp(&(b.1 > 1e-4))
+                .then(a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))
+                .then(a.0.cmp(&b.0))
+        });
+        if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() {
+            for (i, o, g) in &scored {
+                eprintln!("candidate {i}: overlap {o:.4} point {:?} yaw {:.2}", g.point, g.yaw);
+            }
+        }
+        let mut out: Vec<Grasp> = scored.into_iter().map(|(_, _, g)| g).collect();
+        out.truncate(3);
         if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() {
             eprintln!(
                 "{name}: bounds {:?} centre {:?} half {half_long:.3}/{half_short:.3} grasps {:?}",
@@ -739,17 +778,22 @@ impl SkillRunner {
                     );
                 }
                 if opening {
-                    // Top-down over the handle bar, fingers closing along the pull direction
-                    // and opened just enough for the rear one to pass behind the bar.
-                    let rot = down(self.yaw_near_current(sim, yaw_of(pull)));
+                    // From the front, pitched down by DRAWER_PITCH, fingers closing vertically
+                    // round the bar, opened just enough for it.
+                    let rot = front_grasp(pull, DRAWER_PITCH);
                     self.work_rot = Some(rot);
+                    let a = column(&rot, 2);
                     let (p, prot) = self.gripper.pose(sim);
-                    let up = p[2].max(h[2] + 0.12);
-                    self.mv([p[0], p[1], up], prot, CLOSE, 0.02, 1.0);
-                    self.hold(CLOSE, 8);
+                    let stage = add(h, scale(a, -0.14));
+                    self.mv([p[0], p[1], p[2].max(stage[2])], prot, CLOSE, 0.02, 1.0);
+                    self.hold(CLOSE, 6);
                     self.hold(OPEN, 3);
-                    self.hold(0.0, 8);
-                    self.then(Stage::Turned);
+                    self.mv(stage, rot, 0.0, 0.01, 0.8);
+                    self.mv(stage, rot, 0.0, 0.003, 0.3);
+                    self.mv(add(h, scale(a, -0.05)), rot, 0.0, 0.003, 0.4);
+                    self.mv(add(h, scale(a, 0.004)), rot, 0.0, 0.003, self.settings.contact_speed);
+                    self.squeeze();
+                    self.then(Stage::Grabbed);
                 } else {
                     // Push the front in with the closed hand pointing down.
                     let rot = down(self.yaw_near_current(sim, yaw_of(pull)));
@@ -774,34 +818,6 @@ impl SkillRunner {
                     });
                     self.then(Stage::Pulled);
                 }
-            }
-            Stage::Turned => {
-                // Offset along the pull so the rear finger's inner face sits 10.5 mm behind the
-                // handle's centre: behind the bar, in front of the fixture's edge above it.
-                let handle = self.handle.ok_or(Failure::Blocked)?;
-                let h = handle.center();
-                let o = 0.5 * self.gripper.opening(sim) - 0.0105;
-                let c = add(h, scale(pull, o));
-                let rot = self.work_rot.unwrap_or_else(|| self.gripper.pose(sim).1);
-                let (p, _) = self.gripper.pose(sim);
-                let up = p[2].max(h[2] + 0.13);
-                if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() {
-                    eprintln!(
-                        "aligning: opening {:.4} o {o:.4} c {c:?} from {p:?} up {up:.3}",
-                        self.gripper.opening(sim)
-                    );
-                }
-                self.mv([c[0], c[1], up], rot, 0.0, 0.01, 1.0);
-                self.mv([c[0], c[1], up], rot, 0.0, 0.002, 0.3);
-                self.mv(
-                    [c[0], c[1], h[2] - 0.004],
-                    rot,
-                    0.0,
-                    0.004,
-                    self.settings.contact_speed,
-                );
-                self.squeeze();
-                self.then(Stage::Grabbed);
             }
             Stage::Grabbed => {
                 if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() {
@@ -926,6 +942,57 @@ impl SkillRunner {
     ) -> Result<Option<Command>, Failure> {
         Err(Failure::Unsupported("pour is not scripted yet".into()))
     }
+}
+
+/// The hand's collision box in the grip-site frame (fingers open): `(min, max)`.
+const HAND_BOX: ([f64; 3], [f64; 3]) = ([-0.106, -0.032, -0.125], [0.106, 0.032, -0.026]);
+
+/// The open fingers' box in the grip-site frame.
+const FINGER_BOX: ([f64; 3], [f64; 3]) = ([-0.07, -0.011, -0.05], [0.07, 0.011, 0.0125]);
+
+/// How deep the hand and fingers, descending the last 10 cm to `(pos, rot)`, would overlap
+/// the obstacles' bounding boxes (sum of overlap depths; 0 when clear).
+fn hand_overlap(sim: &Sim, obstacles: &[usize], pos: [f64; 3], rot: &Mat3) -> f64 {
+    let boxes = obstacles
+        .iter()
+        .map(|&g| world_bounds(sim, &[g]))
+        .collect::<Vec<_>>();
+    let mut total = 0.0;
+    for lift in [0.0, 0.05, 0.10] {
+        let p = add(pos, [0.0, 0.0, lift]);
+        for part in [HAND_BOX, FINGER_BOX] {
+            total += box_overlap(&boxes, p, rot, part);
+        }
+    }
+    total
+}
+
+fn box_overlap(boxes: &[Aabb], pos: [f64; 3], rot: &Mat3, part: ([f64; 3], [f64; 3])) -> f64 {
+    let mut hb = Aabb {
+        min: [f64::INFINITY; 3],
+        max: [f64::NEG_INFINITY; 3],
+    };
+    let (lo, hi) = part;
+    for sx in [lo[0], hi[0]] {
+        for sy in [lo[1], hi[1]] {
+            for sz in [lo[2], hi[2]] {
+                let w = add(pos, crate::math::mat_vec(rot, [sx, sy, sz]));
+                for i in 0..3 {
+                    hb.min[i] = hb.min[i].min(w[i]);
+                    hb.max[i] = hb.max[i].max(w[i]);
+                }
+            }
+        }
+    }
+    boxes
+        .iter()
+        .map(|b| {
+            let d: Vec<f64> = (0..3)
+                .map(|i| (hb.max[i].min(b.max[i]) - hb.min[i].max(b.min[i])).max(0.0))
+                .collect();
+            d.iter().copied().fold(f64::INFINITY, f64::min)
+        })
+        .sum()
 }
 
 /// The robot base position (`robot0_base`).
