@@ -2,6 +2,8 @@
 //! switching modes, metrics, the resumable journal, shards, merging and reports.
 //!
 //! # Overview
+//! - [`backend`]: the [`backend::Backend`] trait that owns every world operation of an episode,
+//!   and [`backend::SymbolicBackend`], its symbolic implementation.
 //! - [`episode`]: one episode ([`episode::run_episode`]): GT-plan, Planner and HPE protocols under
 //!   anchor (paper) or free-running switching, task-type semantics, disturbances, VideoQA.
 //! - [`metrics`]: SR (Eq. 1), pooled SR, success, Acc_P, Len, η, Acc_C, the memory metrics, Wilson
@@ -11,6 +13,7 @@
 //! - [`report`]: the `cerebra.results/1` object and markdown/LaTeX/CSV tables.
 //! - [`starter`]: the built-in starter suite; [`speed`]: throughput benchmarks.
 
+pub mod backend;
 pub mod episode;
 pub mod journal;
 pub mod metrics;

@@ -46,7 +46,7 @@ mod spec;
 mod state;
 
 pub use error::{PredicateError, SceneError, SkillError, SkillParseError, TaskError};
-pub use monitor::{GoalEntry, GoalItem, Monitor};
+pub use monitor::{Facts, GoalEntry, GoalItem, Monitor, StateFacts};
 pub use predicate::Predicate;
 pub use scene::{Atom, Region, Scene, WORKSPACES};
 pub use skill::{ActionType, Skill};

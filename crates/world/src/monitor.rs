@@ -12,6 +12,29 @@ use serde::{Deserialize, Serialize};
 use crate::predicate::Predicate;
 use crate::state::{SceneInfo, WorldState};
 
+/// Where the monitor reads facts from: a symbolic state, or a simulator evaluating the same
+/// predicates. `&mut` because a physical backend's predicates may keep history (RoboCerebra's pick
+/// and pour monitors).
+pub trait Facts {
+    /// Whether `p` holds now.
+    fn holds(&mut self, p: &Predicate) -> bool;
+}
+
+/// The facts of a symbolic state.
+#[derive(Debug, Clone, Copy)]
+pub struct StateFacts<'a> {
+    /// Static scene knowledge.
+    pub info: &'a SceneInfo,
+    /// The state.
+    pub state: &'a WorldState,
+}
+
+impl Facts for StateFacts<'_> {
+    fn holds(&mut self, p: &Predicate) -> bool {
+        self.state.eval(self.info, p)
+    }
+}
+
 /// One key state transition: a predicate and the (0-based) step it belongs to.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 pub struct GoalItem {
@@ -72,20 +95,31 @@ impl Monitor {
     /// Evaluates each object's current predicate once and advances the pointers whose predicate
     /// holds; returns the newly completed transitions as `(entry, item)` indices.
     pub fn check(&mut self, info: &SceneInfo, state: &WorldState) -> Vec<(usize, usize)> {
+        self.check_facts(
+            info.table_region.as_deref(),
+            &mut StateFacts { info, state },
+        )
+    }
+
+    /// [`Monitor::check`] over any source of facts; `table` is the whole-table region the
+    /// leave-then-return rule applies to (`None`: no such rule).
+    pub fn check_facts(
+        &mut self,
+        table: Option<&str>,
+        facts: &mut dyn Facts,
+    ) -> Vec<(usize, usize)> {
         let mut done = Vec::new();
         for (i, e) in self.entries.iter().enumerate() {
             let k = self.progress[i];
             let Some(item) = e.items.get(k) else {
                 continue;
             };
-            let table = info.table_region.as_deref();
             let on_table_goal = matches!(&item.pred,
                 Predicate::In(_, b) | Predicate::On(_, b) if Some(b.as_str()) == table);
             let ok = if on_table_goal {
                 let a = item.pred.subject().unwrap_or_default();
-                let on_table = state
-                    .region_of(a)
-                    .is_some_and(|r| table.is_some_and(|t| info.region_matches(r, t)));
+                let on_table = table
+                    .is_some_and(|t| facts.holds(&Predicate::In(a.to_string(), t.to_string())));
                 if !self.left_table[i] {
                     if !on_table {
                         self.left_table[i] = true;
@@ -95,7 +129,7 @@ impl Monitor {
                     on_table
                 }
             } else {
-                state.eval(info, &item.pred)
+                facts.holds(&item.pred)
             };
             if ok {
                 done.push((i, k));
@@ -110,9 +144,21 @@ impl Monitor {
     /// Calls [`Monitor::check`] until nothing advances (the symbolic stand-in for the many physics
     /// steps a skill takes); returns every transition completed.
     pub fn settle(&mut self, info: &SceneInfo, state: &WorldState) -> Vec<(usize, usize)> {
+        self.settle_facts(
+            info.table_region.as_deref(),
+            &mut StateFacts { info, state },
+        )
+    }
+
+    /// [`Monitor::settle`] over any source of facts.
+    pub fn settle_facts(
+        &mut self,
+        table: Option<&str>,
+        facts: &mut dyn Facts,
+    ) -> Vec<(usize, usize)> {
         let mut all = Vec::new();
         loop {
-            let d = self.check(info, state);
+            let d = self.check_facts(table, facts);
             if d.is_empty() {
                 return all;
             }

@@ -1,0 +1,95 @@
+//! One episode over a [`Backend`](crate::backend::Backend): the protocols, anchor or free-running switching, task-type
+//! semantics, disturbances, VideoQA and the per-episode record.
+//!
+//! # Time
+//! A symbolic tick is one executed subgoal. A segment (one step's share of time under anchor
+//! switching) lasts [`EpisodeConfig::segment_ticks`] ticks; free-running episodes get
+//! `steps × segment_ticks` ticks in all, the counterpart of RC's `150 · K` env steps.
+//!
+//! # Protocols
+//! - **GT-plan**: the task's canonical skills go straight to System 1 (the released evaluator).
+//! - **Planner**: the planner plans once from the first observation; the plan is then executed.
+//!   Under anchor switching segment `s` executes plan entry `s`.
+//! - **HPE**: closed loop. Before every subgoal the planner gets the latest observation (with the
+//!   previous subgoal's outcome), updates its memory and decides the next subgoal or that it is done.
+//!
+//! # Switching
+//! - **Anchor** (paper mode, RC `eval_openvla.py`): segment `s` starts from the anchor state of
+//!   step `s` (symbolic anchors: the canonical plan replayed, [`Task::anchors`]), transitions of
+//!   earlier steps are force-completed without credit, and `EverySegment` disturbances fire after the
+//!   first subgoal of every teleported segment. Observation Mismatching starts at the anchor of step
+//!   `count` with the skipped steps' transitions excluded from the denominator, and does not teleport
+//!   at segment `count` (RC §2.8).
+//! - **Free** (closed-loop mode): no teleports; errors compound; `EverySegment{from}` disturbances
+//!   fire once as soon as every step before `s ≥ from` is complete (a task event).
+//!
+//! Credit follows RC: any newly completed transition counts for the agent, except those forced by a
+//! teleport or already true when a segment starts.
+//!
+//! # Modules
+//! - `protocol`: the engine ([`run_episode_on`], and [`run_episode`] on the symbolic backend).
+//! - `record`: what one episode measured ([`EpisodeRecord`]), its key and failure attribution.
+//! - `videoqa`: the questions generated from the predicate log, and their scoring.
+
+mod protocol;
+mod record;
+mod videoqa;
+
+pub use protocol::{gt_steps, run_episode, run_episode_on};
+pub use record::{Culprit, EpisodeKey, EpisodeRecord};
+
+use serde::{Deserialize, Serialize};
+
+/// Which protocol drives System 1.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Protocol {
+    /// Canonical skills, no planner (the released evaluator).
+    GtPlan,
+    /// Plan once, then execute.
+    Planner,
+    /// Closed loop: monitor, update memory, replan.
+    Hpe,
+}
+
+/// How steps switch.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Switching {
+    /// Paper mode: fixed-length segments from anchor states.
+    Anchor,
+    /// Closed-loop mode: no resets; the planner decides when steps are done.
+    Free,
+}
+
+/// Settings of one episode (all reproducible; stored with results).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EpisodeConfig {
+    /// The protocol. Default: HPE.
+    pub protocol: Protocol,
+    /// The switching mode. Default: anchor (paper mode).
+    pub switching: Switching,
+    /// Ticks per segment. Default 6: room for a step plus a search of up to five containers.
+    pub segment_ticks: usize,
+    /// Probability that System 1 fails a subgoal whose preconditions hold (seeded). Default 0: the
+    /// symbolic executor is perfect, so every failure is the planner's.
+    pub executor_failure: f64,
+    /// Planner errors in a row after which the episode is abandoned. Default 3.
+    pub max_planner_errors: usize,
+    /// Generated VideoQA questions per episode (plus the task's authored ones). Default 6.
+    pub qa_questions: usize,
+}
+
+impl Default for EpisodeConfig {
+    fn default() -> Self {
+        EpisodeConfig {
+            protocol: Protocol::Hpe,
+            switching: Switching::Anchor,
+            segment_ticks: 6,
+            executor_failure: 0.0,
+            max_planner_errors: 3,
+            qa_questions: 6,
+        }
+    }
+}
