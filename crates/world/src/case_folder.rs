@@ -388,8 +388,11 @@ fn read(path: &Path) -> Result<String, TaskError> {
     std::fs::read_to_string(path).map_err(|e| TaskError::new(path, format!("cannot read: {e}")))
 }
 
-/// Reads a case folder. The task type comes from the sidecar, else `task_type`, else the parent
-/// folder's name (`Ideal/case1`), else Ideal.
+/// Reads a case folder. The task type comes from `task_type`, else the folder the case sits in
+/// (`Ideal/`, `Memory_Exploration/`, `Memory_Execution/`, `Random_Disturbance/`,
+/// `Observation_Mismatching/`, `Mix/`: RC's layout), else the sidecar, else Ideal; the type's
+/// released flags are then set ([`apply_released_flags`]), and memory and Mix cases without
+/// annotated hidden objects hide what sits inside closed containers at the start.
 ///
 /// # Errors
 /// [`TaskError`] naming the file (and line) for missing or broken files and undeclared names.
@@ -520,10 +523,11 @@ pub fn import(dir: &Path, task_type: Option<TaskType>) -> Result<Imported, TaskE
             mode: side_step.map(|st| st.mode).unwrap_or(StepMode::Execute),
         });
     }
-    let folder_type = dir
-        .parent()
-        .and_then(|p| p.file_name())
-        .and_then(|n| TaskType::parse(&n.to_string_lossy()));
+    // The released evaluator knows a case's type only from the folder it sits in.
+    let folder_type = dir.parent().and_then(|p| p.file_name()).and_then(|n| {
+        let n = n.to_string_lossy();
+        TaskType::ALL.into_iter().find(|t| t.dir_name() == n)
+    });
     let anchors: Vec<Anchor> = desc.steps.iter().filter_map(|s| s.1).collect();
     let spec = TaskSpec {
         schema: TASK_SCHEMA.into(),
@@ -532,11 +536,9 @@ pub fn import(dir: &Path, task_type: Option<TaskType>) -> Result<Imported, TaskE
                 .map(|f| f.to_string_lossy().into_owned())
                 .unwrap_or_default()
         }),
-        task_type: side
-            .as_ref()
-            .map(|s| s.task_type)
-            .or(task_type)
+        task_type: task_type
             .or(folder_type)
+            .or(side.as_ref().map(|s| s.task_type))
             .unwrap_or(TaskType::Ideal),
         instruction: desc.task.clone().unwrap_or_else(|| scene.language.clone()),
         scene: bddl_path
@@ -557,7 +559,14 @@ pub fn import(dir: &Path, task_type: Option<TaskType>) -> Result<Imported, TaskE
             Vec::new()
         },
     };
+    let mut spec = spec;
+    apply_released_flags(&mut spec);
     let mut task = Task::from_parts(spec, bddl, dir)?;
+    if task.spec.memory.hidden_objects.is_empty()
+        && (task.spec.task_type.is_memory() || task.spec.task_type == TaskType::Mix)
+    {
+        task.spec.memory.hidden_objects = task.hidden_at_start();
+    }
     task.attach_demo(dir)?;
     if task.demo.is_some() && task.spec.anchors.is_empty() {
         warnings.push(TaskError::new(
@@ -566,6 +575,32 @@ pub fn import(dir: &Path, task_type: Option<TaskType>) -> Result<Imported, TaskE
         ));
     }
     Ok(Imported { task, warnings })
+}
+
+/// Sets what the released evaluator switches on per task type (`eval_robocerebra`'s hard-coded
+/// flags, robocerebra-protocol.md §2.1): Random Disturbance moves from segment 1 (`dynamic`),
+/// Observation Mismatching's one-step lag (`dynamic_shift_description`), both for Mix (whose first
+/// move falls in segment 2, the first teleported one). Every other type gets neither. Scripted
+/// events tied to steps (a cue hidden after a step) are Cerebra's own and are kept.
+pub fn apply_released_flags(spec: &mut TaskSpec) {
+    use crate::spec::{Disturbance, Mismatch, SceneEvent, Trigger, Who};
+    let ty = spec.task_type;
+    spec.disturbances
+        .retain(|d| !matches!(d.when, Trigger::EverySegment { .. }));
+    let from = match ty {
+        TaskType::RandomDisturbance => Some(1),
+        TaskType::Mix => Some(2),
+        _ => None,
+    };
+    if let Some(from) = from {
+        spec.disturbances.push(Disturbance {
+            when: Trigger::EverySegment { from },
+            event: SceneEvent::Displace {
+                who: Who::Either { p_related: 0.5 },
+            },
+        });
+    }
+    spec.mismatch = ty.is_mismatch().then_some(Mismatch::StepsDone { count: 1 });
 }
 
 /// The canonical skill that makes a step's first goal true.

@@ -598,6 +598,44 @@ impl Task {
             .find(|o| self.info.is_object(o))
     }
 
+    /// Random Disturbance candidates as the released evaluator chooses them
+    /// (`setup_dynamic_distractor_info`): per step, its related object when that object is instance
+    /// `_1` of a category on RoboCerebra's `MOVABLE_OBJECT_LIST`; and the unrelated pool, the
+    /// `_1` instances of listed categories that no step mentions. `None` when either side is empty
+    /// (the released evaluator then disables disturbances for the task).
+    pub fn rc_disturbance_candidates(&self) -> Option<(Vec<Option<String>>, Vec<String>)> {
+        let listed = |o: &str| {
+            self.info.categories.get(o).is_some_and(|c| {
+                cerebra_assets::robocerebra::MOVABLE_OBJECT_LIST.contains(&c.as_str())
+                    && o == format!("{c}_1")
+            })
+        };
+        let related: Vec<Option<String>> = (0..self.spec.steps.len())
+            .map(|s| {
+                self.related_object(s)
+                    .filter(|o| listed(o))
+                    .map(str::to_string)
+            })
+            .collect();
+        let pool: Vec<String> = self
+            .unrelated_objects()
+            .into_iter()
+            .filter(|o| listed(o))
+            .collect();
+        (related.iter().any(Option::is_some) && !pool.is_empty()).then_some((related, pool))
+    }
+
+    /// The objects inside closed containers at the start (what a memory task hides).
+    pub fn hidden_at_start(&self) -> Vec<String> {
+        let s = self.start_state();
+        self.info
+            .objects
+            .iter()
+            .filter(|o| s.objects.contains_key(*o) && !s.visible(&self.info, o))
+            .cloned()
+            .collect()
+    }
+
     /// Applies the deterministic scene events triggered after `step` (cue removals, scripted moves).
     pub fn apply_step_events(&self, state: &mut WorldState, step: usize) {
         for d in &self.spec.disturbances {
