@@ -396,6 +396,134 @@ const L_IDEAL_GOAL: &[&str] = &[
 ];
 const L_IDEAL_TEXT: &str = "pack the alphabet soup, the tomato sauce and the milk into the basket";
 
+/// What a Mix task hides (paper §3.1: Mix combines the memory and the dynamic factors): an
+/// object placed in a closed container, the search and retrieval steps appended to the base task,
+/// the extra final conditions, the places worth searching, and the instruction's addition.
+struct MixHidden {
+    place: (&'static str, &'static str),
+    steps: &'static [(&'static str, &'static str, bool)],
+    goal: &'static [&'static str],
+    targets: &'static [&'static str],
+    text: &'static str,
+}
+
+const MIX_HIDDEN: [MixHidden; 3] = [
+    MixHidden {
+        place: ("ketchup_1", "wooden_cabinet_1_bottom_region"),
+        steps: &[
+            (
+                "open the bottom drawer of the wooden cabinet to look for the ketchup",
+                "open(wooden_cabinet_1_bottom_region)",
+                true,
+            ),
+            (
+                "pick up the ketchup from the bottom drawer",
+                "pick(ketchup_1)",
+                false,
+            ),
+            (
+                "stack the ketchup on the plate",
+                "stack(ketchup_1, plate_1)",
+                false,
+            ),
+            (
+                "close the bottom drawer of the wooden cabinet",
+                "close(wooden_cabinet_1_bottom_region)",
+                false,
+            ),
+        ],
+        goal: &[
+            "(On ketchup_1 plate_1)",
+            "(Close wooden_cabinet_1_bottom_region)",
+        ],
+        targets: &[
+            "wooden_cabinet_1_bottom_region",
+            "wooden_cabinet_1_middle_region",
+        ],
+        text: ", and find the ketchup in the cabinet and put it on the plate",
+    },
+    MixHidden {
+        place: ("cream_cheese_1", "white_cabinet_1_middle_region"),
+        steps: &[
+            (
+                "open the middle drawer of the white cabinet to look for the cream cheese",
+                "open(white_cabinet_1_middle_region)",
+                true,
+            ),
+            (
+                "pick up the cream cheese from the middle drawer",
+                "pick(cream_cheese_1)",
+                false,
+            ),
+            (
+                "place the cream cheese on the kitchen table front region",
+                "place_on(cream_cheese_1, kitchen_table_front_region)",
+                false,
+            ),
+            (
+                "close the middle drawer of the white cabinet",
+                "close(white_cabinet_1_middle_region)",
+                false,
+            ),
+        ],
+        goal: &[
+            "(On cream_cheese_1 kitchen_table_front_region)",
+            "(Close white_cabinet_1_middle_region)",
+        ],
+        targets: &[
+            "white_cabinet_1_bottom_region",
+            "white_cabinet_1_middle_region",
+            "white_cabinet_1_top_region",
+        ],
+        text: ", and find the cream cheese in the white cabinet and put it at the front of the table",
+    },
+    MixHidden {
+        place: ("butter_1", "white_cabinet_1_middle_region"),
+        steps: &[
+            (
+                "open the middle drawer of the white cabinet to look for the butter",
+                "open(white_cabinet_1_middle_region)",
+                true,
+            ),
+            (
+                "pick up the butter from the middle drawer",
+                "pick(butter_1)",
+                false,
+            ),
+            (
+                "place the butter into the basket",
+                "place_in(butter_1, basket_1_contain_region)",
+                false,
+            ),
+            (
+                "close the middle drawer of the white cabinet",
+                "close(white_cabinet_1_middle_region)",
+                false,
+            ),
+        ],
+        goal: &[
+            "(In butter_1 basket_1_contain_region)",
+            "(Close white_cabinet_1_middle_region)",
+        ],
+        targets: &[
+            "white_cabinet_1_bottom_region",
+            "white_cabinet_1_middle_region",
+            "white_cabinet_1_top_region",
+        ],
+        text: ", and find the butter in the white cabinet and pack it too",
+    },
+];
+
+/// Turns a base task into its Mix variant: the hidden object, its search and retrieval steps, and
+/// the memory notes.
+fn mix_memory(def: &mut Def, h: &'static MixHidden) {
+    def.place = std::slice::from_ref(&h.place);
+    def.steps = Box::leak([def.steps, h.steps].concat().into_boxed_slice());
+    def.goal = Box::leak([def.goal, h.goal].concat().into_boxed_slice());
+    def.instruction = Box::leak(format!("{}{}", def.instruction, h.text).into_boxed_str());
+    def.memory = memory(&[h.place.0], h.targets, &[]);
+}
+
 /// A base task: name, scene, instruction, final goal, steps.
 type Base = (
     &'static str,
@@ -438,9 +566,9 @@ fn defs() -> Vec<Def> {
         (TaskType::ObservationMismatching, "om"),
         (TaskType::Mix, "mix"),
     ] {
-        for (name, scene, text, goal, steps) in bases {
+        for (i, (name, scene, text, goal, steps)) in bases.into_iter().enumerate() {
             let id: &'static str = Box::leak(format!("{prefix}_{name}").into_boxed_str());
-            v.push(Def {
+            let mut def = Def {
                 id,
                 task_type: ty,
                 scene,
@@ -456,7 +584,11 @@ fn defs() -> Vec<Def> {
                 },
                 memory: MemoryNotes::default(),
                 mismatch: ty.is_mismatch().then_some(Mismatch::StepsDone { count: 1 }),
-            });
+            };
+            if ty == TaskType::Mix {
+                mix_memory(&mut def, &MIX_HIDDEN[i]);
+            }
+            v.push(def);
         }
     }
     // Memory Exploration: the target is in one of several closed containers.
