@@ -1,6 +1,7 @@
 //! Metrics over episode records, per task type and overall, as the paper defines them.
 //!
-//! Rates are percentages, as the paper prints them. Definitions (one episode = one trial of a task):
+//! Rates are percentages, as the paper prints them. `docs/metrics.md` sets each one beside the
+//! paper's formula and lists the deviations. Definitions (one episode = one trial of a task):
 //!
 //! - **SR** (Eq. 1): per episode, `credited / (total − excluded)`, the fraction of the task's key
 //!   transitions (goal predicates) the agent completed; averaged over the trials of a task, then
@@ -9,24 +10,32 @@
 //!   released evaluator prints (`subtask_rate`); labelled separately.
 //! - **SR_ci95**: Wilson 95 % interval around SR, taking the group's counted transitions as the
 //!   number of trials.
-//! - **success**: the share of episodes that completed every counted transition and end with every
-//!   lasting final condition true (whole-task success), with its Wilson interval.
-//! - **Acc_P**: plan match accuracy, the mean over episodes of `matches / K`, where `matches` counts
-//!   positions `i < K` at which the planner's `i`-th subgoal equals the `i`-th canonical step exactly
-//!   (after normalising case and spaces). Under anchor switching the `i`-th subgoal is the first one
-//!   issued in segment `i`. Steps an Observation Mismatching scene has already done are left out of
-//!   both sequences (a planner that re-issues them is misaligned when free-running).
+//! - **success**: the share of episodes whose goal.json monitor ends `all_done` (the released
+//!   evaluator's episode success; under anchor switching it is about the last segment), with its
+//!   Wilson interval. **bddl_goal_success**: the share whose BDDL `:goal` holds at the end (over
+//!   episodes of tasks that have one).
+//! - **Acc_P** (Eq. 2): the mean over episodes of 1 when the plan equals the canonical steps as a
+//!   sequence (same length, each entry equal after normalising case and spaces), else 0. Under
+//!   anchor switching the plan is the first subgoal issued in each segment. **Acc_P_partial**: the
+//!   positional partial credit `matches / K` (not a paper metric; labelled separately). Steps an
+//!   Observation Mismatching scene has already done are left out of both sequences.
 //! - **Len**: the mean number of subgoals emitted per episode; **η** = SR / Len (percent per subgoal).
 //! - **Acc_C**: VideoQA action-completion accuracy, `Σ correct / Σ asked` over the binary questions
-//!   generated from each episode's predicate log (plus authored ones), answered by the planner.
+//!   generated from each episode's predicate log (plus authored ones), answered by the planner. On
+//!   the symbolic backend this is a proxy (no frames; the planner answers from its own history).
 //! - **SR_Exp**: SR over Memory Exploration episodes; **SR_Exp_only**: the share of those episodes in
-//!   which every hidden object was found (seen); **η_Exp** = SR_Exp / Len over the same episodes.
+//!   which every hidden object was found (seen); **η_Exp** (Appendix A.4): the mean over tasks of
+//!   `Comp_Exp / |π_G|`, with `Comp_Exp = |π_G ∩ π_GT| / |π_GT|`, `π_G` the subgoals the planner
+//!   emitted and `π_GT` the canonical (exploration) plan.
 //! - **SR_Exe**: SR over Memory Execution episodes.
-//! - **Acc_Dec**: over both memory types, the share of subgoals whose explore/execute mode matched
-//!   the oracle: explore exactly when the current step involves a hidden object not yet seen.
+//! - **Acc_Dec**: over both memory types, the share of decisions that chose the oracle's mode
+//!   (explore exactly when the current step involves a hidden object not yet seen) *and* addressed
+//!   the right target (a search of a place worth searching; an action on the step's object).
+//!   **Acc_Dec_mode**: the mode alone.
 //! - **failures**: episodes that are not a whole-task success, attributed to the planner (wrong,
-//!   missing or refused subgoals, planner errors), the executor (System 1 failed a valid subgoal) or
-//!   the input (the task could not run), by the first fault met.
+//!   missing or refused subgoals, planner errors, not recovering from a disturbance under HPE), the
+//!   executor (System 1 failed a valid subgoal), a disturbance (not recovered where the protocol
+//!   cannot replan: GT-plan, plan-once) or the input (the task could not run), by the first fault.
 
 use std::collections::BTreeMap;
 
@@ -64,6 +73,9 @@ pub struct Failures {
     pub executor: usize,
     /// Broken input.
     pub input: usize,
+    /// Disturbances not recovered where the protocol cannot replan.
+    #[serde(default)]
+    pub disturbance: usize,
 }
 
 /// The metrics of a group of episodes.
@@ -84,8 +96,12 @@ pub struct Rates {
     pub success: f64,
     /// Wilson 95 % interval of success, percent.
     pub success_ci95: [f64; 2],
-    /// Plan match accuracy, percent.
+    /// BDDL `:goal` success, percent (`null` when no task of the group has a `:goal`).
+    pub bddl_goal_success: Option<f64>,
+    /// Plan match accuracy (Eq. 2, exact sequence), percent.
     pub Acc_P: f64,
+    /// Positional partial plan credit, percent (not a paper metric).
+    pub Acc_P_partial: f64,
     /// Mean subgoals per episode.
     pub Len: f64,
     /// SR / Len.
@@ -104,12 +120,14 @@ pub struct MemoryRates {
     pub SR_Exp: Option<f64>,
     /// Share of Memory Exploration episodes that found every hidden object.
     pub SR_Exp_only: Option<f64>,
-    /// SR_Exp / Len over Memory Exploration.
+    /// Mean over Memory Exploration tasks of Comp_Exp / |π_G|, percent.
     pub eta_Exp: Option<f64>,
     /// SR over Memory Execution.
     pub SR_Exe: Option<f64>,
-    /// Explore/execute decision accuracy over the memory types.
+    /// Decision accuracy over the memory types (mode and target), percent.
     pub Acc_Dec: Option<f64>,
+    /// Explore/execute mode accuracy alone, percent.
+    pub Acc_Dec_mode: Option<f64>,
     /// Mean exploration subgoals per Memory Exploration episode.
     pub explore_actions: Option<f64>,
 }
@@ -143,13 +161,15 @@ pub fn rates(records: &[&EpisodeRecord]) -> Rates {
             records.iter().map(|r| f(r)).sum::<f64>() / n as f64
         }
     };
-    let acc_p = mean(&|r| {
+    let acc_p = mean(&|r| if r.plan_exact { 1.0 } else { 0.0 });
+    let acc_p_partial = mean(&|r| {
         if r.plan_steps == 0 {
             0.0
         } else {
             r.plan_matches as f64 / r.plan_steps as f64
         }
     });
+    let goal: Vec<bool> = records.iter().filter_map(|r| r.bddl_goal_success).collect();
     let len = mean(&|r| r.len as f64);
     let qa_c: usize = records.iter().map(|r| r.qa_correct).sum();
     let qa_t: usize = records.iter().map(|r| r.qa_total).sum();
@@ -159,6 +179,7 @@ pub fn rates(records: &[&EpisodeRecord]) -> Rates {
             Some(Culprit::Planner) => failures.planner += 1,
             Some(Culprit::Executor) => failures.executor += 1,
             Some(Culprit::Input) => failures.input += 1,
+            Some(Culprit::Disturbance) => failures.disturbance += 1,
             None => {}
         }
     }
@@ -175,7 +196,11 @@ pub fn rates(records: &[&EpisodeRecord]) -> Rates {
         }),
         success: round2(if n > 0 { 100.0 * succ / n as f64 } else { 0.0 }),
         success_ci95: wilson95(succ, n as f64),
+        bddl_goal_success: (!goal.is_empty()).then(|| {
+            round2(100.0 * goal.iter().filter(|g| **g).count() as f64 / goal.len() as f64)
+        }),
         Acc_P: round2(100.0 * acc_p),
+        Acc_P_partial: round2(100.0 * acc_p_partial),
         Len: round2(len),
         eta: round2(if len > 0.0 { sr100 / len } else { 0.0 }),
         Acc_C: (qa_t > 0).then(|| round2(100.0 * qa_c as f64 / qa_t as f64)),
@@ -201,6 +226,27 @@ pub fn memory_rates(records: &[&EpisodeRecord]) -> MemoryRates {
         .filter(|r| r.key.task_type.is_memory())
         .collect();
     let re = (!exp.is_empty()).then(|| rates(&exp));
+    let mut per_task: BTreeMap<&str, Vec<f64>> = BTreeMap::new();
+    for r in &exp {
+        let comp = if r.canonical.is_empty() {
+            0.0
+        } else {
+            r.plan_covered as f64 / r.canonical.len() as f64
+        };
+        let v = if r.len == 0 { 0.0 } else { comp / r.len as f64 };
+        per_task.entry(&r.key.task).or_default().push(v);
+    }
+    let eta_exp = (!per_task.is_empty()).then(|| {
+        round2(
+            100.0
+                * per_task
+                    .values()
+                    .map(|v| v.iter().sum::<f64>() / v.len() as f64)
+                    .sum::<f64>()
+                / per_task.len() as f64,
+        )
+    });
+    let dm: usize = mem.iter().map(|r| r.decisions_mode_correct).sum();
     let dc: usize = mem.iter().map(|r| r.decisions_correct).sum();
     let dt: usize = mem.iter().map(|r| r.decisions_total).sum();
     MemoryRates {
@@ -208,9 +254,10 @@ pub fn memory_rates(records: &[&EpisodeRecord]) -> MemoryRates {
         SR_Exp_only: (!exp.is_empty()).then(|| {
             round2(100.0 * exp.iter().filter(|r| r.found_hidden).count() as f64 / exp.len() as f64)
         }),
-        eta_Exp: re.as_ref().map(|r| r.eta),
+        eta_Exp: eta_exp,
         SR_Exe: (!exe.is_empty()).then(|| rates(&exe).SR),
         Acc_Dec: (dt > 0).then(|| round2(100.0 * dc as f64 / dt as f64)),
+        Acc_Dec_mode: (dt > 0).then(|| round2(100.0 * dm as f64 / dt as f64)),
         explore_actions: (!exp.is_empty()).then(|| {
             round2(exp.iter().map(|r| r.explore_actions as f64).sum::<f64>() / exp.len() as f64)
         }),

@@ -3,11 +3,13 @@
 //! # JSON (`cerebra.results/1`)
 //! ```text
 //! {"schema": "cerebra.results/1", "mode": "paper" | "closed-loop",
+//!  "labels": {"baseline", "backend", "observation", "trials", "Acc_C"},
 //!  "config": {...the resolved run configuration...},
 //!  "by_type": {"<type>": {"episodes", "tasks", "SR", "SR_ci95", "SR_pooled", "success",
-//!              "success_ci95", "Acc_P", "Len", "eta", "Acc_C", "failures": {"planner", "executor", "input"}}},
+//!              "success_ci95", "bddl_goal_success", "Acc_P", "Acc_P_partial", "Len", "eta", "Acc_C",
+//!              "failures": {"planner", "executor", "input", "disturbance"}}},
 //!  "overall": {...same fields...},
-//!  "memory": {"SR_Exp", "SR_Exp_only", "eta_Exp", "SR_Exe", "Acc_Dec", "explore_actions"},
+//!  "memory": {"SR_Exp", "SR_Exp_only", "eta_Exp", "SR_Exe", "Acc_Dec", "Acc_Dec_mode", "explore_actions"},
 //!  "usage": {...planner requests, tokens, latency...},
 //!  "missing": <jobs without a record>,
 //!  "failure_reasons": [{"culprit", "reason", "episodes"}, ...]}
@@ -35,6 +37,9 @@ pub struct Results {
     /// `paper` (anchor switching, comparable with the released evaluator) or `closed-loop`
     /// (free-running), as DESIGN.md §5 asks results to be labelled.
     pub mode: String,
+    /// What the rows are: the baseline, backend, planner observation, trials and the Acc_C kind.
+    #[serde(default)]
+    pub labels: Labels,
     /// The resolved configuration.
     pub config: Value,
     /// Per task type.
@@ -51,10 +56,78 @@ pub struct Results {
     pub failure_reasons: Vec<FailureReason>,
 }
 
+/// What a results table's numbers are, in words (every table prints them).
+#[derive(Debug, Clone, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Labels {
+    /// The baseline as the paper names it, with the planner (`HPE (closed loop), planner symbolic`).
+    pub baseline: String,
+    /// The backend.
+    pub backend: String,
+    /// What the planner observed (`images`, `images+symbolic`, `symbolic`, `blind`).
+    pub observation: String,
+    /// Trials per task and whose default it is.
+    pub trials: String,
+    /// How Acc_C was measured.
+    #[serde(rename = "Acc_C")]
+    pub acc_c: String,
+}
+
+impl Labels {
+    /// The labels of a run configuration (`cerebra.run` JSON).
+    pub fn of(config: &Value) -> Labels {
+        let ep = &config["episode"];
+        let protocol: Option<crate::episode::Protocol> =
+            serde_json::from_value(ep["protocol"].clone()).ok();
+        let planner = match config["planner"]["kind"].as_str() {
+            Some("symbolic") if config["planner"]["memory"] == Value::Bool(false) => {
+                "symbolic-nomem".to_string()
+            }
+            Some("llm") => format!("llm:{}", config["planner"]["model"].as_str().unwrap_or("")),
+            Some(k) => k.to_string(),
+            None => String::new(),
+        };
+        let baseline = match protocol {
+            Some(p @ (crate::episode::Protocol::GtPlan | crate::episode::Protocol::VlaOnly)) => {
+                p.baseline().to_string()
+            }
+            Some(p) => format!("{}, planner {planner}", p.baseline()),
+            None => String::new(),
+        };
+        let backend = config["backend"].as_str().unwrap_or("").to_string();
+        let trials = match config["trials"].as_u64() {
+            Some(10) => "10 per task (the paper's setting)".to_string(),
+            Some(5) => "5 per task (the released evaluator's default)".to_string(),
+            Some(n) => format!("{n} per task"),
+            None => String::new(),
+        };
+        let acc_c = if backend == "symbolic" {
+            "proxy: questions from the predicate log, answered from the planner's own history"
+                .into()
+        } else {
+            "questions over the recorded frames".into()
+        };
+        Labels {
+            baseline,
+            backend,
+            observation: ep["observation"].as_str().unwrap_or("symbolic").to_string(),
+            trials,
+            acc_c,
+        }
+    }
+
+    /// One line for the head of a table.
+    pub fn line(&self) -> String {
+        format!(
+            "Baseline: {} · backend {} · planner observation: {} · trials: {} · Acc_C: {}",
+            self.baseline, self.backend, self.observation, self.trials, self.acc_c
+        )
+    }
+}
+
 /// How often one failure reason occurred.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 pub struct FailureReason {
-    /// `planner`, `executor` or `input`.
+    /// `planner`, `executor`, `disturbance` or `input`.
     pub culprit: String,
     /// The reason, without its tick.
     pub reason: String,
@@ -112,6 +185,7 @@ impl Results {
         Results {
             schema: RESULTS_SCHEMA.into(),
             mode: mode.into(),
+            labels: Labels::of(&config),
             config,
             by_type: by_type(records),
             overall: rates(&all),
@@ -134,38 +208,48 @@ impl Results {
 
     /// A markdown report: the per-type table and the memory table.
     pub fn markdown(&self) -> String {
-        let mut s = String::from(
-            "| Task type | Episodes | SR | SR 95% CI | SR (pooled) | Success | Acc_P | Len | η | Acc_C | Fail: planner | Fail: executor |\n\
-             |---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+        let acc_c = if self.labels.backend == "symbolic" {
+            "Acc_C (proxy)"
+        } else {
+            "Acc_C"
+        };
+        let mut s = format!(
+            "{}\n\n| Task type | Episodes | SR | SR 95% CI | SR (pooled) | Success (all_done) | BDDL goal | Acc_P | Acc_P (partial) | Len | η | {acc_c} | Fail: planner | Fail: executor | Fail: disturbance |\n\
+             |---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+            self.labels.line()
         );
         for (name, r) in self.rows() {
             s.push_str(&format!(
-                "| {name} | {} | {:.2} | [{:.2}, {:.2}] | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {} | {} | {} |\n",
+                "| {name} | {} | {:.2} | [{:.2}, {:.2}] | {:.2} | {:.2} | {} | {:.2} | {:.2} | {:.2} | {:.2} | {} | {} | {} | {} |\n",
                 r.episodes,
                 r.SR,
                 r.SR_ci95[0],
                 r.SR_ci95[1],
                 r.SR_pooled,
                 r.success,
+                opt(r.bddl_goal_success),
                 r.Acc_P,
+                r.Acc_P_partial,
                 r.Len,
                 r.eta,
                 opt(r.Acc_C),
                 r.failures.planner,
-                r.failures.executor
+                r.failures.executor,
+                r.failures.disturbance
             ));
         }
         let m = &self.memory;
         s.push_str(
-            "\n| SR_Exp | SR_Exp-only | η_Exp | SR_Exe | Acc_Dec |\n|---:|---:|---:|---:|---:|\n",
+            "\n| SR_Exp | SR_Exp-only | η_Exp | SR_Exe | Acc_Dec | Acc_Dec (mode only) |\n|---:|---:|---:|---:|---:|---:|\n",
         );
         s.push_str(&format!(
-            "| {} | {} | {} | {} | {} |\n",
+            "| {} | {} | {} | {} | {} | {} |\n",
             opt(m.SR_Exp),
             opt(m.SR_Exp_only),
             opt(m.eta_Exp),
             opt(m.SR_Exe),
-            opt(m.Acc_Dec)
+            opt(m.Acc_Dec),
+            opt(m.Acc_Dec_mode)
         ));
         if !self.failure_reasons.is_empty() {
             s.push_str("\n| Failed episodes | Culprit | First fault |\n|---:|---|---|\n");
@@ -196,8 +280,14 @@ impl Results {
 
     /// A LaTeX `tabular` in the paper's layout: one row per task type with SR and the plan metrics.
     pub fn latex(&self) -> String {
-        let mut s = String::from(
-            "\\begin{tabular}{lrrrrrrr}\n\\toprule\nTask type & SR & 95\\% CI & Success & Acc$_P$ & Len & $\\eta$ & Acc$_C$ \\\\\n\\midrule\n",
+        let mut s = format!(
+            "% {}\n\\begin{{tabular}}{{lrrrrrrr}}\n\\toprule\nTask type & SR & 95\\% CI & Success & Acc$_P$ & Len & $\\eta$ & Acc$_C${} \\\\\n\\midrule\n",
+            self.labels.line(),
+            if self.labels.backend == "symbolic" {
+                " (proxy)"
+            } else {
+                ""
+            }
         );
         for (name, r) in self.rows() {
             s.push_str(&format!(
@@ -228,11 +318,13 @@ impl Results {
     /// CSV, one row per task type plus `Overall`.
     pub fn csv(&self) -> String {
         let mut s = String::from(
-            "task_type,episodes,tasks,SR,SR_ci95_lo,SR_ci95_hi,SR_pooled,success,success_ci95_lo,success_ci95_hi,Acc_P,Len,eta,Acc_C,fail_planner,fail_executor,fail_input\n",
+            "baseline,observation,task_type,episodes,tasks,SR,SR_ci95_lo,SR_ci95_hi,SR_pooled,success,success_ci95_lo,success_ci95_hi,bddl_goal_success,Acc_P,Acc_P_partial,Len,eta,Acc_C,fail_planner,fail_executor,fail_input,fail_disturbance\n",
         );
         for (name, r) in self.rows() {
             s.push_str(&format!(
-                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+                "\"{}\",{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+                self.labels.baseline.replace('"', "'"),
+                self.labels.observation,
                 name.replace(' ', "_"),
                 r.episodes,
                 r.tasks,
@@ -243,13 +335,18 @@ impl Results {
                 r.success,
                 r.success_ci95[0],
                 r.success_ci95[1],
+                r.bddl_goal_success
+                    .map(|x| x.to_string())
+                    .unwrap_or_default(),
                 r.Acc_P,
+                r.Acc_P_partial,
                 r.Len,
                 r.eta,
                 r.Acc_C.map(|x| x.to_string()).unwrap_or_default(),
                 r.failures.planner,
                 r.failures.executor,
-                r.failures.input
+                r.failures.input,
+                r.failures.disturbance
             ));
         }
         s

@@ -6,7 +6,7 @@ use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-use cerebra_bench::episode::{EpisodeConfig, EpisodeRecord, Protocol, Switching};
+use cerebra_bench::episode::{Culprit, EpisodeConfig, EpisodeRecord, Protocol, Switching};
 use cerebra_bench::journal::{Journal, JournalError};
 use cerebra_bench::metrics::{by_type, memory_rates};
 use cerebra_bench::report::Results;
@@ -124,11 +124,14 @@ fn the_committed_starter_suite_matches_its_generator() {
 }
 
 #[test]
-fn gt_scores_100_on_every_starter_task_in_every_mode() {
+fn gt_scores_100_on_every_undisturbed_starter_task_in_every_mode() {
     let tasks = starter_tasks().unwrap();
     for ep in all_modes() {
         let cfg = config(&tasks, PlannerChoice::Gt, ep.clone(), 2);
         for r in run(&tasks, &cfg, 0) {
+            if r.key.task_type.is_disturbed() {
+                continue;
+            }
             assert_eq!(
                 r.credited + r.excluded,
                 r.total,
@@ -137,6 +140,29 @@ fn gt_scores_100_on_every_starter_task_in_every_mode() {
                 ep.switching,
                 r
             );
+        }
+    }
+}
+
+#[test]
+fn gt_plan_failures_are_never_the_planners() {
+    let tasks = starter_tasks().unwrap();
+    for switching in [Switching::Anchor, Switching::Free] {
+        let cfg = config(
+            &tasks,
+            PlannerChoice::Gt,
+            mode(Protocol::GtPlan, switching),
+            4,
+        );
+        let recs = run(&tasks, &cfg, 0);
+        let failed: Vec<&EpisodeRecord> = recs.iter().filter(|r| !r.success).collect();
+        assert!(
+            !failed.is_empty(),
+            "{switching:?}: disturbances cost something"
+        );
+        for r in failed {
+            assert!(r.key.task_type.is_disturbed(), "{r:?}");
+            assert_eq!(r.culprit, Some(Culprit::Disturbance), "{r:?}");
         }
     }
 }
@@ -166,7 +192,12 @@ fn symbolic_planner_is_perfect_on_ideal_and_explores_in_memory_tasks() {
             "{m:?}"
         );
         assert_eq!(m.SR_Exp_only, Some(100.0));
-        assert_eq!(m.Acc_Dec, Some(100.0));
+        assert_eq!(m.Acc_Dec_mode, Some(100.0));
+        // Under anchors a teleport can leave it acting on a step the monitor already counts.
+        assert!(m.Acc_Dec.unwrap() >= 95.0, "{m:?}");
+        if switching == Switching::Free {
+            assert_eq!(m.Acc_Dec, Some(100.0));
+        }
     }
 }
 
@@ -225,7 +256,17 @@ fn poor_planners_score_lower_on_every_type() {
                     r.SR,
                     gt[ty].SR
                 );
-                assert!(r.success < 1.0);
+                // Free-running success needs every transition; under anchors it is the released
+                // `all_done`, decided by the last segment, which a poor planner can hit by chance.
+                let cap = match switching {
+                    Switching::Free => 1.0,
+                    Switching::Anchor => gt[ty].success - 20.0,
+                };
+                assert!(
+                    r.success < cap,
+                    "{poor:?} {switching:?} {ty}: success {}",
+                    r.success
+                );
             }
         }
     }
@@ -259,25 +300,21 @@ fn disturbances_separate_closed_loop_from_plan_once() {
     assert_eq!(succ(&hpe), hpe.len(), "HPE repairs displaced objects");
     assert!(succ(&once) < once.len(), "a fixed plan does not");
     for r in once.iter().filter(|r| !r.success) {
-        assert!(
-            r.reason
-                .as_deref()
-                .unwrap_or("")
-                .contains("final condition"),
-            "{r:?}"
-        );
+        assert_eq!(r.culprit, Some(Culprit::Disturbance), "{r:?}");
     }
 }
 
 #[test]
 fn same_seed_same_results_serial_and_parallel() {
     let tasks = starter_tasks().unwrap();
-    for planner in [
-        PlannerChoice::Symbolic { memory: true },
-        PlannerChoice::Random,
+    for (planner, switching) in [
+        (PlannerChoice::Symbolic { memory: true }, Switching::Free),
+        (PlannerChoice::Random, Switching::Free),
+        (PlannerChoice::Symbolic { memory: true }, Switching::Anchor),
     ] {
         let ep = EpisodeConfig {
             executor_failure: 0.2,
+            switching,
             ..EpisodeConfig::default()
         };
         let cfg = config(&tasks, planner, ep, 3);
@@ -290,12 +327,18 @@ fn same_seed_same_results_serial_and_parallel() {
             2,
         );
         assert_eq!(a, c);
-        assert!(
-            a.iter()
-                .any(|r| r.culprit == Some(cerebra_bench::episode::Culprit::Executor)),
-            "executor noise is attributed"
-        );
     }
+    // System 1's failures are the executor's: GT-plan cannot retry, so they cost the episode.
+    let ep = EpisodeConfig {
+        executor_failure: 0.2,
+        ..mode(Protocol::GtPlan, Switching::Free)
+    };
+    let a = run(&tasks, &config(&tasks, PlannerChoice::Gt, ep, 3), 2);
+    assert!(
+        a.iter().any(|r| r.culprit == Some(Culprit::Executor)),
+        "executor noise is attributed"
+    );
+    {}
 }
 
 fn journal_lines(p: &Path) -> usize {

@@ -65,6 +65,51 @@ pub struct Feedback {
     pub error: Option<String>,
 }
 
+/// What the planner observes: a labelled choice recorded with every result.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ObservationMode {
+    /// Camera images and the instruction (the paper's setting; needs a rendering backend).
+    Images,
+    /// Camera images plus the symbolic scene view.
+    ImagesSymbolic,
+    /// The symbolic scene view (object locations, open/closed, held): privileged information the
+    /// paper's planners never had, and the only view the symbolic backend can give. The default on
+    /// the symbolic backend.
+    #[default]
+    Symbolic,
+    /// Neither: the instruction and the feedback on earlier subgoals only (the blind ablation).
+    Blind,
+}
+
+impl ObservationMode {
+    /// Whether camera images are shown.
+    pub fn images(self) -> bool {
+        matches!(
+            self,
+            ObservationMode::Images | ObservationMode::ImagesSymbolic
+        )
+    }
+
+    /// Whether the symbolic view is shown.
+    pub fn symbolic(self) -> bool {
+        matches!(
+            self,
+            ObservationMode::Symbolic | ObservationMode::ImagesSymbolic
+        )
+    }
+
+    /// The label used in results (`images+symbolic`).
+    pub fn label(self) -> &'static str {
+        match self {
+            ObservationMode::Images => "images",
+            ObservationMode::ImagesSymbolic => "images+symbolic",
+            ObservationMode::Symbolic => "symbolic",
+            ObservationMode::Blind => "blind",
+        }
+    }
+}
+
 /// One observation.
 #[derive(Debug, Clone, Default)]
 pub struct Observation {
@@ -74,7 +119,10 @@ pub struct Observation {
     pub segment: Option<usize>,
     /// Anchor switching: the current step's instruction.
     pub step_instruction: Option<String>,
-    /// What can be seen.
+    /// What the observation shows ([`Observation::view`] is empty unless it includes the symbolic
+    /// view, [`Observation::image`] is `None` unless it includes images).
+    pub mode: ObservationMode,
+    /// What can be seen (empty when `mode` excludes the symbolic view).
     pub view: View,
     /// How the previous subgoal went.
     pub last: Option<Feedback>,

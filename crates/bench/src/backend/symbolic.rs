@@ -89,6 +89,13 @@ impl World for SymbolicBackend<'_> {
                         "cannot move '{object}': not an object of the scene"
                     )));
                 }
+                // The symbolic world cannot move what sits inside a closed container, nor a
+                // container whose regions others stand in.
+                if !self.state.visible(&self.task.info, object)
+                    || self.task.info.regions.values().any(|r| r.target == *object)
+                {
+                    return Ok(false);
+                }
                 let here = self.state.objects.get(object).cloned();
                 let choices: Vec<&str> = self
                     .task

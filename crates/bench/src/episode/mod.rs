@@ -38,6 +38,7 @@ mod videoqa;
 pub use protocol::{gt_steps, run_episode, run_episode_on};
 pub use record::{Culprit, EpisodeKey, EpisodeRecord};
 
+pub use cerebra_planners::ObservationMode;
 use serde::{Deserialize, Serialize};
 
 /// Which protocol drives System 1.
@@ -50,6 +51,34 @@ pub enum Protocol {
     Planner,
     /// Closed loop: monitor, update memory, replan.
     Hpe,
+    /// The paper's VLA-only baseline: no planner; System 1 is given the whole task instruction
+    /// (the released `complete_description` mode). Meaningful with a learned System 1; the
+    /// symbolic System 1 executes skills only, so there it completes nothing.
+    VlaOnly,
+}
+
+impl Protocol {
+    /// The baseline's name as the paper's tables name it.
+    pub fn baseline(self) -> &'static str {
+        match self {
+            Protocol::GtPlan => "GT-plan",
+            Protocol::Planner => "Planner (plan once)",
+            Protocol::Hpe => "HPE (closed loop)",
+            Protocol::VlaOnly => "VLA-only",
+        }
+    }
+}
+
+/// Where RoboCerebra's leave-the-table-then-return rule applies to whole-table goals.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TableRule {
+    /// As released: only on the coffee table (the kitchen and study classes compare against the
+    /// hard-coded coffee-table name, so their table goals pass on the first check).
+    #[default]
+    Released,
+    /// On every workspace's table region (what the rule intends; not comparable with the paper).
+    Everywhere,
 }
 
 /// How steps switch.
@@ -79,6 +108,13 @@ pub struct EpisodeConfig {
     pub max_planner_errors: usize,
     /// Generated VideoQA questions per episode (plus the task's authored ones). Default 6.
     pub qa_questions: usize,
+    /// What the planner observes. Default: the symbolic view (the symbolic backend renders no
+    /// images).
+    #[serde(default)]
+    pub observation: ObservationMode,
+    /// Where the leave-the-table rule applies. Default: as released (coffee table only).
+    #[serde(default)]
+    pub table_rule: TableRule,
 }
 
 impl Default for EpisodeConfig {
@@ -90,6 +126,8 @@ impl Default for EpisodeConfig {
             executor_failure: 0.0,
             max_planner_errors: 3,
             qa_questions: 6,
+            observation: ObservationMode::default(),
+            table_rule: TableRule::default(),
         }
     }
 }

@@ -5,15 +5,34 @@ use std::collections::{BTreeMap, BTreeSet};
 
 use cerebra_planners::{Brief, Decision, Feedback, Mode, Observation, Planner};
 use cerebra_world::{
-    Facts, Monitor, Predicate, SceneEvent, Skill, StepMode, Task, Trigger, Who, WorldState,
+    Facts, Monitor, Predicate, SceneEvent, Skill, StepMode, Task, Trigger, View, Who, WorldState,
 };
 use rand_chacha::ChaCha8Rng;
 use rand_chacha::rand_core::{Rng, SeedableRng};
 
 use super::record::{Culprit, EpisodeKey, EpisodeRecord};
 use super::videoqa::{PredicateLog, ask};
-use super::{EpisodeConfig, Protocol, Switching};
-use crate::backend::{Backend, FailureKind, Flow, SceneChange, Subgoal, SymbolicBackend, World};
+use super::{EpisodeConfig, Protocol, Switching, TableRule};
+use crate::backend::{
+    Backend, FailureKind, Flow, Outcome, SceneChange, Subgoal, SymbolicBackend, World,
+};
+
+/// The Random Disturbance state of the current segment.
+#[derive(Debug, Default)]
+struct SegmentDisturbance {
+    /// The step (segment) index.
+    step: usize,
+    /// The events scheduled for this segment (empty: none).
+    events: Vec<SceneEvent>,
+    /// Backend ticks since the segment's resume.
+    since: usize,
+    /// Whether the segment's disturbance has fired.
+    fired: bool,
+    /// The related object it moved, if it moved the step's related object.
+    moved_related: Option<String>,
+    /// A fault was noted during the segment (it, not the disturbance, then names the failure).
+    faulted: bool,
+}
 
 /// The engine's bookkeeping for one episode (everything but the world, which the backend owns).
 struct Run<'a> {
@@ -21,21 +40,30 @@ struct Run<'a> {
     cfg: &'a EpisodeConfig,
     rng: ChaCha8Rng,
     monitor: Monitor,
+    table: Option<String>,
+    delay: usize,
+    candidates: Option<(Vec<Option<String>>, Vec<String>)>,
+    search_targets: BTreeSet<String>,
     credited: usize,
     forced: usize,
     tick: usize,
     emitted: Vec<String>,
     seg_first: BTreeMap<usize, String>,
     explore_actions: usize,
-    decisions: (usize, usize),
+    decisions: (usize, usize, usize),
     seen: BTreeSet<String>,
     found: BTreeSet<String>,
     log: PredicateLog,
     fault: Option<(Culprit, String)>,
+    /// The first unrecovered disturbance: a definite cost, so it names the failure ahead of
+    /// earlier faults that may have cost nothing.
+    disturbance_fault: Option<(Culprit, String)>,
     last: Option<Feedback>,
     fired: BTreeSet<(usize, usize)>,
     toggle: usize,
     errors: usize,
+    seg: SegmentDisturbance,
+    disturbances: usize,
 }
 
 fn unit(rng: &mut ChaCha8Rng) -> f64 {
@@ -43,20 +71,22 @@ fn unit(rng: &mut ChaCha8Rng) -> f64 {
 }
 
 impl Run<'_> {
-    fn table(&self) -> Option<&str> {
-        self.task.info.table_region.as_deref()
-    }
-
     fn obs(&self, w: &mut dyn World, segment: Option<usize>) -> Observation {
+        let mode = self.cfg.observation;
         Observation {
             tick: self.tick,
             segment,
             step_instruction: segment
                 .and_then(|s| self.task.spec.steps.get(s))
                 .map(|s| s.instruction.clone()),
-            view: w.view(),
+            mode,
+            view: if mode.symbolic() {
+                w.view()
+            } else {
+                View::default()
+            },
             last: self.last.clone(),
-            image: w.image(),
+            image: if mode.images() { w.image() } else { None },
         }
     }
 
@@ -69,7 +99,21 @@ impl Run<'_> {
         self.errors >= self.cfg.max_planner_errors
     }
 
+    /// Notes the first fault. Under GT-plan nothing is the planner's: a refused canonical subgoal
+    /// is the disturbance's doing when one has moved something, else the task's (its canonical plan
+    /// does not fit its scene). A plan-once plan refused after a disturbance is the disturbance's
+    /// too (the protocol gives no chance to replan).
     fn note_fault(&mut self, who: Culprit, why: String) {
+        let who = match (self.cfg.protocol, who) {
+            (Protocol::GtPlan | Protocol::VlaOnly | Protocol::Planner, Culprit::Planner)
+                if self.disturbances > 0 =>
+            {
+                Culprit::Disturbance
+            }
+            (Protocol::GtPlan | Protocol::VlaOnly, Culprit::Planner) => Culprit::Input,
+            (_, w) => w,
+        };
+        self.seg.faulted = true;
         if self.fault.is_none() {
             self.fault = Some((who, why));
         }
@@ -105,30 +149,133 @@ impl Run<'_> {
         if needed { Mode::Explore } else { Mode::Execute }
     }
 
+    /// Judges a memory-task decision: `(mode right, mode and target right)`. The target of an
+    /// explore decision is a place worth searching (the task's exploration targets and the parts
+    /// that enclose its hidden objects); that of an execute decision is an object, part or place of
+    /// a step still incomplete or of a final condition that does not hold now (acting on something
+    /// the rest of the task does not involve is a wrong identification; any order of the remaining
+    /// work is accepted).
+    fn judge(&self, w: &mut dyn Facts, d: &Decision, skill: &Skill) -> (bool, bool) {
+        let expected = self.expected_mode();
+        let mode_ok = d.mode == expected;
+        let target_ok = match expected {
+            Mode::Explore => skill.args.iter().any(|a| {
+                self.search_targets.contains(a)
+                    || self
+                        .task
+                        .info
+                        .parts_of(a)
+                        .iter()
+                        .any(|p| self.search_targets.contains(*p))
+            }),
+            Mode::Execute => {
+                let mut open: BTreeSet<String> = self
+                    .task
+                    .spec
+                    .steps
+                    .iter()
+                    .enumerate()
+                    .filter(|(s, _)| !self.monitor.step_done(*s))
+                    .flat_map(|(_, st)| {
+                        st.skill
+                            .args
+                            .iter()
+                            .chain(&st.related_objects)
+                            .cloned()
+                            .chain(
+                                st.goals
+                                    .iter()
+                                    .flat_map(|g| g.pred.args())
+                                    .map(str::to_string),
+                            )
+                    })
+                    .collect();
+                for g in self.task.final_goal() {
+                    if !w.holds(&g) {
+                        open.extend(g.args().into_iter().map(str::to_string));
+                    }
+                }
+                let info = &self.task.info;
+                // A part is a right target when it is one itself, belongs to one, or encloses a
+                // region where a target object is now (opening a door to reach it).
+                let encloses_target = |w: &mut dyn Facts, part: &str| {
+                    info.regions
+                        .iter()
+                        .filter(|(_, r)| r.enclosed_by.as_deref() == Some(part))
+                        .any(|(k, _)| {
+                            open.iter().any(|o| {
+                                info.is_object(o) && w.holds(&Predicate::In(o.clone(), k.clone()))
+                            })
+                        })
+                };
+                open.is_empty()
+                    || skill.args.iter().any(|a| {
+                        open.contains(a)
+                            || info.parts.get(a).is_some_and(|f| open.contains(f))
+                            || encloses_target(w, a)
+                    })
+            }
+        };
+        (mode_ok, mode_ok && target_ok)
+    }
+
     /// Runs the monitor to a fixed point; credits what it completes when `credit`.
     fn settle(&mut self, w: &mut dyn Facts, credit: bool) -> usize {
-        let table = self.task.info.table_region.clone();
-        let n = self.monitor.settle_facts(table.as_deref(), w).len();
+        let n = self.monitor.settle_facts(self.table.as_deref(), w).len();
         if credit {
             self.credited += n;
         }
         n
     }
 
-    /// One monitor check (a physical tick); credits what it completes when `credit`.
-    fn check_once(&mut self, w: &mut dyn Facts, credit: bool) -> usize {
-        let table = self.table().map(str::to_string);
-        let n = self.monitor.check_facts(table.as_deref(), w).len();
-        if credit {
-            self.credited += n;
-        }
+    /// One monitor check (a physical tick); credits what it completes.
+    fn check_once(&mut self, w: &mut dyn Facts) -> usize {
+        let n = self.monitor.check_facts(self.table.as_deref(), w).len();
+        self.credited += n;
         n
     }
 
-    /// Executes one subgoal through the backend.
-    fn execute<B: Backend>(&mut self, b: &mut B, d: &Decision, segment: Option<usize>) {
+    /// What the engine does on every backend tick: the segment's disturbance when it is due (before
+    /// the monitor looks, so a move during the step can cost the transition), then the monitor and
+    /// the log.
+    fn on_tick(&mut self, w: &mut dyn World, settle: bool) -> Flow {
+        self.tick += 1;
+        if !self.seg.events.is_empty() && !self.seg.fired && self.seg.since == self.delay {
+            self.seg.fired = true;
+            let step = self.seg.step;
+            for ev in self.seg.events.clone() {
+                if let Some((obj, related)) = self.displace(w, &ev, step)
+                    && related
+                {
+                    self.seg.moved_related = Some(obj);
+                }
+            }
+        }
+        self.seg.since += 1;
+        if settle {
+            self.settle(w, true);
+        } else {
+            self.check_once(w);
+        }
+        self.log(w);
+        Flow::Continue
+    }
+
+    /// Runs one subgoal through the backend with the engine's per-tick callback.
+    fn run_subgoal<B: Backend>(&mut self, b: &mut B, sub: &Subgoal, budget: usize) -> Outcome {
+        b.execute(sub, budget, &mut |w, t| self.on_tick(w, t.settle))
+    }
+
+    /// Executes one planner subgoal through the backend.
+    fn execute<B: Backend>(
+        &mut self,
+        b: &mut B,
+        d: &Decision,
+        segment: Option<usize>,
+        budget: usize,
+    ) -> usize {
         let Some(skill) = d.subgoal.clone() else {
-            return;
+            return 0;
         };
         self.emitted.push(skill.to_string());
         if let Some(s) = segment {
@@ -138,25 +285,19 @@ impl Run<'_> {
             self.explore_actions += 1;
         }
         if self.task.spec.task_type.is_memory() {
-            self.decisions.1 += 1;
-            if d.mode == self.expected_mode() {
-                self.decisions.0 += 1;
-            }
+            let (mode_ok, ok) = self.judge(b, d, &skill);
+            self.decisions.2 += 1;
+            self.decisions.1 += usize::from(mode_ok);
+            self.decisions.0 += usize::from(ok);
         }
         let sub = Subgoal {
-            instruction: skill.phrase(),
+            instruction: segment
+                .and_then(|s| self.task.spec.steps.get(s))
+                .filter(|st| st.skill == skill)
+                .map_or_else(|| skill.phrase(), |st| st.instruction.clone()),
             skill: Some(skill.clone()),
         };
-        let outcome = b.execute(&sub, 1, &mut |w, t| {
-            self.tick += 1;
-            if t.settle {
-                self.settle(w, true);
-            } else {
-                self.check_once(w, true);
-            }
-            self.log(w);
-            Flow::Continue
-        });
+        let outcome = self.run_subgoal(b, &sub, budget);
         let (ok, error) = match outcome.failure {
             Some(f) => {
                 let (who, why) = match f.kind {
@@ -164,9 +305,13 @@ impl Run<'_> {
                         Culprit::Planner,
                         format!("tick {}: {skill} refused: {}", self.tick, f.reason),
                     ),
-                    FailureKind::System1 | FailureKind::Disturbed => (
+                    FailureKind::System1 => (
                         Culprit::Executor,
                         format!("tick {}: System 1 failed {skill}", self.tick),
+                    ),
+                    FailureKind::Disturbed => (
+                        Culprit::Disturbance,
+                        format!("tick {}: {skill} disturbed: {}", self.tick, f.reason),
                     ),
                 };
                 self.note_fault(who, why);
@@ -182,6 +327,7 @@ impl Run<'_> {
             }
         };
         self.last = Some(Feedback { skill, ok, error });
+        outcome.ticks
     }
 
     /// Deterministic events after completed steps (and, free-running, the disturbances they
@@ -197,7 +343,7 @@ impl Run<'_> {
                             && s + 1 >= from
                             && s + 1 < self.task.spec.steps.len()
                         {
-                            self.displace(b, &d.event.clone(), s);
+                            self.displace(b, &d.event.clone(), s + 1);
                         }
                     }
                 }
@@ -218,66 +364,109 @@ impl Run<'_> {
         }
     }
 
-    /// A seeded displacement (RC `handle_dynamic_movement`): the step's related object with
-    /// probability `p`, else an unrelated one, moved by the backend.
-    fn displace(&mut self, w: &mut dyn World, event: &SceneEvent, step: usize) {
-        let info = self.task.info.clone();
-        let movable = |w: &mut dyn World, o: &str| {
-            info.is_object(o)
-                && !w.holds(&Predicate::Pick(o.to_string()))
-                && w.visible(o)
-                && !info.regions.values().any(|r| r.target == o)
-        };
-        let who: Option<String> = match event {
+    /// A Random Disturbance (RC `handle_dynamic_movement`): with the released choice, the step's
+    /// related object with probability `p_related` when it is on RoboCerebra's movable list, else a
+    /// listed object no step mentions; moved by the backend in the alternating direction (−1
+    /// first). Returns the object moved and whether it was the step's related object.
+    fn displace(
+        &mut self,
+        w: &mut dyn World,
+        event: &SceneEvent,
+        step: usize,
+    ) -> Option<(String, bool)> {
+        let (obj, related) = match event {
             SceneEvent::Displace {
                 who: Who::Object { name },
-            } => Some(name.clone()),
+            } => (
+                name.clone(),
+                self.task.related_object(step) == Some(name.as_str()),
+            ),
             SceneEvent::Displace {
                 who: Who::Either { p_related },
             } => {
-                let related = self
-                    .task
-                    .related_object(step)
-                    .filter(|o| movable(w, o))
-                    .map(str::to_string);
-                let pool: Vec<String> = self
-                    .task
-                    .unrelated_objects()
-                    .into_iter()
-                    .filter(|o| movable(w, o))
-                    .collect();
+                let (rel, pool) = self.candidates.as_ref()?;
+                let rel = rel.get(step).cloned().flatten();
                 let u = unit(&mut self.rng);
-                match related {
-                    Some(r) if u < *p_related || pool.is_empty() => Some(r),
-                    _ if !pool.is_empty() => {
-                        Some(pool[(self.rng.next_u64() % pool.len() as u64) as usize].clone())
-                    }
-                    _ => None,
+                match rel {
+                    Some(r) if u < *p_related => (r, true),
+                    _ => (
+                        pool[(self.rng.next_u64() % pool.len() as u64) as usize].clone(),
+                        false,
+                    ),
                 }
             }
             other => {
                 if let Err(e) = w.change(&SceneChange::Event(other.clone())) {
                     self.note_fault(Culprit::Input, format!("disturbance: {e}"));
                 }
-                None
+                return None;
             }
-        };
-        let Some(obj) = who.filter(|o| movable(w, o)) else {
-            return;
         };
         let direction = if self.toggle.is_multiple_of(2) { -1 } else { 1 };
         let draw = self.rng.next_u64();
         match w.change(&SceneChange::Move {
-            object: obj,
+            object: obj.clone(),
             direction,
             draw,
         }) {
             Ok(true) => {
                 self.toggle += 1;
+                self.disturbances += 1;
                 self.log(w);
+                Some((obj, related))
             }
-            Ok(false) => {}
-            Err(e) => self.note_fault(Culprit::Input, format!("disturbance: {e}")),
+            Ok(false) => None,
+            Err(e) => {
+                self.note_fault(Culprit::Input, format!("disturbance: {e}"));
+                None
+            }
+        }
+    }
+
+    /// Ends a segment: a disturbance that moved the step's related object and left the step
+    /// incomplete is an unrecovered disturbance, the planner's under HPE (it could replan) and its
+    /// own culprit otherwise.
+    fn end_segment(&mut self) {
+        let seg = std::mem::take(&mut self.seg);
+        if let Some(obj) = seg.moved_related
+            && !seg.faulted
+            && !self.monitor.step_done(seg.step)
+        {
+            let (who, why) = match self.cfg.protocol {
+                Protocol::Hpe => (
+                    Culprit::Planner,
+                    format!(
+                        "segment {}: did not recover after the disturbance moved {obj}",
+                        seg.step + 1
+                    ),
+                ),
+                _ => (
+                    Culprit::Disturbance,
+                    format!(
+                        "segment {}: the disturbance moved {obj} during the step; not recovered",
+                        seg.step + 1
+                    ),
+                ),
+            };
+            if self.disturbance_fault.is_none() {
+                self.disturbance_fault = Some((who, why));
+            }
+        }
+    }
+
+    /// Force-completes the transitions of steps before `step`, as RC's resume does: only when
+    /// `step` owns at least one goal.json entry (`step_to_prior_subtasks` has no other keys).
+    fn force_before(&mut self, step: usize) -> usize {
+        let owns = self
+            .task
+            .spec
+            .steps
+            .get(step)
+            .is_some_and(|s| !s.goals.is_empty());
+        if owns {
+            self.monitor.force_before(step)
+        } else {
+            0
         }
     }
 }
@@ -309,13 +498,34 @@ pub fn run_episode_on<B: Backend>(
         return EpisodeRecord::input_error(key, Some(task), e.to_string());
     }
     if skip > 0 {
-        match b.anchor(skip) {
-            Ok(a) => {
-                if let Err(e) = b.restore(&a) {
-                    return EpisodeRecord::input_error(key, Some(task), e.to_string());
-                }
-            }
-            Err(e) => return EpisodeRecord::input_error(key, Some(task), e.to_string()),
+        let restored = b.anchor(skip).and_then(|a| b.restore(&a));
+        if let Err(e) = restored {
+            return EpisodeRecord::input_error(key, Some(task), e.to_string());
+        }
+    }
+    let table = match cfg.table_rule {
+        TableRule::Everywhere => task.info.table_region.clone(),
+        TableRule::Released => task
+            .info
+            .table_region
+            .clone()
+            .filter(|t| t == "coffee_table_table_region"),
+    };
+    let mut search_targets: BTreeSet<String> = task
+        .spec
+        .memory
+        .exploration_targets
+        .iter()
+        .cloned()
+        .collect();
+    for h in &task.spec.memory.hidden_objects {
+        if let Some(p) = task
+            .init
+            .region_of(h)
+            .and_then(|r| task.info.regions.get(r))
+            .and_then(|r| r.enclosed_by.clone())
+        {
+            search_targets.insert(p);
         }
     }
     let mut run = Run {
@@ -323,82 +533,89 @@ pub fn run_episode_on<B: Backend>(
         cfg,
         rng: ChaCha8Rng::seed_from_u64(key.seed),
         monitor: Monitor::new(task.goal_entries()),
+        table,
+        delay: b.disturbance_delay(),
+        candidates: task.rc_disturbance_candidates(),
+        search_targets,
         credited: 0,
         forced: 0,
         tick: 0,
         emitted: Vec::new(),
         seg_first: BTreeMap::new(),
         explore_actions: 0,
-        decisions: (0, 0),
+        decisions: (0, 0, 0),
         seen: BTreeSet::new(),
         found: BTreeSet::new(),
         log: PredicateLog::new(task),
         fault: None,
+        disturbance_fault: None,
         last: None,
         fired: BTreeSet::new(),
         toggle: 0,
         errors: 0,
+        seg: SegmentDisturbance::default(),
+        disturbances: 0,
     };
-    let excluded = if skip > 0 {
-        run.monitor.force_before(skip)
-    } else {
-        0
-    };
+    let excluded = if skip > 0 { run.force_before(skip) } else { 0 };
     for s in 0..skip {
         run.fired.insert((0, s));
     }
     run.settle(b, false);
     run.log(b);
     run.log.mark_start(b);
-    let brief = Brief {
-        task_id: task.spec.id.clone(),
-        instruction: task.spec.instruction.clone(),
-        goal: task.final_goal(),
-        scene: task.info.clone(),
-        cues: task.spec.memory.cues.clone(),
-        anchored: cfg.switching == Switching::Anchor,
-    };
     let canonical: Vec<String> = task
         .spec
         .steps
         .iter()
         .map(|s| s.skill.to_string())
         .collect();
-    if let Err(e) = planner.begin(&brief) {
-        run.note_fault(Culprit::Planner, format!("planner could not start: {e}"));
+    if cfg.protocol == Protocol::VlaOnly {
+        vla_only(&mut run, b);
     } else {
-        let gt: Vec<Decision> = task
-            .spec
-            .steps
-            .iter()
-            .map(|s| {
-                Decision::act(
-                    s.skill.clone(),
-                    if s.mode == StepMode::Explore {
-                        Mode::Explore
-                    } else {
-                        Mode::Execute
-                    },
-                )
-            })
-            .collect();
-        let plan: Option<Vec<Decision>> = match cfg.protocol {
-            Protocol::GtPlan => Some(gt),
-            Protocol::Planner => {
-                let o = run.obs(b, None);
-                match planner.plan(&o) {
-                    Ok(p) => Some(p),
-                    Err(e) => {
-                        run.planner_error(e.to_string());
-                        Some(Vec::new())
+        let brief = Brief {
+            task_id: task.spec.id.clone(),
+            instruction: task.spec.instruction.clone(),
+            goal: task.final_goal(),
+            scene: task.info.clone(),
+            cues: task.spec.memory.cues.clone(),
+            anchored: cfg.switching == Switching::Anchor,
+        };
+        if let Err(e) = planner.begin(&brief) {
+            run.note_fault(Culprit::Planner, format!("planner could not start: {e}"));
+        } else {
+            let gt: Vec<Decision> = task
+                .spec
+                .steps
+                .iter()
+                .map(|s| {
+                    Decision::act(
+                        s.skill.clone(),
+                        if s.mode == StepMode::Explore {
+                            Mode::Explore
+                        } else {
+                            Mode::Execute
+                        },
+                    )
+                })
+                .collect();
+            let plan: Option<Vec<Decision>> = match cfg.protocol {
+                Protocol::GtPlan => Some(gt),
+                Protocol::Planner => {
+                    let o = run.obs(b, None);
+                    match planner.plan(&o) {
+                        Ok(p) => Some(p),
+                        Err(e) => {
+                            run.planner_error(e.to_string());
+                            Some(Vec::new())
+                        }
                     }
                 }
+                Protocol::Hpe | Protocol::VlaOnly => None,
+            };
+            match cfg.switching {
+                Switching::Anchor => anchored(&mut run, b, planner, plan.as_deref(), skip),
+                Switching::Free => free(&mut run, b, planner, plan.as_deref()),
             }
-            Protocol::Hpe => None,
-        };
-        match cfg.switching {
-            Switching::Anchor => anchored(&mut run, b, planner, plan.as_deref(), skip),
-            Switching::Free => free(&mut run, b, planner, plan.as_deref()),
         }
     }
     run.settle(b, true);
@@ -409,43 +626,72 @@ pub fn run_episode_on<B: Backend>(
             .collect(),
         Switching::Free => run.emitted.clone(),
     };
-    let plan_matches = canonical[skip..]
+    let compared = &canonical[skip..];
+    let plan_matches = compared
         .iter()
         .enumerate()
         .filter(|(i, c)| plan_out.get(*i).is_some_and(|p| norm(p) == norm(c)))
         .count();
-    let qa = ask(&run.log, task, cfg.qa_questions, &mut run.rng, planner, b);
-    for e in qa.errors {
-        run.note_fault(Culprit::Planner, e);
-    }
-    let total = run.monitor.total();
-    let lasting_ok = task
-        .final_goal()
+    let plan_exact = plan_out.len() == compared.len() && plan_matches == compared.len();
+    let emitted: BTreeSet<String> = run.emitted.iter().map(|e| norm(e)).collect();
+    let plan_covered = canonical
         .iter()
-        .filter(|p| p.is_lasting())
-        .all(|p| b.holds(p));
-    let success = run.credited + excluded >= total && lasting_ok;
+        .filter(|c| emitted.contains(&norm(c)))
+        .count();
+    let qa = if cfg.protocol == Protocol::VlaOnly {
+        None
+    } else {
+        Some(ask(
+            &run.log,
+            task,
+            cfg.qa_questions,
+            &mut run.rng,
+            planner,
+            b,
+        ))
+    };
+    let (qa_correct, qa_total) = match qa {
+        Some(qa) => {
+            for e in qa.errors {
+                run.note_fault(Culprit::Planner, e);
+            }
+            (qa.correct, qa.total)
+        }
+        None => (0, 0),
+    };
+    let total = run.monitor.total();
+    let success = run.monitor.all_done();
+    let bddl_goal: Vec<Predicate> = task
+        .scene
+        .goal
+        .iter()
+        .filter_map(|a| Predicate::from_words(&a.words).ok())
+        .collect();
+    let bddl_goal_success = (!bddl_goal.is_empty()).then(|| bddl_goal.iter().all(|p| b.holds(p)));
     let found_hidden = task
         .spec
         .memory
         .hidden_objects
         .iter()
         .all(|h| run.found.contains(h));
+    let fallback = match cfg.protocol {
+        Protocol::GtPlan | Protocol::VlaOnly => Culprit::Executor,
+        Protocol::Planner | Protocol::Hpe => Culprit::Planner,
+    };
+    let fault = run.disturbance_fault.as_ref().or(run.fault.as_ref());
     let culprit = if success {
         None
     } else {
-        Some(run.fault.as_ref().map(|f| f.0).unwrap_or(Culprit::Planner))
+        Some(fault.map(|f| f.0).unwrap_or(fallback))
     };
     let reason = if success {
         None
     } else {
-        Some(run.fault.as_ref().map(|f| f.1.clone()).unwrap_or_else(|| {
-            if lasting_ok {
-                "ran out of subgoals or time before every transition".into()
-            } else {
-                "a final condition does not hold at the end".into()
-            }
-        }))
+        Some(
+            fault
+                .map(|f| f.1.clone())
+                .unwrap_or_else(|| "ran out of subgoals or time before every transition".into()),
+        )
     };
     EpisodeRecord {
         key,
@@ -454,17 +700,22 @@ pub fn run_episode_on<B: Backend>(
         excluded,
         forced: run.forced,
         success,
+        bddl_goal_success,
         plan: plan_out,
         canonical,
         plan_matches,
         plan_steps: k - skip,
+        plan_exact,
+        plan_covered,
         len: run.emitted.len(),
-        qa_correct: qa.correct,
-        qa_total: qa.total,
+        qa_correct,
+        qa_total,
         explore_actions: run.explore_actions,
         found_hidden,
         decisions_correct: run.decisions.0,
-        decisions_total: run.decisions.1,
+        decisions_mode_correct: run.decisions.1,
+        decisions_total: run.decisions.2,
+        disturbances: run.disturbances,
         ticks: run.tick,
         usage: planner.usage(),
         culprit,
@@ -472,7 +723,54 @@ pub fn run_episode_on<B: Backend>(
     }
 }
 
-/// Paper mode: one segment per step, each (after the first) from the step's anchor state.
+/// Starts segment `s` under anchor switching: teleports (or, for Observation Mismatching's lagging
+/// segments, applies the events of the steps the scene is past) and arms the segment's
+/// disturbance. Returns whether the segment could start.
+fn start_segment<B: Backend>(run: &mut Run, b: &mut B, s: usize, skip: usize) -> bool {
+    let teleport = s > 0 && !(skip > 0 && s == skip) && s >= skip;
+    if s < skip {
+        // Observation Mismatching: the lagging instruction of segment s runs on the
+        // already-advanced scene.
+    } else if teleport {
+        let restored = b.anchor(s).and_then(|a| b.restore(&a));
+        if let Err(e) = restored {
+            run.note_fault(Culprit::Input, format!("segment {}: {e}", s + 1));
+            return false;
+        }
+        run.forced += run.force_before(s);
+        for p in 0..s {
+            run.fired.insert((0, p));
+        }
+        run.settle(b, false);
+        run.log(b);
+    } else if s > 0 {
+        for p in 0..s {
+            if run.fired.insert((0, p)) {
+                run.apply_step_events(b, p);
+            }
+        }
+        run.settle(b, false);
+        run.log(b);
+    }
+    // RC: one move per resumed segment, `disturbance_delay` ticks after the resume.
+    run.seg = SegmentDisturbance {
+        step: s,
+        events: run
+            .task
+            .spec
+            .disturbances
+            .iter()
+            .filter(|d| matches!(d.when, Trigger::EverySegment { from } if teleport && s >= from))
+            .map(|d| d.event.clone())
+            .collect(),
+        ..SegmentDisturbance::default()
+    };
+    true
+}
+
+/// Paper mode: one segment per step, each (after the first) from the step's anchor state. A
+/// segment keeps its full length: the planner is asked again until it is done or time is up,
+/// whatever the step's progress, and transitions of later steps completed in it are credited.
 fn anchored<B: Backend>(
     run: &mut Run,
     b: &mut B,
@@ -480,53 +778,20 @@ fn anchored<B: Backend>(
     plan: Option<&[Decision]>,
     skip: usize,
 ) {
-    let task = run.task;
     let cfg = run.cfg;
-    let k = task.spec.steps.len();
+    let k = run.task.spec.steps.len();
     for s in 0..k {
-        let teleport = s > 0 && !(skip > 0 && s == skip) && s >= skip;
-        if s < skip {
-            // Observation Mismatching: the lagging instruction of segment s runs on the
-            // already-advanced scene.
-        } else if teleport {
-            let restored = b.anchor(s).and_then(|a| b.restore(&a));
-            if let Err(e) = restored {
-                run.note_fault(Culprit::Input, format!("segment {}: {e}", s + 1));
-                break;
-            }
-            run.forced += run.monitor.force_before(s);
-            for p in 0..s {
-                run.fired.insert((0, p));
-            }
-            run.settle(b, false);
-            run.log(b);
-        } else if s > 0 {
-            for p in 0..s {
-                if run.fired.insert((0, p)) {
-                    run.apply_step_events(b, p);
-                }
-            }
-            run.settle(b, false);
-            run.log(b);
+        if !start_segment(run, b, s, skip) {
+            break;
         }
-        let disturb: Vec<SceneEvent> = task
-            .spec
-            .disturbances
-            .iter()
-            .filter(|d| matches!(d.when, Trigger::EverySegment { from } if teleport && s >= from))
-            .map(|d| d.event.clone())
-            .collect();
         let o = run.obs(b, Some(s));
         planner.observe(&o);
         let mut used = 0;
+        let mut issued = false;
         while used < cfg.segment_ticks {
-            // The segment's step is complete: the rest of the segment is idle.
-            if plan.is_none() && run.monitor.step_done(s) {
-                break;
-            }
             let d = match plan {
                 Some(p) => {
-                    if used > 0 {
+                    if issued {
                         break;
                     }
                     match p.get(s) {
@@ -544,6 +809,7 @@ fn anchored<B: Backend>(
                         Err(e) => {
                             used += 1;
                             run.tick += 1;
+                            run.seg.since += 1;
                             if run.planner_error(e.to_string()) {
                                 break;
                             }
@@ -555,22 +821,16 @@ fn anchored<B: Backend>(
             if d.subgoal.is_none() {
                 break;
             }
-            run.execute(b, &d, Some(s));
-            used += 1;
+            issued = true;
+            used += run.execute(b, &d, Some(s), cfg.segment_ticks - used).max(1);
             let o = run.obs(b, Some(s));
             planner.observe(&o);
-            let mut changed = run.fire_step_events(b);
-            if used == 1 {
-                for ev in &disturb {
-                    run.displace(b, ev, s);
-                    changed = true;
-                }
-            }
-            if changed {
+            if run.fire_step_events(b) {
                 let o = run.obs(b, Some(s));
                 planner.observe(&o);
             }
         }
+        run.end_segment();
         if run.errors >= cfg.max_planner_errors {
             break;
         }
@@ -613,13 +873,53 @@ fn free<B: Backend>(
         if d.subgoal.is_none() {
             break;
         }
-        run.execute(b, &d, None);
+        let left = budget - run.tick;
+        run.execute(b, &d, None, left);
         let o = run.obs(b, None);
         planner.observe(&o);
         if run.fire_step_events(b) {
             let o = run.obs(b, None);
             planner.observe(&o);
         }
+    }
+    if run.disturbances > 0 && !run.monitor.all_done() {
+        let who = match run.cfg.protocol {
+            Protocol::Hpe => Culprit::Planner,
+            _ => Culprit::Disturbance,
+        };
+        run.disturbance_fault = Some((
+            who,
+            "transitions left incomplete after a disturbance".into(),
+        ));
+    }
+}
+
+/// The VLA-only baseline: no planner; System 1 gets the whole task instruction for every segment
+/// (anchor switching) or for the whole episode (free-running).
+fn vla_only<B: Backend>(run: &mut Run, b: &mut B) {
+    let sub = Subgoal {
+        skill: None,
+        instruction: run.task.spec.instruction.clone(),
+    };
+    let k = run.task.spec.steps.len();
+    let segments: Vec<(usize, usize)> = match run.cfg.switching {
+        Switching::Anchor => (0..k).map(|s| (s, run.cfg.segment_ticks)).collect(),
+        Switching::Free => vec![(0, k * run.cfg.segment_ticks)],
+    };
+    let skip = run.task.steps_done_at_start().min(k.saturating_sub(1));
+    for (s, budget) in segments {
+        if run.cfg.switching == Switching::Anchor && !start_segment(run, b, s, skip) {
+            break;
+        }
+        let out = run.run_subgoal(b, &sub, budget);
+        if let Some(f) = out.failure {
+            let why = format!(
+                "tick {}: System 1 on the task instruction: {}",
+                run.tick, f.reason
+            );
+            run.note_fault(Culprit::Executor, why);
+        }
+        run.end_segment();
     }
 }
 

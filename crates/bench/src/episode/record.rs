@@ -12,8 +12,11 @@ pub enum Culprit {
     Planner,
     /// System 1 failed a valid subgoal.
     Executor,
-    /// Broken task input (the episode could not run).
+    /// Broken task input (the episode could not run, or its canonical plan does not fit its scene).
     Input,
+    /// A Random Disturbance that was not recovered from, where the protocol gives nobody the chance
+    /// to replan (GT-plan, plan-once).
+    Disturbance,
 }
 
 /// The identity of an episode: the journal key.
@@ -43,9 +46,13 @@ pub struct EpisodeRecord {
     pub excluded: usize,
     /// Transitions force-completed by anchor teleports (not credited, still in the denominator).
     pub forced: usize,
-    /// Whole-task success: every counted transition credited and every lasting final condition true
-    /// at the end.
+    /// Whole-task success as released: the goal.json monitor's `all_done` at the end (every
+    /// transition complete, forced and excluded ones included; under anchor switching this is
+    /// about the last segment).
     pub success: bool,
+    /// Whether every BDDL `:goal` condition holds at the end (`None` when the BDDL has none).
+    #[serde(default)]
+    pub bddl_goal_success: Option<bool>,
     /// Subgoals the planner emitted, in order (anchor switching: the first one of each segment from
     /// the first step not skipped, `""` where a segment got none).
     pub plan: Vec<String>,
@@ -55,6 +62,12 @@ pub struct EpisodeRecord {
     pub plan_matches: usize,
     /// Canonical steps compared for plan accuracy (steps minus skipped ones).
     pub plan_steps: usize,
+    /// Eq. 2: the plan equals the canonical steps as a sequence (same length, every position equal).
+    #[serde(default)]
+    pub plan_exact: bool,
+    /// Canonical steps that occur anywhere in the emitted subgoals (`|π_G ∩ π_GT|`, for Comp_Exp).
+    #[serde(default)]
+    pub plan_covered: usize,
     /// All subgoals emitted (Len).
     pub len: usize,
     /// VideoQA questions answered correctly.
@@ -66,10 +79,17 @@ pub struct EpisodeRecord {
     /// Every hidden object of the task became visible through the planner's own subgoals (not
     /// through an anchor teleport).
     pub found_hidden: bool,
-    /// Explore/execute decisions judged correct (memory types).
+    /// Decisions judged correct (memory types): the explore/execute mode matched the oracle *and*
+    /// the subgoal addressed the right target (Appendix A.4's target identification).
     pub decisions_correct: usize,
+    /// Decisions whose explore/execute mode alone matched the oracle.
+    #[serde(default)]
+    pub decisions_mode_correct: usize,
     /// Explore/execute decisions judged (memory types).
     pub decisions_total: usize,
+    /// Random Disturbance moves applied.
+    #[serde(default)]
+    pub disturbances: usize,
     /// Ticks used.
     pub ticks: usize,
     /// Planner usage.
@@ -100,19 +120,24 @@ impl EpisodeRecord {
             excluded: 0,
             forced: 0,
             success: false,
+            bddl_goal_success: None,
             plan: vec![],
             canonical: task.map_or_else(Vec::new, |t| {
                 t.spec.steps.iter().map(|s| s.skill.to_string()).collect()
             }),
             plan_matches: 0,
             plan_steps: task.map_or(0, |t| t.spec.steps.len()),
+            plan_exact: false,
+            plan_covered: 0,
             len: 0,
             qa_correct: 0,
             qa_total: 0,
             explore_actions: 0,
             found_hidden: false,
             decisions_correct: 0,
+            decisions_mode_correct: 0,
             decisions_total: 0,
+            disturbances: 0,
             ticks: 0,
             usage: Usage::default(),
             culprit: Some(Culprit::Input),

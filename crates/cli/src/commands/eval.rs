@@ -3,7 +3,7 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use cerebra_bench::episode::{EpisodeConfig, Protocol, Switching};
+use cerebra_bench::episode::{EpisodeConfig, ObservationMode, Protocol, Switching, TableRule};
 use cerebra_bench::journal::Journal;
 use cerebra_bench::progress::Bar;
 use cerebra_bench::report::Results;
@@ -46,6 +46,30 @@ pub enum ProtocolArg {
     Planner,
     /// The task's canonical steps straight to System 1.
     GtPlan,
+    /// No planner: System 1 gets the whole task instruction (the paper's VLA-only baseline).
+    VlaOnly,
+}
+
+/// What the planner observes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ObservationArg {
+    /// Camera images and the instruction (the paper's setting; needs a rendering backend).
+    Images,
+    /// Images plus the symbolic scene view.
+    ImagesSymbolic,
+    /// The symbolic scene view (the only one the symbolic backend has).
+    Symbolic,
+    /// Instruction and subgoal feedback only.
+    Blind,
+}
+
+/// Where the leave-the-table-then-return rule applies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum TableRuleArg {
+    /// As released: the coffee table only.
+    Released,
+    /// Every workspace's table region (not comparable with the paper).
+    Everywhere,
 }
 
 /// Switching modes.
@@ -85,8 +109,9 @@ pub struct Args {
     /// Only these task types (e.g. Ideal, Memory_Exploration, rd).
     #[arg(long = "type", num_args = 1..)]
     pub types: Vec<String>,
-    /// Trials per task.
-    #[arg(long, default_value_t = 5)]
+    /// Trials per task. Default 10, the paper's (600 rollouts over 60 tasks); the released
+    /// evaluator's default is 5, and results say which was used.
+    #[arg(long, default_value_t = 10)]
     pub trials: u32,
     /// Run seed.
     #[arg(long, default_value_t = 7)]
@@ -97,6 +122,13 @@ pub struct Args {
     /// Step switching.
     #[arg(long, value_enum, default_value = "anchor")]
     pub switching: SwitchingArg,
+    /// What the planner observes (recorded in every result). Default: symbolic, the only view the
+    /// symbolic backend has; `images` needs a rendering backend.
+    #[arg(long, value_enum, default_value = "symbolic")]
+    pub observation: ObservationArg,
+    /// Where the leave-the-table-then-return rule applies (default: as released).
+    #[arg(long, value_enum, default_value = "released")]
+    pub table_rule: TableRuleArg,
     /// Ticks (subgoals) per segment.
     #[arg(long, default_value_t = 6)]
     pub segment_ticks: usize,
@@ -132,7 +164,7 @@ pub struct Args {
     /// LLM: API key (prefer the environment variable; it is never printed or stored).
     #[arg(long, env = "OPENAI_API_KEY", hide_env_values = true)]
     pub llm_api_key: Option<String>,
-    /// LLM: do not send images (blind planner).
+    /// The blind ablation: the same as `--observation blind`.
     #[arg(long)]
     pub blind: bool,
     /// LLM: per-request timeout in milliseconds.
@@ -235,6 +267,23 @@ pub fn load_tasks(dirs: &[PathBuf], types: &[String]) -> anyhow::Result<(Vec<Tas
 /// Runs `cerebra eval`.
 pub fn run(global: &Global, a: Args) -> anyhow::Result<Status> {
     let BackendArg::Symbolic = a.backend;
+    let observation = if a.blind {
+        ObservationMode::Blind
+    } else {
+        match a.observation {
+            ObservationArg::Images => ObservationMode::Images,
+            ObservationArg::ImagesSymbolic => ObservationMode::ImagesSymbolic,
+            ObservationArg::Symbolic => ObservationMode::Symbolic,
+            ObservationArg::Blind => ObservationMode::Blind,
+        }
+    };
+    if observation.images() {
+        anyhow::bail!(
+            "--observation {}: the symbolic backend renders no camera images; use --observation \
+             symbolic or blind",
+            observation.label()
+        );
+    }
     let (tasks, errors) = load_tasks(&a.tasks, &a.types)?;
     if tasks.is_empty() && errors.is_empty() {
         anyhow::bail!("no tasks to evaluate");
@@ -260,7 +309,7 @@ pub fn run(global: &Global, a: Args) -> anyhow::Result<Status> {
             base_url: a.llm_base_url.clone(),
             model: a.llm_model.clone(),
             api_key: Secret(a.llm_api_key.clone().filter(|k| !k.is_empty())),
-            vision: !a.blind,
+            vision: observation.images(),
             timeout_ms: a.llm_timeout_ms,
             retries: a.llm_retries,
             backoff_ms: a.llm_backoff_ms,
@@ -285,6 +334,12 @@ pub fn run(global: &Global, a: Args) -> anyhow::Result<Status> {
                 ProtocolArg::Hpe => Protocol::Hpe,
                 ProtocolArg::Planner => Protocol::Planner,
                 ProtocolArg::GtPlan => Protocol::GtPlan,
+                ProtocolArg::VlaOnly => Protocol::VlaOnly,
+            },
+            observation,
+            table_rule: match a.table_rule {
+                TableRuleArg::Released => TableRule::Released,
+                TableRuleArg::Everywhere => TableRule::Everywhere,
             },
             switching: match a.switching {
                 SwitchingArg::Anchor => Switching::Anchor,
@@ -371,7 +426,8 @@ pub fn print_results(
             };
             let head = if table == TableArg::Markdown {
                 format!(
-                    "planner {label}: {} episodes, SR {:.2} (pooled {:.2}), success {:.2}; {} requests, {} prompt + {} completion tokens\n\n",
+                    "{}\nplanner {label}: {} episodes, SR {:.2} (pooled {:.2}), success {:.2}; {} requests, {} prompt + {} completion tokens\n\n",
+                    r.labels.line(),
                     r.overall.episodes,
                     r.overall.SR,
                     r.overall.SR_pooled,

@@ -275,8 +275,16 @@ impl LlmPlanner {
         for c in &b.cues {
             s.push_str(&format!("Cue: {c}\n"));
         }
-        let view = serde_json::to_string(&view_json(&obs.view, obs.tick)).unwrap_or_default();
-        s.push_str(&format!("Observation (JSON): {view}\n"));
+        // The symbolic view is privileged information: it is sent only when the observation mode
+        // includes it (never in the images or blind modes).
+        if obs.mode.symbolic() {
+            let view = serde_json::to_string(&view_json(&obs.view, obs.tick)).unwrap_or_default();
+            s.push_str(&format!("Observation (JSON): {view}\n"));
+        } else if obs.mode.images() {
+            s.push_str("Observation: the attached camera image.\n");
+        } else {
+            s.push_str("Observation: none (blind); rely on the task and the feedback below.\n");
+        }
         if let Some(f) = &obs.last {
             s.push_str(&format!(
                 "Last subgoal: {} -> {}\n",
@@ -400,7 +408,9 @@ impl Planner for LlmPlanner {
     }
 
     fn observe(&mut self, obs: &Observation) {
-        if let Some(b) = &self.brief {
+        if let Some(b) = &self.brief
+            && obs.mode.symbolic()
+        {
             let info: Arc<SceneInfo> = b.scene.clone();
             self.memory.update(&info, &obs.view, obs.tick);
         }
