@@ -293,3 +293,108 @@ mod tests {
         assert!(hi == 100.0 && lo > 69.0 && lo < 73.0, "{lo}");
     }
 }
+
+#[cfg(test)]
+mod formula_tests {
+    use super::*;
+    use crate::episode::EpisodeKey;
+
+    fn rec(task: &str, ty: TaskType, trial: u32) -> EpisodeRecord {
+        let key = EpisodeKey {
+            task: task.into(),
+            task_type: ty,
+            trial,
+            seed: 0,
+        };
+        let mut r = EpisodeRecord::input_error(key, None, String::new());
+        r.culprit = None;
+        r.reason = None;
+        r
+    }
+
+    fn planned(plan: &[&str], canonical: &[&str]) -> EpisodeRecord {
+        let mut r = rec("t", TaskType::Ideal, 0);
+        r.canonical = canonical.iter().map(|s| s.to_string()).collect();
+        r.plan = plan.iter().map(|s| s.to_string()).collect();
+        r.plan_steps = canonical.len();
+        r.plan_matches = plan.iter().zip(canonical).filter(|(a, b)| a == b).count();
+        r.plan_exact = plan == canonical;
+        r
+    }
+
+    #[test]
+    fn acc_p_is_the_exact_sequence_match_of_eq_2() {
+        // Three episodes: an exact plan, the first half of it, and one with a single wrong step.
+        let c = ["pick(a)", "place_in(a, r)", "pick(b)", "place_in(b, r)"];
+        let exact = planned(&c, &c);
+        let half = planned(&c[..2], &c);
+        let one_off = planned(
+            &["pick(a)", "place_in(a, r)", "pick(b)", "place_in(b, s)"],
+            &c,
+        );
+        let r = rates(&[&exact, &half, &one_off]);
+        // Eq. 2: 1 + 0 + 0 over 3 episodes.
+        assert_eq!(r.Acc_P, 33.33);
+        // Partial credit: (4/4 + 2/4 + 3/4) / 3 = 0.75.
+        assert_eq!(r.Acc_P_partial, 75.0);
+        // A truncated plan alone scores 0 under Eq. 2.
+        assert_eq!(rates(&[&half]).Acc_P, 0.0);
+    }
+
+    #[test]
+    fn eta_exp_is_comp_exp_over_plan_length_averaged_over_tasks() {
+        // Task A, two trials: π_GT has 4 steps.
+        //   trial 0 emits 5 subgoals covering all 4: Comp_Exp = 1, / |π_G| 5 = 0.2
+        //   trial 1 emits 8 covering 2: Comp_Exp = 0.5, / 8 = 0.0625  -> task mean 0.13125
+        // Task B, one trial: π_GT 2 steps, emits 2 covering 2: 1 / 2 = 0.5.
+        // η_Exp = (0.13125 + 0.5) / 2 = 0.315625 -> 31.56 %.
+        let mk = |task: &str, trial, canon: usize, len, covered| {
+            let mut r = rec(task, TaskType::MemoryExploration, trial);
+            r.canonical = (0..canon).map(|i| format!("s{i}")).collect();
+            r.len = len;
+            r.plan_covered = covered;
+            r
+        };
+        let a0 = mk("A", 0, 4, 5, 4);
+        let a1 = mk("A", 1, 4, 8, 2);
+        let b0 = mk("B", 0, 2, 2, 2);
+        let m = memory_rates(&[&a0, &a1, &b0]);
+        assert_eq!(m.eta_Exp, Some(31.56));
+        // Not SR_Exp / Len: these records credit nothing, so SR_Exp is 0 while η_Exp is not.
+        assert_eq!(m.SR_Exp, Some(0.0));
+    }
+
+    #[test]
+    fn acc_dec_needs_the_target_as_well_as_the_mode() {
+        // 10 decisions: 9 with the right mode, 6 of them with the right target as well.
+        let mut r = rec("A", TaskType::MemoryExecution, 0);
+        r.decisions_total = 10;
+        r.decisions_mode_correct = 9;
+        r.decisions_correct = 6;
+        let mut s = rec("B", TaskType::MemoryExploration, 0);
+        s.decisions_total = 2;
+        s.decisions_mode_correct = 2;
+        s.decisions_correct = 2;
+        let m = memory_rates(&[&r, &s]);
+        assert_eq!(m.Acc_Dec, Some(round2(100.0 * 8.0 / 12.0)));
+        assert_eq!(m.Acc_Dec_mode, Some(round2(100.0 * 11.0 / 12.0)));
+        // Other types do not enter.
+        let mut i = rec("C", TaskType::Ideal, 0);
+        i.decisions_total = 5;
+        assert_eq!(memory_rates(&[&i]).Acc_Dec, None);
+    }
+
+    #[test]
+    fn success_and_bddl_goal_success_are_separate() {
+        let mut a = rec("A", TaskType::Ideal, 0);
+        a.success = true;
+        a.bddl_goal_success = Some(false);
+        let mut b = rec("A", TaskType::Ideal, 1);
+        b.bddl_goal_success = Some(true);
+        let c = rec("A", TaskType::Ideal, 2);
+        let r = rates(&[&a, &b, &c]);
+        assert_eq!(r.success, 33.33);
+        // Over the episodes whose task has a :goal (c has none).
+        assert_eq!(r.bddl_goal_success, Some(50.0));
+    }
+}

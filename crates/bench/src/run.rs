@@ -251,7 +251,7 @@ pub fn execute(
     let by_id: HashMap<&str, &Task> = tasks.iter().map(|t| (t.spec.id.as_str(), t)).collect();
     let anchors: HashMap<&str, (Vec<WorldState>, Option<String>)> = tasks
         .iter()
-        .map(|t| (t.spec.id.as_str(), t.anchor_prefix()))
+        .map(|t| (t.spec.id.as_str(), t.replay_anchors()))
         .collect();
     let pending: Vec<&EpisodeKey> = jobs.iter().filter(|k| !done.contains_key(*k)).collect();
     progress.start(jobs.len(), jobs.len() - pending.len());

@@ -353,3 +353,48 @@ fn images_go_out_only_with_vision_on() {
         }
     }
 }
+
+#[test]
+fn the_symbolic_view_goes_out_only_when_the_observation_mode_includes_it() {
+    let s = scripted(|_| {
+        Reply::chat(
+            "{\"mode\": \"execute\", \"skill\": null, \"done\": true}",
+            1,
+            1,
+        )
+    });
+    let (b, mut o) = brief();
+    for (mode, json, blind) in [
+        (cerebra_planners::ObservationMode::Symbolic, true, false),
+        (
+            cerebra_planners::ObservationMode::ImagesSymbolic,
+            true,
+            false,
+        ),
+        (cerebra_planners::ObservationMode::Images, false, false),
+        (cerebra_planners::ObservationMode::Blind, false, true),
+    ] {
+        o.mode = mode;
+        let mut p = LlmPlanner::new(cfg(&s.url())).unwrap();
+        p.begin(&b).unwrap();
+        p.next(&o).unwrap();
+        let last = s.log().pop().unwrap().json();
+        let user = last["messages"][1]["content"]
+            .as_str()
+            .unwrap_or("")
+            .to_string();
+        assert_eq!(
+            user.contains("Observation (JSON)"),
+            json,
+            "{mode:?}: {user}"
+        );
+        // Where the plate stands is a symbolic fact: neither the view nor the memory bank may
+        // carry it without the symbolic view.
+        assert_eq!(
+            user.contains("kitchen_table_a_region"),
+            json,
+            "{mode:?}: no object facts leak: {user}"
+        );
+        assert_eq!(user.contains("blind"), blind, "{mode:?}: {user}");
+    }
+}

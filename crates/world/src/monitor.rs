@@ -214,3 +214,44 @@ impl Monitor {
             .flat_map(|(e, &p)| e.items[..p].iter())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Facts from a list of predicates that hold.
+    struct Holding(Vec<Predicate>);
+
+    impl Facts for Holding {
+        fn holds(&mut self, p: &Predicate) -> bool {
+            self.0.contains(p)
+        }
+    }
+
+    fn table_goal() -> Monitor {
+        Monitor::new(vec![GoalEntry {
+            object: "cookies_1".into(),
+            items: vec![GoalItem {
+                pred: Predicate::In("cookies_1".into(), "coffee_table_table_region".into()),
+                step: 0,
+            }],
+        }])
+    }
+
+    #[test]
+    fn the_table_rule_needs_leaving_the_table_where_it_applies() {
+        let on = Predicate::In("cookies_1".into(), "coffee_table_table_region".into());
+        let mut facts = Holding(vec![on.clone()]);
+        // With the rule: on the table from the start does not count, leaving and returning does.
+        let mut m = table_goal();
+        let t = Some("coffee_table_table_region");
+        assert!(m.check_facts(t, &mut facts).is_empty());
+        facts.0.clear();
+        assert!(m.check_facts(t, &mut facts).is_empty());
+        facts.0.push(on.clone());
+        assert_eq!(m.check_facts(t, &mut facts), vec![(0, 0)]);
+        // Without it (RC's kitchen and study classes): the first check passes.
+        let mut m = table_goal();
+        assert_eq!(m.check_facts(None, &mut Holding(vec![on])), vec![(0, 0)]);
+    }
+}

@@ -715,6 +715,25 @@ impl Task {
         (out, None)
     }
 
+    /// The anchor states the symbolic backend teleports to: the canonical skills of steps `0..s`
+    /// replayed from the start state, with the scheduled step events, up to the first skill that is
+    /// refused (and why it stopped). Unlike [`Task::anchor_prefix`] it does not require each step's
+    /// goals to come true: an anchor is where the demonstration was when the step began, whatever
+    /// the goal annotation says (an old-format goal.json maps entries to steps by list index, so a
+    /// step's entries need not be what its skill achieves).
+    pub fn replay_anchors(&self) -> (Vec<WorldState>, Option<String>) {
+        let mut state = self.start_state();
+        let mut out = vec![state.clone()];
+        for (s, step) in self.spec.steps.iter().enumerate() {
+            if let Err(e) = state.apply(&self.info, &step.skill) {
+                return (out, Some(format!("step {} ({}): {e}", s + 1, step.skill)));
+            }
+            self.apply_step_events(&mut state, s);
+            out.push(state.clone());
+        }
+        (out, None)
+    }
+
     /// Checks the BDDL scene with `cerebra-bddl`: the strict parser (line and column of the first
     /// syntax error) and, given the asset catalog as vocabulary, LIBERO's validation rules (unknown
     /// categories, undeclared names, regions a category does not provide). Errors only.
