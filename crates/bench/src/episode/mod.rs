@@ -1,30 +1,53 @@
-//! One episode over a [`Backend`](crate::backend::Backend): the protocols, anchor or free-running switching, task-type
-//! semantics, disturbances, VideoQA and the per-episode record.
+//! One episode over a [`Backend`](crate::backend::Backend): the protocols, anchor or
+//! free-running switching, task-type semantics, disturbances, VideoQA and the per-episode record.
 //!
 //! # Time
-//! A symbolic tick is one executed subgoal. A segment (one step's share of time under anchor
-//! switching) lasts [`EpisodeConfig::segment_ticks`] ticks; free-running episodes get
-//! `steps × segment_ticks` ticks in all, the counterpart of RC's `150 · K` env steps.
+//! Time is counted in the backend's ticks (symbolic: one tick per subgoal; physical: one 20 Hz
+//! control step). A segment (one step's share of time under anchor switching) lasts
+//! [`EpisodeConfig::segment_ticks`] ticks; free-running episodes get `steps × segment_ticks` ticks
+//! in all, the counterpart of RC's `150 · K` env steps. A planner error costs one tick.
 //!
-//! # Protocols
+//! # Protocols (the paper's baselines, [`Protocol::baseline`])
 //! - **GT-plan**: the task's canonical skills go straight to System 1 (the released evaluator).
+//!   Nothing is ever attributed to the planner.
 //! - **Planner**: the planner plans once from the first observation; the plan is then executed.
 //!   Under anchor switching segment `s` executes plan entry `s`.
 //! - **HPE**: closed loop. Before every subgoal the planner gets the latest observation (with the
 //!   previous subgoal's outcome), updates its memory and decides the next subgoal or that it is done.
+//! - **VLA-only**: no planner; System 1 is given the whole task instruction (RC's
+//!   `complete_description`).
+//!
+//! What the planner observes is [`EpisodeConfig::observation`] (images, images + symbolic view,
+//! symbolic view, blind), recorded with every result.
 //!
 //! # Switching
 //! - **Anchor** (paper mode, RC `eval_openvla.py`): segment `s` starts from the anchor state of
-//!   step `s` (symbolic anchors: the canonical plan replayed, [`Task::anchors`]), transitions of
-//!   earlier steps are force-completed without credit, and `EverySegment` disturbances fire after the
-//!   first subgoal of every teleported segment. Observation Mismatching starts at the anchor of step
-//!   `count` with the skipped steps' transitions excluded from the denominator, and does not teleport
-//!   at segment `count` (RC §2.8).
+//!   step `s` ([`Backend::anchor`](crate::backend::Backend::anchor)); transitions of earlier steps
+//!   are force-completed without credit, but only when step `s` owns at least one goal entry (RC's
+//!   `step_to_prior_subtasks`). A segment keeps its full length whatever the step's progress: the
+//!   planner is asked again until it is done or the time is up, and transitions of later steps
+//!   completed in it are credited. `EverySegment` disturbances fire *during* the step, in the
+//!   backend's tick callback [`Backend::disturbance_delay`](crate::backend::Backend::disturbance_delay)
+//!   ticks after the resume of every teleported segment (RC: ten env steps; symbolic: the first
+//!   tick, after System 1 acted and before the monitor looks), with RC's object choice (the step's
+//!   related object with probability ½ when it is on the movable list, else an unrelated listed
+//!   one) and alternating direction. Observation Mismatching starts at the anchor of step `count`
+//!   with the skipped steps' transitions excluded from the denominator, and does not teleport at
+//!   segment `count` (RC §2.8).
 //! - **Free** (closed-loop mode): no teleports; errors compound; `EverySegment{from}` disturbances
 //!   fire once as soon as every step before `s ≥ from` is complete (a task event).
 //!
 //! Credit follows RC: any newly completed transition counts for the agent, except those forced by a
-//! teleport or already true when a segment starts.
+//! teleport or already true when a segment starts. The goal monitor's leave-the-table-then-return
+//! rule applies as released, on the coffee table only ([`TableRule`]). Episode success is the
+//! monitor's `all_done` at the end; BDDL `:goal` success is recorded beside it.
+//!
+//! # Attribution
+//! A failed episode names its first fault: the planner's (refused or wrong subgoals, planner
+//! errors, not recovering from a disturbance under HPE), the executor's (System 1 failed a doable
+//! subgoal), a disturbance's (not recovered where the protocol cannot replan), or the input's. A
+//! segment whose step was left incomplete after a disturbance moved its related object names the
+//! disturbance ahead of earlier faults that cost nothing.
 //!
 //! # Modules
 //! - `protocol`: the engine ([`run_episode_on`], and [`run_episode`] on the symbolic backend).
