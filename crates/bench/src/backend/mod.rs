@@ -115,6 +115,15 @@ pub struct BackendError {
 
 /// What the engine may do with the world inside a tick and between subgoals.
 pub trait World: Facts {
+    /// Whether `p` holds now, as a reading that must not advance any stateful monitor. The goal
+    /// monitor reads through [`Facts::holds`], once per goal entry and tick, in RC's order; every
+    /// other reader (the VideoQA log, attribution, the end-of-episode checks) reads through `peek`,
+    /// so a physical backend's pick/pour histories see exactly the calls RC's monitor makes.
+    /// Default: [`Facts::holds`] (right for a stateless backend such as the symbolic one).
+    fn peek(&mut self, p: &cerebra_world::Predicate) -> bool {
+        self.holds(p)
+    }
+
     /// Whether an object can be seen now (not inside a closed container).
     fn visible(&mut self, object: &str) -> bool;
 

@@ -155,7 +155,7 @@ impl Run<'_> {
     /// a step still incomplete or of a final condition that does not hold now (acting on something
     /// the rest of the task does not involve is a wrong identification; any order of the remaining
     /// work is accepted).
-    fn judge(&self, w: &mut dyn Facts, d: &Decision, skill: &Skill) -> (bool, bool) {
+    fn judge(&self, w: &mut dyn World, d: &Decision, skill: &Skill) -> (bool, bool) {
         let expected = self.expected_mode();
         let mode_ok = d.mode == expected;
         let target_ok = match expected {
@@ -191,20 +191,20 @@ impl Run<'_> {
                     })
                     .collect();
                 for g in self.task.final_goal() {
-                    if !w.holds(&g) {
+                    if !w.peek(&g) {
                         open.extend(g.args().into_iter().map(str::to_string));
                     }
                 }
                 let info = &self.task.info;
                 // A part is a right target when it is one itself, belongs to one, or encloses a
                 // region where a target object is now (opening a door to reach it).
-                let encloses_target = |w: &mut dyn Facts, part: &str| {
+                let encloses_target = |w: &mut dyn World, part: &str| {
                     info.regions
                         .iter()
                         .filter(|(_, r)| r.enclosed_by.as_deref() == Some(part))
                         .any(|(k, _)| {
                             open.iter().any(|o| {
-                                info.is_object(o) && w.holds(&Predicate::In(o.clone(), k.clone()))
+                                info.is_object(o) && w.peek(&Predicate::In(o.clone(), k.clone()))
                             })
                         })
                 };
@@ -667,7 +667,7 @@ pub fn run_episode_on<B: Backend>(
         .iter()
         .filter_map(|a| Predicate::from_words(&a.words).ok())
         .collect();
-    let bddl_goal_success = (!bddl_goal.is_empty()).then(|| bddl_goal.iter().all(|p| b.holds(p)));
+    let bddl_goal_success = (!bddl_goal.is_empty()).then(|| bddl_goal.iter().all(|p| b.peek(p)));
     let found_hidden = task
         .spec
         .memory

@@ -4,9 +4,11 @@
 use std::collections::BTreeSet;
 
 use cerebra_planners::Planner;
-use cerebra_world::{Facts, Predicate, QaQuery, Task};
+use cerebra_world::{Predicate, QaQuery, Task};
 use rand_chacha::ChaCha8Rng;
 use rand_chacha::rand_core::Rng;
+
+use crate::backend::World;
 
 /// The predicate log of one episode.
 #[derive(Debug, Clone)]
@@ -29,18 +31,18 @@ impl PredicateLog {
     }
 
     /// Notes, at `tick`, the atoms that hold for the first time.
-    pub(crate) fn record(&mut self, tick: usize, facts: &mut dyn Facts) {
+    pub(crate) fn record(&mut self, tick: usize, facts: &mut dyn World) {
         for (i, a) in self.atoms.iter().enumerate() {
-            if self.first_true[i].is_none() && facts.holds(a) {
+            if self.first_true[i].is_none() && facts.peek(a) {
                 self.first_true[i] = Some(tick);
             }
         }
     }
 
     /// Marks the atoms that hold at the start (they are not "happened" questions).
-    pub(crate) fn mark_start(&mut self, facts: &mut dyn Facts) {
+    pub(crate) fn mark_start(&mut self, facts: &mut dyn World) {
         for (i, a) in self.atoms.iter().enumerate() {
-            self.true_at_start[i] = facts.holds(a);
+            self.true_at_start[i] = facts.peek(a);
         }
     }
 }
@@ -94,7 +96,7 @@ pub(crate) fn ask(
     questions: usize,
     rng: &mut ChaCha8Rng,
     planner: &mut dyn Planner,
-    facts: &mut dyn Facts,
+    facts: &mut dyn World,
 ) -> QaScore {
     let mut yes: Vec<usize> = Vec::new();
     let mut no: Vec<usize> = Vec::new();
@@ -149,7 +151,7 @@ pub(crate) fn ask(
                 .atoms
                 .iter()
                 .position(|a| a == pred)
-                .map_or_else(|| facts.holds(pred), |i| log.first_true[i].is_some()),
+                .map_or_else(|| facts.peek(pred), |i| log.first_true[i].is_some()),
             QaQuery::Before { first, second } => {
                 let f = |p: &Predicate| {
                     log.atoms
@@ -159,7 +161,7 @@ pub(crate) fn ask(
                 };
                 matches!((f(first), f(second)), (Some(x), Some(y)) if x < y)
             }
-            QaQuery::AtEnd { pred } => facts.holds(pred),
+            QaQuery::AtEnd { pred } => facts.peek(pred),
         };
         items.push((q.question.clone(), q.query.clone(), truth));
     }
