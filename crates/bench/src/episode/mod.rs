@@ -34,8 +34,9 @@
 //!   one) and alternating direction. Observation Mismatching starts at the anchor of step `count`
 //!   with the skipped steps' transitions excluded from the denominator, and does not teleport at
 //!   segment `count` (RC §2.8).
-//! - **Free** (closed-loop mode): no teleports; errors compound; `EverySegment{from}` disturbances
-//!   fire once as soon as every step before `s ≥ from` is complete (a task event).
+//! - **Free** (closed-loop mode): no teleports; errors compound; an `EverySegment{from}`
+//!   disturbance is armed for step `s ≥ from` once the steps before it are complete (a task event)
+//!   and fires during the next subgoal, in the tick callback, as under anchor switching.
 //!
 //! Credit follows RC: any newly completed transition counts for the agent, except those forced by a
 //! teleport or already true when a segment starts. The goal monitor's leave-the-table-then-return

@@ -338,13 +338,25 @@ impl Run<'_> {
             if self.monitor.step_done(s) && self.fired.insert((0, s)) {
                 self.apply_step_events(b, s);
                 if self.cfg.switching == Switching::Free {
-                    for d in &self.task.spec.disturbances {
-                        if let Trigger::EverySegment { from } = d.when
-                            && s + 1 >= from
-                            && s + 1 < self.task.spec.steps.len()
-                        {
-                            self.displace(b, &d.event.clone(), s + 1);
-                        }
+                    // The next step begins: its disturbance is armed and fires during it, in the
+                    // tick callback, as under anchor switching.
+                    let events: Vec<SceneEvent> = self
+                        .task
+                        .spec
+                        .disturbances
+                        .iter()
+                        .filter(|d| {
+                            matches!(d.when, Trigger::EverySegment { from }
+                                if s + 1 >= from && s + 1 < self.task.spec.steps.len())
+                        })
+                        .map(|d| d.event.clone())
+                        .collect();
+                    if !events.is_empty() {
+                        self.seg = SegmentDisturbance {
+                            step: s + 1,
+                            events,
+                            ..SegmentDisturbance::default()
+                        };
                     }
                 }
                 self.log(b);
