@@ -426,8 +426,7 @@ pub fn print_results(
             };
             let head = if table == TableArg::Markdown {
                 format!(
-                    "{}\nplanner {label}: {} episodes, SR {:.2} (pooled {:.2}), success {:.2}; {} requests, {} prompt + {} completion tokens\n\n",
-                    r.labels.line(),
+                    "planner {label}: {} episodes, SR {:.2} (pooled {:.2}), success {:.2}; {} requests, {} prompt + {} completion tokens\n\n",
                     r.overall.episodes,
                     r.overall.SR,
                     r.overall.SR_pooled,
