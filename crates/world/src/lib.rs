@@ -52,7 +52,7 @@ pub use error::{
     GroundError, GroundReason, PredicateError, SceneError, SkillError, SkillParseError, TaskError,
 };
 pub use ground::ground;
-pub use monitor::{GoalEntry, GoalItem, Monitor};
+pub use monitor::{Facts, GoalEntry, GoalItem, Monitor, StateFacts};
 pub use predicate::Predicate;
 pub use scene::{Atom, Region, Scene, WORKSPACES};
 pub use skill::{ActionType, Skill};

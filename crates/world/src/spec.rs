@@ -598,6 +598,44 @@ impl Task {
             .find(|o| self.info.is_object(o))
     }
 
+    /// Random Disturbance candidates as the released evaluator chooses them
+    /// (`setup_dynamic_distractor_info`): per step, its related object when that object is instance
+    /// `_1` of a category on RoboCerebra's `MOVABLE_OBJECT_LIST`; and the unrelated pool, the
+    /// `_1` instances of listed categories that no step mentions. `None` when either side is empty
+    /// (the released evaluator then disables disturbances for the task).
+    pub fn rc_disturbance_candidates(&self) -> Option<(Vec<Option<String>>, Vec<String>)> {
+        let listed = |o: &str| {
+            self.info.categories.get(o).is_some_and(|c| {
+                cerebra_assets::robocerebra::MOVABLE_OBJECT_LIST.contains(&c.as_str())
+                    && o == format!("{c}_1")
+            })
+        };
+        let related: Vec<Option<String>> = (0..self.spec.steps.len())
+            .map(|s| {
+                self.related_object(s)
+                    .filter(|o| listed(o))
+                    .map(str::to_string)
+            })
+            .collect();
+        let pool: Vec<String> = self
+            .unrelated_objects()
+            .into_iter()
+            .filter(|o| listed(o))
+            .collect();
+        (related.iter().any(Option::is_some) && !pool.is_empty()).then_some((related, pool))
+    }
+
+    /// The objects inside closed containers at the start (what a memory task hides).
+    pub fn hidden_at_start(&self) -> Vec<String> {
+        let s = self.start_state();
+        self.info
+            .objects
+            .iter()
+            .filter(|o| s.objects.contains_key(*o) && !s.visible(&self.info, o))
+            .cloned()
+            .collect()
+    }
+
     /// Applies the deterministic scene events triggered after `step` (cue removals, scripted moves).
     pub fn apply_step_events(&self, state: &mut WorldState, step: usize) {
         for d in &self.spec.disturbances {
@@ -670,6 +708,25 @@ impl Task {
                         step.skill
                     )),
                 );
+            }
+            self.apply_step_events(&mut state, s);
+            out.push(state.clone());
+        }
+        (out, None)
+    }
+
+    /// The anchor states the symbolic backend teleports to: the canonical skills of steps `0..s`
+    /// replayed from the start state, with the scheduled step events, up to the first skill that is
+    /// refused (and why it stopped). Unlike [`Task::anchor_prefix`] it does not require each step's
+    /// goals to come true: an anchor is where the demonstration was when the step began, whatever
+    /// the goal annotation says (an old-format goal.json maps entries to steps by list index, so a
+    /// step's entries need not be what its skill achieves).
+    pub fn replay_anchors(&self) -> (Vec<WorldState>, Option<String>) {
+        let mut state = self.start_state();
+        let mut out = vec![state.clone()];
+        for (s, step) in self.spec.steps.iter().enumerate() {
+            if let Err(e) = state.apply(&self.info, &step.skill) {
+                return (out, Some(format!("step {} ({}): {e}", s + 1, step.skill)));
             }
             self.apply_step_events(&mut state, s);
             out.push(state.clone());
