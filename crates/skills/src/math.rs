@@ -3,6 +3,9 @@
 /// A row-major 3×3 rotation.
 pub type Mat3 = [f64; 9];
 
+/// The identity rotation.
+pub const IDENTITY: Mat3 = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0];
+
 /// `a − b`.
 pub fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     [a[0] - b[0], a[1] - b[1], a[2] - b[2]]

@@ -403,6 +403,24 @@ impl SkillRunner {
             .unwrap_or(base)
     }
 
+    /// Like [`SkillRunner::yaw_near_current`], leaving room in the wrist for a later turn of
+    /// `turn` radians about world z.
+    fn yaw_for_turn(&self, sim: &Sim, yaw: f64, turn: f64) -> f64 {
+        let (_, rot) = self.gripper.pose(sim);
+        let cur = yaw_of(column(&rot, 0));
+        let q7 = sim.qpos()[6];
+        let pi = std::f64::consts::PI;
+        let base = cur + wrap(yaw - cur);
+        [base - pi, base, base + pi]
+            .into_iter()
+            .filter(|y| {
+                let at = q7 - (y - cur);
+                at.abs() < 2.6 && (at - turn).abs() < 2.7
+            })
+            .min_by(|a, b| (a - cur).abs().total_cmp(&(b - cur).abs()))
+            .unwrap_or(base)
+    }
+
     fn decide(&mut self, task: &Task, sim: &Sim, stage: Stage) -> Option<Command> {
         let r = match self.skill.action {
             ActionType::Pick => self.pick(task, sim, stage, 0.15),
@@ -469,7 +487,8 @@ impl SkillRunner {
                 b.max[2] - 0.012
             };
             for k in 0..8 {
-                let r = crate::math::mat_vec(&rot_z(k as f64 * std::f64::consts::FRAC_PI_4), toward);
+                let r =
+                    crate::math::mat_vec(&rot_z(k as f64 * std::f64::consts::FRAC_PI_4), toward);
                 let p = add([centre[0], centre[1], z], scale(r, rim));
                 out.push(Grasp {
                     point: p,
@@ -496,7 +515,10 @@ impl SkillRunner {
         });
         if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() {
             for (i, o, g) in &scored {
-                eprintln!("candidate {i}: overlap {o:.4} point {:?} yaw {:.2}", g.point, g.yaw);
+                eprintln!(
+                    "candidate {i}: overlap {o:.4} point {:?} yaw {:.2}",
+                    g.point, g.yaw
+                );
             }
         }
         let mut out: Vec<Grasp> = scored.into_iter().map(|(_, _, g)| g).collect();
@@ -791,7 +813,13 @@ impl SkillRunner {
                     self.mv(stage, rot, 0.0, 0.01, 0.8);
                     self.mv(stage, rot, 0.0, 0.003, 0.3);
                     self.mv(add(h, scale(a, -0.05)), rot, 0.0, 0.003, 0.4);
-                    self.mv(add(h, scale(a, 0.004)), rot, 0.0, 0.003, self.settings.contact_speed);
+                    self.mv(
+                        add(h, scale(a, 0.004)),
+                        rot,
+                        0.0,
+                        0.003,
+                        self.settings.contact_speed,
+                    );
                     self.squeeze();
                     self.then(Stage::Grabbed);
                 } else {
@@ -914,13 +942,114 @@ impl SkillRunner {
         )))
     }
 
-    fn knob(
-        &mut self,
-        _task: &Task,
-        _sim: &Sim,
-        _stage: Stage,
-    ) -> Result<Option<Command>, Failure> {
-        Err(Failure::Unsupported("knobs are not scripted yet".into()))
+    fn knob(&mut self, task: &Task, sim: &Sim, stage: Stage) -> Result<Option<Command>, Failure> {
+        let part = self.skill.object().to_string();
+        let (j, category) = self.part_joint(task, sim, &part)?;
+        let on = self.skill.action == ActionType::TurnOn;
+        let q = joint_q(sim, j).unwrap_or(0.0);
+        // LIBERO: on at q >= 0.5, off below 0. Turn past the threshold by a margin.
+        let turn = if on { 0.9 - q.min(0.4) } else { -(q + 0.25) };
+        let axis = unit(sim.joint_axis(j).unwrap_or([0.0, 0.0, 1.0]));
+        let turn_z = turn * axis[2].signum();
+        match stage {
+            Stage::Start => {
+                if (on && q >= 0.5) || (!on && q < 0.0) {
+                    return Ok(Some(Command::Done));
+                }
+                let body = sim.model().jnt_body(j).unwrap_or(0);
+                let geoms = crate::geometry::geoms_below(sim, body);
+                let all = world_bounds(sim, &geoms);
+                if all.is_empty() {
+                    return Err(Failure::Unsupported(format!(
+                        "'{part}' has no knob geometry"
+                    )));
+                }
+                // The fin: the knob's geoms reaching within 12 mm of its top.
+                let fin: Vec<usize> = geoms
+                    .iter()
+                    .copied()
+                    .filter(|&g| world_bounds(sim, &[g]).max[2] > all.max[2] - 0.012)
+                    .collect();
+                let origin = sim.xpos(body).unwrap_or_default();
+                let brot = sim.xmat(body).unwrap_or(crate::math::IDENTITY);
+                let local = crate::geometry::frame_bounds(sim, &fin, origin, &brot);
+                let h = local.half();
+                let long = if h[0] >= h[1] {
+                    column(&brot, 0)
+                } else {
+                    column(&brot, 1)
+                };
+                let anchor = sim.joint_anchor(j).unwrap_or(origin);
+                let z = all.max[2] - 0.012;
+                let point = [anchor[0], anchor[1], z];
+                // Fingers across the fin, with room left in the wrist for the turn.
+                let rot = down(self.yaw_for_turn(
+                    sim,
+                    yaw_of(long) + std::f64::consts::FRAC_PI_2,
+                    turn_z,
+                ));
+                self.work_rot = Some(rot);
+                let (p, prot) = self.gripper.pose(sim);
+                if self.gripper.opening(sim) < 0.07 {
+                    self.mv([p[0], p[1], p[2] + 0.03], prot, OPEN, 0.01, 0.6);
+                    self.hold(OPEN, 6);
+                }
+                self.travel(
+                    sim,
+                    task,
+                    [point[0], point[1], z + 0.10],
+                    rot,
+                    OPEN,
+                    0.0,
+                    &[],
+                );
+                self.mv([point[0], point[1], z + 0.06], rot, OPEN, 0.004, 0.6);
+                self.mv(point, rot, OPEN, 0.004, self.settings.contact_speed);
+                self.squeeze();
+                self.then(Stage::Grabbed);
+                let _ = category;
+            }
+            Stage::Grabbed => {
+                let (p, rot) = self.gripper.pose(sim);
+                let target = mat_mul(&rot_z(turn_z), &rot);
+                // Turn in steps of about 0.3 rad so the wrist follows.
+                let n = (turn_z.abs() / 0.3).ceil().max(1.0) as usize;
+                for k in 1..=n {
+                    let r = mat_mul(&rot_z(turn_z * k as f64 / n as f64), &rot);
+                    self.ops.push_back(Op::Move {
+                        target: Target {
+                            pos: p,
+                            rot: r,
+                            grip: CLOSE,
+                        },
+                        tol: 0.01,
+                        speed: 0.3,
+                        budget: 40,
+                        best: (f64::INFINITY, 0),
+                    });
+                }
+                let _ = target;
+                self.then(Stage::Pulled);
+            }
+            Stage::Pulled => {
+                let (p, rot) = self.gripper.pose(sim);
+                self.hold(OPEN, 6);
+                self.mv(add(p, [0.0, 0.0, 0.08]), rot, OPEN, 0.02, 0.6);
+                self.then(Stage::Verify);
+            }
+            _ => {
+                if let Ok(Some(c)) = self.verify(task, sim) {
+                    return Ok(Some(c));
+                }
+                self.attempt += 1;
+                if self.attempt < 3 {
+                    self.then(Stage::Start);
+                    return Ok(None);
+                }
+                return Err(Failure::Blocked);
+            }
+        }
+        Ok(None)
     }
 
     fn slide(
