@@ -403,6 +403,20 @@ impl SkillRunner {
             .unwrap_or(base)
     }
 
+    /// [`front_grasp`] for `pull`, rolled by π about the approach when that turns the wrist
+    /// less from where the hand is now.
+    fn front_grasp_near(&self, sim: &Sim, pull: [f64; 3]) -> Mat3 {
+        let r = front_grasp(pull, DRAWER_PITCH);
+        let (_, cur) = self.gripper.pose(sim);
+        let x = column(&r, 0);
+        if crate::math::dot(x, column(&cur, 0)) >= 0.0 {
+            r
+        } else {
+            let (y, z) = (column(&r, 1), column(&r, 2));
+            crate::math::from_columns(scale(x, -1.0), scale(y, -1.0), z)
+        }
+    }
+
     /// Like [`SkillRunner::yaw_near_current`], leaving room in the wrist for a later turn of
     /// `turn` radians about world z.
     fn yaw_for_turn(&self, sim: &Sim, yaw: f64, turn: f64) -> f64 {
@@ -802,7 +816,7 @@ impl SkillRunner {
                 if opening {
                     // From the front, pitched down by DRAWER_PITCH, fingers closing vertically
                     // round the bar, opened just enough for it.
-                    let rot = front_grasp(pull, DRAWER_PITCH);
+                    let rot = self.front_grasp_near(sim, pull);
                     self.work_rot = Some(rot);
                     let a = column(&rot, 2);
                     let (p, prot) = self.gripper.pose(sim);
@@ -823,16 +837,19 @@ impl SkillRunner {
                     self.squeeze();
                     self.then(Stage::Grabbed);
                 } else {
-                    // Push the front in with the closed hand pointing down.
-                    let rot = down(self.yaw_near_current(sim, yaw_of(pull)));
+                    // Push the front in with the closed fingertips, from the front and pitched
+                    // down like the opening grasp, so the hand stays clear of the fronts above.
+                    let rot = self.front_grasp_near(sim, pull);
                     self.work_rot = Some(rot);
-                    let front = add(h, scale(pull, 0.04));
+                    let a = column(&rot, 2);
+                    let front = add(h, scale(a, -0.035));
                     let (p, prot) = self.gripper.pose(sim);
-                    self.mv([p[0], p[1], p[2].max(h[2] + 0.12)], prot, CLOSE, 0.02, 1.0);
-                    self.mv([front[0], front[1], h[2] + 0.10], rot, CLOSE, 0.015, 1.0);
-                    self.mv([front[0], front[1], h[2]], rot, CLOSE, 0.008, 0.6);
+                    let stage = add(h, scale(a, -0.14));
+                    self.mv([p[0], p[1], p[2].max(stage[2])], prot, CLOSE, 0.02, 1.0);
+                    self.mv(stage, rot, CLOSE, 0.01, 0.8);
+                    self.mv(front, rot, CLOSE, 0.005, 0.5);
                     let q = joint_q(sim, j).unwrap_or(0.0);
-                    let push = add([front[0], front[1], h[2]], scale(pull, q - 0.03));
+                    let push = add(front, scale(pull, q - 0.09));
                     self.ops.push_back(Op::Move {
                         target: Target {
                             pos: push,
