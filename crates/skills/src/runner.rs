@@ -945,18 +945,192 @@ impl SkillRunner {
         Ok(None)
     }
 
+    /// Hinged doors (the microwave): open by grasping the handle top-down and following the arc
+    /// about the hinge, turning the wrist with the door; close by pushing the handle side of the
+    /// door along the arc with the closed hand.
+    #[allow(clippy::too_many_arguments)]
     fn door(
         &mut self,
-        _task: &Task,
-        _sim: &Sim,
-        _stage: Stage,
-        _j: usize,
+        task: &Task,
+        sim: &Sim,
+        stage: Stage,
+        j: usize,
         category: &str,
-        _opening: bool,
+        opening: bool,
     ) -> Result<Option<Command>, Failure> {
-        Err(Failure::Unsupported(format!(
-            "hinged parts of '{category}' are not scripted yet"
-        )))
+        let part = self.skill.object().to_string();
+        let q = joint_q(sim, j).unwrap_or(0.0);
+        // LIBERO's thresholds: which way opens, and how far.
+        let (open_sign, open_at, closed_at) = match category {
+            "microwave" => (-1.0, -1.3, -0.005),
+            "short_cabinet" => (1.0, 0.10, 0.0),
+            "short_fridge" => (1.0, 2.0, 0.0),
+            other => {
+                return Err(Failure::Unsupported(format!(
+                    "no door thresholds for '{other}'"
+                )));
+            }
+        };
+        let done = |q: f64| {
+            if opening {
+                open_sign * (q - open_at) > 0.0
+            } else {
+                open_sign * (q - closed_at) < 0.0
+            }
+        };
+        let axis = unit(sim.joint_axis(j).unwrap_or([0.0, 0.0, 1.0]));
+        let anchor = sim.joint_anchor(j).unwrap_or_default();
+        let body = sim.model().jnt_body(j).unwrap_or(0);
+        let geoms = crate::geometry::geoms_below(sim, body);
+        // The handle: the geom furthest from the hinge line.
+        let radial = |p: [f64; 3]| {
+            let d = sub(p, anchor);
+            let along = crate::math::dot(d, axis);
+            sub(d, scale(axis, along))
+        };
+        let handle = geoms
+            .iter()
+            .map(|&g| world_bounds(sim, &[g]))
+            .max_by(|a, b| norm(radial(a.center())).total_cmp(&norm(radial(b.center()))))
+            .ok_or(Failure::Unsupported(format!(
+                "'{part}' has no door geometry"
+            )))?;
+        let h = handle.center();
+        // Rotating a point about the hinge by `dq` (positive about `axis`).
+        let about = |p: [f64; 3], dq: f64| {
+            let d = sub(p, anchor);
+            let along = crate::math::dot(d, axis);
+            let r = sub(d, scale(axis, along));
+            let t = crate::math::cross(axis, r);
+            let (s, c) = dq.sin_cos();
+            add(
+                add(anchor, scale(axis, along)),
+                add(scale(r, c), scale(t, s)),
+            )
+        };
+        // Remaining turn, past the threshold by a margin.
+        let dq = if opening {
+            open_at + open_sign * 0.25 - q
+        } else {
+            closed_at - open_sign * 0.15 - q
+        };
+        match stage {
+            Stage::Start => {
+                if done(q) {
+                    return Ok(Some(Command::Done));
+                }
+                let r = unit(radial(h));
+                let (p, prot) = self.gripper.pose(sim);
+                if opening {
+                    // Fingers close along the door face (perpendicular to the radius and the
+                    // axis), straddling the vertical handle bar.
+                    let across = crate::math::cross(axis, r);
+                    let turn = dq * axis[2].signum();
+                    let rot = down(self.yaw_for_turn(sim, yaw_of(across), turn));
+                    self.work_rot = Some(rot);
+                    let grab = [h[0], h[1], handle.max[2] - 0.025];
+                    if self.gripper.opening(sim) < 0.07 {
+                        self.mv([p[0], p[1], p[2] + 0.03], prot, OPEN, 0.01, 0.6);
+                        self.hold(OPEN, 6);
+                    }
+                    self.travel(
+                        sim,
+                        task,
+                        [grab[0], grab[1], grab[2] + 0.10],
+                        rot,
+                        OPEN,
+                        0.0,
+                        &[],
+                    );
+                    self.mv([grab[0], grab[1], grab[2] + 0.05], rot, OPEN, 0.004, 0.6);
+                    self.mv(grab, rot, OPEN, 0.004, self.settings.contact_speed);
+                    self.squeeze();
+                    self.then(Stage::Grabbed);
+                } else {
+                    // Closed hand on the outside of the door next to the handle, pushing along
+                    // the closing arc.
+                    let t = unit(scale(crate::math::cross(axis, r), -open_sign));
+                    let rot = down(self.yaw_near_current(sim, yaw_of(r)));
+                    self.work_rot = Some(rot);
+                    let z = handle.center()[2];
+                    let start = add([h[0], h[1], z], scale(t, -0.05));
+                    self.travel(
+                        sim,
+                        task,
+                        [start[0], start[1], z + 0.12],
+                        rot,
+                        CLOSE,
+                        0.0,
+                        &[],
+                    );
+                    self.mv(start, rot, CLOSE, 0.006, 0.6);
+                    let n = (dq.abs() / 0.15).ceil().max(1.0) as usize;
+                    let base = add([h[0], h[1], z], scale(t, -0.01));
+                    for k in 1..=n {
+                        let w = about(base, dq * k as f64 / n as f64);
+                        self.ops.push_back(Op::Move {
+                            target: Target {
+                                pos: w,
+                                rot,
+                                grip: CLOSE,
+                            },
+                            tol: 0.01,
+                            speed: 0.5,
+                            budget: 40,
+                            best: (f64::INFINITY, 0),
+                        });
+                    }
+                    self.then(Stage::Pulled);
+                }
+            }
+            Stage::Grabbed => {
+                if self.gripper.opening(sim) < 0.004 {
+                    self.attempt += 1;
+                    if self.attempt >= 3 {
+                        return Err(Failure::Blocked);
+                    }
+                    let (p, rot) = self.gripper.pose(sim);
+                    self.mv(add(p, [0.0, 0.0, 0.08]), rot, OPEN, 0.02, 0.6);
+                    self.then(Stage::Start);
+                    return Ok(None);
+                }
+                let (p, rot) = self.gripper.pose(sim);
+                let n = (dq.abs() / 0.12).ceil().max(1.0) as usize;
+                for k in 1..=n {
+                    let a = dq * k as f64 / n as f64;
+                    self.ops.push_back(Op::Move {
+                        target: Target {
+                            pos: about(p, a),
+                            rot: mat_mul(&rot_z(a * axis[2].signum()), &rot),
+                            grip: CLOSE,
+                        },
+                        tol: 0.01,
+                        speed: 0.4,
+                        budget: 40,
+                        best: (f64::INFINITY, 0),
+                    });
+                }
+                self.then(Stage::Pulled);
+            }
+            Stage::Pulled => {
+                let (p, rot) = self.gripper.pose(sim);
+                self.hold(OPEN, 6);
+                self.mv(add(p, [0.0, 0.0, 0.10]), rot, OPEN, 0.02, 0.6);
+                self.then(Stage::Verify);
+            }
+            _ => {
+                if done(q) {
+                    return Ok(Some(Command::Done));
+                }
+                self.attempt += 1;
+                if self.attempt < 2 {
+                    self.then(Stage::Start);
+                    return Ok(None);
+                }
+                return Err(Failure::Blocked);
+            }
+        }
+        Ok(None)
     }
 
     fn knob(&mut self, task: &Task, sim: &Sim, stage: Stage) -> Result<Option<Command>, Failure> {
