@@ -649,6 +649,41 @@ impl SkillRunner {
         Ok(None)
     }
 
+    /// The yaw turn that lines the held object's long horizontal side up with an elongated
+    /// region's (0 for other targets), chosen mod π to suit the wrist.
+    fn align_turn(&self, sim: &Sim, o: &ObjectInfo, target: &str) -> f64 {
+        let Some(site) = sim.model().id(ObjKind::Site, target) else {
+            return 0.0;
+        };
+        let (Some(h), Some(r)) = (sim.model().site_size(site), sim.site_xmat(site)) else {
+            return 0.0;
+        };
+        let mut axes: Vec<(usize, f64)> = (0..3).map(|i| (i, column(&r, i)[2].abs())).collect();
+        axes.sort_by(|a, b| a.1.total_cmp(&b.1));
+        let (a, b) = (axes[0].0, axes[1].0);
+        let (long, short) = if h[a] >= h[b] { (a, b) } else { (b, a) };
+        let Some((dir, hl, hs, _)) = planar_shape(sim, o) else {
+            return 0.0;
+        };
+        if hl < 1.2 * hs {
+            return 0.0;
+        }
+        let want = yaw_of(column(&r, long));
+        let mut base = wrap(want - yaw_of(dir));
+        if h[long] < 1.3 * h[short] {
+            // A square region: line up with whichever of its sides is nearer.
+            let q = std::f64::consts::FRAC_PI_2;
+            base = wrap(base - q * (base / q).round());
+        }
+        let q7 = sim.qpos()[6];
+        let pi = std::f64::consts::PI;
+        [base, base - pi, base + pi]
+            .into_iter()
+            .filter(|t| (q7 - t).abs() < 2.6)
+            .min_by(|x, y| x.abs().total_cmp(&y.abs()))
+            .unwrap_or(0.0)
+    }
+
     /// Where a held object goes: `(origin xy target, surface z)`.
     fn place_target(
         &self,
@@ -702,11 +737,23 @@ impl SkillRunner {
                 let ob = world_bounds(sim, &collision_geoms(sim, o));
                 let body = cerebra_env::body_of(sim, &name).ok_or(Failure::NotHolding)?;
                 let origin = sim.xpos(body).unwrap_or_default();
-                let (p, rot) = self.gripper.pose(sim);
+                let (p, rot0) = self.gripper.pose(sim);
                 let (xy, surface) = self.place_target(task, sim, &target)?;
-                let off = sub(origin, p);
+                // Into an elongated region (a compartment, a drawer), turn the object so that
+                // its long side runs along the region's.
+                let turn = self.align_turn(sim, o, &target);
+                let rot = mat_mul(&rot_z(turn), &rot0);
+                let off = crate::math::mat_vec(&rot_z(turn), sub(origin, p));
                 let hang = p[2] - ob.min[2];
-                let release = [xy[0] - off[0], xy[1] - off[1], surface + 0.02 + hang];
+                let mut release = [xy[0] - off[0], xy[1] - off[1], surface + 0.02 + hang];
+                // Keep the hand itself above whatever stands under it (walls of a caddy, a
+                // basket's rim): the object may drop a little further instead.
+                let others = obstacle_geoms(task, sim, &[name.as_str()]);
+                let floor = hand_floor(sim, &others, release, &rot);
+                release[2] = release[2].max(floor);
+                if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() {
+                    eprintln!("place {name} -> {target}: xy {xy:?} surface {surface:.3} hang {hang:.3} turn {turn:.2} release {release:?}");
+                }
                 let skip = [name.as_str()];
                 self.travel(
                     sim,
@@ -741,6 +788,11 @@ impl SkillRunner {
     }
 
     fn verify(&self, task: &Task, sim: &Sim) -> Result<Option<Command>, Failure> {
+        if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() {
+            if let Some(b) = cerebra_env::body_of(sim, self.skill.object()) {
+                eprintln!("verify {}: object at {:?}", self.skill, sim.xpos(b));
+            }
+        }
         let atom = self.skill.effect().words();
         match cerebra_env::predicates::eval_atom(&task.scene, sim, &atom) {
             Ok(true) => Ok(Some(Command::Done)),
@@ -1266,6 +1318,38 @@ impl SkillRunner {
 
 /// The hand's collision box in the grip-site frame (fingers open): `(min, max)`.
 const HAND_BOX: ([f64; 3], [f64; 3]) = ([-0.106, -0.032, -0.125], [0.106, 0.032, -0.026]);
+
+/// The lowest grip-site height at `(pos xy, rot)` that keeps the hand box 1 cm above every
+/// obstacle under its footprint.
+fn hand_floor(sim: &Sim, obstacles: &[usize], pos: [f64; 3], rot: &Mat3) -> f64 {
+    let (lo, hi) = HAND_BOX;
+    let mut foot = Aabb {
+        min: [f64::INFINITY; 3],
+        max: [f64::NEG_INFINITY; 3],
+    };
+    for sx in [lo[0], hi[0]] {
+        for sy in [lo[1], hi[1]] {
+            let w = add(pos, crate::math::mat_vec(rot, [sx, sy, hi[2]]));
+            for i in 0..2 {
+                foot.min[i] = foot.min[i].min(w[i]);
+                foot.max[i] = foot.max[i].max(w[i]);
+            }
+        }
+    }
+    // The hand's lowest point sits -hi[2] above the grip site when pointing down.
+    obstacles
+        .iter()
+        .map(|&g| world_bounds(sim, &[g]))
+        .filter(|b| {
+            !b.is_empty()
+                && b.min[0] < foot.max[0]
+                && b.max[0] > foot.min[0]
+                && b.min[1] < foot.max[1]
+                && b.max[1] > foot.min[1]
+        })
+        .map(|b| b.max[2] + hi[2] + 0.01)
+        .fold(f64::NEG_INFINITY, f64::max)
+}
 
 /// The open fingers' box in the grip-site frame.
 const FINGER_BOX: ([f64; 3], [f64; 3]) = ([-0.07, -0.011, -0.05], [0.07, 0.011, 0.0125]);
