@@ -491,7 +491,11 @@ impl SkillRunner {
                 yaw: across,
             });
         } else {
-            // Too wide to span: straddle the rim nearest the robot, then to either side.
+            // Too wide to span. An elongated object (a pan, a moka pot) is taken by its
+            // narrow end (the handle) first; round ones by the rim.
+            if half_long > 1.5 * half_short {
+                out.extend(handle_grasps(sim, o));
+            }
             let base = robot_base(sim);
             let toward = unit([base[0] - centre[0], base[1] - centre[1], 0.0]);
             let rim = half_short.min(half_long) - 0.005;
@@ -704,7 +708,7 @@ impl SkillRunner {
             .model()
             .id(ObjKind::Site, target)
             .ok_or(Failure::Unsupported(format!("'{target}' is not a region")))?;
-        let p = sim.site_xpos(site).unwrap_or_default();
+        let p = self.free_spot(task, sim, site);
         let owner = task
             .scene
             .objects
@@ -723,6 +727,48 @@ impl SkillRunner {
         let zext = (0..3).map(|i| (r[6 + i] * h[i]).abs()).sum::<f64>();
         let floor = if owner.is_some() { p[2] - zext } else { p[2] };
         Ok(([p[0], p[1]], surface.min(p[2] + zext).max(floor)))
+    }
+
+    /// The point of a region to aim at: its centre, or, when another object already stands
+    /// there, the spot inside the region furthest from every other movable object.
+    fn free_spot(&self, task: &Task, sim: &Sim, site: usize) -> [f64; 3] {
+        let c = sim.site_xpos(site).unwrap_or_default();
+        let h = sim.model().site_size(site).unwrap_or_default();
+        let r = sim.site_xmat(site).unwrap_or(crate::math::IDENTITY);
+        let others: Vec<[f64; 3]> = task
+            .scene
+            .movables()
+            .filter(|o| o.name != self.skill.object())
+            .filter_map(|o| cerebra_env::body_of(sim, &o.name).and_then(|b| sim.xpos(b)))
+            .collect();
+        let clearance = |p: [f64; 3]| {
+            others
+                .iter()
+                .map(|q| ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)).sqrt())
+                .fold(f64::INFINITY, f64::min)
+        };
+        if clearance(c) > 0.08 {
+            return c;
+        }
+        let mut best = (clearance(c), c);
+        for (i, j) in [
+            (1.0, 0.0),
+            (-1.0, 0.0),
+            (0.0, 1.0),
+            (0.0, -1.0),
+            (1.0, 1.0),
+            (-1.0, -1.0),
+            (1.0, -1.0),
+            (-1.0, 1.0),
+        ] {
+            let local = [0.85 * h[0] * i, 0.85 * h[1] * j, 0.0];
+            let p = add(c, crate::math::mat_vec(&r, local));
+            let d = clearance(p);
+            if d > best.0 + 0.005 {
+                best = (d, p);
+            }
+        }
+        best.1
     }
 
     fn place(&mut self, task: &Task, sim: &Sim, stage: Stage) -> Result<Option<Command>, Failure> {
@@ -752,7 +798,9 @@ impl SkillRunner {
                 let floor = hand_floor(sim, &others, release, &rot);
                 release[2] = release[2].max(floor);
                 if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() {
-                    eprintln!("place {name} -> {target}: xy {xy:?} surface {surface:.3} hang {hang:.3} turn {turn:.2} release {release:?}");
+                    eprintln!(
+                        "place {name} -> {target}: xy {xy:?} surface {surface:.3} hang {hang:.3} turn {turn:.2} release {release:?}"
+                    );
                 }
                 let skip = [name.as_str()];
                 self.travel(
@@ -1314,6 +1362,84 @@ impl SkillRunner {
     ) -> Result<Option<Command>, Failure> {
         Err(Failure::Unsupported("pour is not scripted yet".into()))
     }
+}
+
+/// Grasps on the narrow ends of an elongated object: slices across its long axis, from each
+/// end inwards, whose geometry is narrow enough to span.
+fn handle_grasps(sim: &Sim, o: &ObjectInfo) -> Vec<Grasp> {
+    let Some(body) = cerebra_env::body_of(sim, &o.name) else {
+        return Vec::new();
+    };
+    let (Some(origin), Some(rot)) = (sim.xpos(body), sim.xmat(body)) else {
+        return Vec::new();
+    };
+    let geoms = collision_geoms(sim, o);
+    let boxes: Vec<Aabb> = geoms
+        .iter()
+        .map(|&g| crate::geometry::frame_bounds(sim, &[g], origin, &rot))
+        .filter(|b| !b.is_empty())
+        .collect();
+    let all = crate::geometry::frame_bounds(sim, &geoms, origin, &rot);
+    if all.is_empty() {
+        return Vec::new();
+    }
+    // Long axis in the body frame: the larger of the two most horizontal axes.
+    let mut axes: Vec<(usize, f64)> = (0..3).map(|i| (i, column(&rot, i)[2].abs())).collect();
+    axes.sort_by(|a, b| a.1.total_cmp(&b.1));
+    let h = all.half();
+    let (long, short) = if h[axes[0].0] >= h[axes[1].0] {
+        (axes[0].0, axes[1].0)
+    } else {
+        (axes[1].0, axes[0].0)
+    };
+    let up = axes[2].0;
+    let mut out = Vec::new();
+    for end in [1.0, -1.0] {
+        let mut t = if end > 0.0 {
+            all.max[long] - 0.02
+        } else {
+            all.min[long] + 0.02
+        };
+        for _ in 0..12 {
+            let slice: Vec<&Aabb> = boxes
+                .iter()
+                .filter(|b| b.min[long] <= t + 0.01 && b.max[long] >= t - 0.01)
+                .collect();
+            if !slice.is_empty() {
+                let lo = slice
+                    .iter()
+                    .map(|b| b.min[short])
+                    .fold(f64::INFINITY, f64::min);
+                let hi = slice
+                    .iter()
+                    .map(|b| b.max[short])
+                    .fold(f64::NEG_INFINITY, f64::max);
+                let zlo = slice
+                    .iter()
+                    .map(|b| b.min[up])
+                    .fold(f64::INFINITY, f64::min);
+                let zhi = slice
+                    .iter()
+                    .map(|b| b.max[up])
+                    .fold(f64::NEG_INFINITY, f64::max);
+                if hi - lo < 0.06 {
+                    let mut local = [0.0; 3];
+                    local[long] = t;
+                    local[short] = 0.5 * (lo + hi);
+                    local[up] = (0.5 * (zlo + zhi)).max(zhi - 0.02);
+                    let w = add(origin, crate::math::mat_vec(&rot, local));
+                    let across = column(&rot, short);
+                    out.push(Grasp {
+                        point: w,
+                        yaw: yaw_of(across),
+                    });
+                    break;
+                }
+            }
+            t -= end * 0.015;
+        }
+    }
+    out
 }
 
 /// The hand's collision box in the grip-site frame (fingers open): `(min, max)`.
