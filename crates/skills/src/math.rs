@@ -90,6 +90,24 @@ pub fn column(r: &Mat3, i: usize) -> [f64; 3] {
     [r[i], r[3 + i], r[6 + i]]
 }
 
+/// Rotation by `a` radians about the unit `axis` (Rodrigues).
+pub fn rot_axis(axis: [f64; 3], a: f64) -> Mat3 {
+    let (s, c) = a.sin_cos();
+    let [x, y, z] = axis;
+    let t = 1.0 - c;
+    [
+        c + x * x * t,
+        x * y * t - z * s,
+        x * z * t + y * s,
+        y * x * t + z * s,
+        c + y * y * t,
+        y * z * t - x * s,
+        z * x * t - y * s,
+        z * y * t + x * s,
+        c + z * z * t,
+    ]
+}
+
 /// Rotation by `a` radians about world z.
 pub fn rot_z(a: f64) -> Mat3 {
     let (s, c) = a.sin_cos();
@@ -150,6 +168,13 @@ mod tests {
         let v = axis_angle(&rot_z(std::f64::consts::PI));
         assert!((norm(v) - std::f64::consts::PI).abs() < 1e-9);
         assert!((v[2].abs() - std::f64::consts::PI).abs() < 1e-9);
+    }
+
+    #[test]
+    fn rot_axis_matches_rot_z() {
+        let a = rot_axis([0.0, 0.0, 1.0], 0.3);
+        let b = rot_z(0.3);
+        assert!(a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-12));
     }
 
     #[test]

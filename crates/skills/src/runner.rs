@@ -146,6 +146,8 @@ const CEILING: f64 = 1.45;
 struct Grasp {
     point: [f64; 3],
     yaw: f64,
+    /// Lean the approach away from the robot (a fallback near the edge of the reach).
+    tilt: bool,
 }
 
 /// Runs one skill.
@@ -403,6 +405,24 @@ impl SkillRunner {
             .unwrap_or(base)
     }
 
+    /// The hand rotation for a grasp: top-down, leaning away from the robot for points near
+    /// the edge of its reach (up to 0.5 rad), which buys reach without changing the grasp.
+    fn grasp_rot(&self, sim: &Sim, g: &Grasp) -> Mat3 {
+        let r = down(self.yaw_near_current(sim, g.yaw));
+        let base = robot_base(sim);
+        let radial = [g.point[0] - base[0], g.point[1] - base[1], 0.0];
+        let reach = norm(radial);
+        let drop = (base[2] + 0.35 - g.point[2]).max(0.0);
+        let tilt = ((reach + 0.5 * drop - 0.70) * 2.0).clamp(0.25, 0.5);
+        if !g.tilt {
+            return r;
+        }
+        // Lean about the horizontal axis across the radial direction: the approach then points
+        // down and outwards.
+        let axis = unit(crate::math::cross([0.0, 0.0, 1.0], unit(radial)));
+        mat_mul(&crate::math::rot_axis(axis, -tilt), &r)
+    }
+
     /// [`front_grasp`] for `pull`, rolled by π about the approach when that turns the wrist
     /// less from where the hand is now.
     fn front_grasp_near(&self, sim: &Sim, pull: [f64; 3]) -> Mat3 {
@@ -479,16 +499,19 @@ impl SkillRunner {
             out.push(Grasp {
                 point: p,
                 yaw: across,
+                tilt: false,
             });
             if 2.0 * half_long < 0.075 {
                 out.push(Grasp {
                     point: p,
                     yaw: yaw_of(dir),
+                    tilt: false,
                 });
             }
             out.push(Grasp {
                 point: [p[0], p[1], (z - 0.015).max(b.min[2] + 0.01)],
                 yaw: across,
+                tilt: false,
             });
         } else {
             // Too wide to span. An elongated object (a pan, a moka pot) is taken by its
@@ -511,6 +534,7 @@ impl SkillRunner {
                 out.push(Grasp {
                     point: p,
                     yaw: yaw_of(r),
+                    tilt: false,
                 });
             }
         }
@@ -521,7 +545,7 @@ impl SkillRunner {
             .into_iter()
             .enumerate()
             .map(|(i, g)| {
-                let rot = down(self.yaw_near_current(sim, g.yaw));
+                let rot = self.grasp_rot(sim, &g);
                 (i, hand_overlap(sim, &obstacles, g.point, &rot), g)
             })
             .collect();
@@ -541,6 +565,16 @@ impl SkillRunner {
         }
         let mut out: Vec<Grasp> = scored.into_iter().map(|(_, _, g)| g).collect();
         out.truncate(3);
+        // Far from the robot, the best grasp again, leaning outwards, as a last try.
+        let base = robot_base(sim);
+        if let Some(first) = out.first().copied() {
+            if norm([first.point[0] - base[0], first.point[1] - base[1], 0.0]) > 0.6 {
+                out.push(Grasp {
+                    tilt: true,
+                    ..first
+                });
+            }
+        }
         if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() {
             eprintln!(
                 "{name}: bounds {:?} centre {:?} half {half_long:.3}/{half_short:.3} grasps {:?}",
@@ -580,14 +614,15 @@ impl SkillRunner {
                 if self.attempt == 0 {
                     self.grasps = self.grasp_candidates(task, sim, &name)?;
                 }
-                if self.attempt >= self.settings.grasp_attempts.min(self.grasps.len().max(1)) {
+                if self.attempt >= (self.settings.grasp_attempts + 1).min(self.grasps.len().max(1))
+                {
                     return Err(Failure::NoReachableGrasp);
                 }
                 let g = self.grasps[self.attempt % self.grasps.len()];
                 self.attempt += 1;
                 self.start_z = z_now;
-                let rot = down(self.yaw_near_current(sim, g.yaw));
-                let above = [g.point[0], g.point[1], g.point[2] + 0.10];
+                let rot = self.grasp_rot(sim, &g);
+                let above = sub(g.point, scale(column(&rot, 2), 0.10));
                 let (p, prot) = self.gripper.pose(sim);
                 if self.gripper.opening(sim) < 0.07 {
                     self.mv(
@@ -635,7 +670,7 @@ impl SkillRunner {
                 if self.holding(task, sim, &name) && z_now > self.start_z + 0.5 * lift {
                     return Ok(Some(Command::Done));
                 }
-                if self.attempt < self.grasps.len().min(self.settings.grasp_attempts) {
+                if self.attempt < self.grasps.len().min(self.settings.grasp_attempts + 1) {
                     let (p, rot) = self.gripper.pose(sim);
                     self.hold(OPEN, 6);
                     self.mv([p[0], p[1], p[2] + 0.05], rot, OPEN, 0.02, 0.6);
@@ -735,11 +770,23 @@ impl SkillRunner {
         let c = sim.site_xpos(site).unwrap_or_default();
         let h = sim.model().site_size(site).unwrap_or_default();
         let r = sim.site_xmat(site).unwrap_or(crate::math::IDENTITY);
+        // Only objects already standing inside the region's footprint compete for it.
+        let inside = |q: [f64; 3]| {
+            let d = crate::math::mat_t_vec(&r, sub(q, c));
+            d[0].abs() < h[0] && d[1].abs() < h[1]
+        };
         let others: Vec<[f64; 3]> = task
             .scene
             .movables()
             .filter(|o| o.name != self.skill.object())
+            // The region's own object (a basket) does not compete for it.
+            .filter(|o| {
+                !o.sites
+                    .iter()
+                    .any(|x| sim.model().id(ObjKind::Site, &x.name) == Some(site))
+            })
             .filter_map(|o| cerebra_env::body_of(sim, &o.name).and_then(|b| sim.xpos(b)))
+            .filter(|q| inside(*q))
             .collect();
         let clearance = |p: [f64; 3]| {
             others
@@ -1432,6 +1479,7 @@ fn handle_grasps(sim: &Sim, o: &ObjectInfo) -> Vec<Grasp> {
                     out.push(Grasp {
                         point: w,
                         yaw: yaw_of(across),
+                        tilt: false,
                     });
                     break;
                 }
