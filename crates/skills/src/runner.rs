@@ -519,24 +519,7 @@ impl SkillRunner {
             if half_long > 1.5 * half_short {
                 out.extend(handle_grasps(sim, o));
             }
-            let base = robot_base(sim);
-            let toward = unit([base[0] - centre[0], base[1] - centre[1], 0.0]);
-            let rim = half_short.min(half_long) - 0.005;
-            let z = if height < 0.035 {
-                b.max[2] - 0.006
-            } else {
-                b.max[2] - 0.012
-            };
-            for k in 0..8 {
-                let r =
-                    crate::math::mat_vec(&rot_z(k as f64 * std::f64::consts::FRAC_PI_4), toward);
-                let p = add([centre[0], centre[1], z], scale(r, rim));
-                out.push(Grasp {
-                    point: p,
-                    yaw: yaw_of(r),
-                    tilt: false,
-                });
-            }
+            out.extend(rim_grasps(sim, o, height));
         }
         // Dry run: candidates whose hand would hit another object go last; among the clear
         // ones the original order (preference) holds. At most three are tried.
@@ -1409,6 +1392,70 @@ impl SkillRunner {
     ) -> Result<Option<Command>, Failure> {
         Err(Failure::Unsupported("pour is not scripted yet".into()))
     }
+}
+
+/// Grasps straddling the rim of a round, wide object (a bowl, a mug), worked out in the
+/// object's own frame so that a tilted object (a bowl resting on a ramekin) is met where its
+/// rim really is: eight points round the rim, the one facing the robot first.
+fn rim_grasps(sim: &Sim, o: &ObjectInfo, height: f64) -> Vec<Grasp> {
+    let Some(body) = cerebra_env::body_of(sim, &o.name) else {
+        return Vec::new();
+    };
+    let (Some(origin), Some(rot)) = (sim.xpos(body), sim.xmat(body)) else {
+        return Vec::new();
+    };
+    let geoms = collision_geoms(sim, o);
+    let local = crate::geometry::frame_bounds(sim, &geoms, origin, &rot);
+    if local.is_empty() {
+        return Vec::new();
+    }
+    // The body axis closest to world up, and the two spanning the rim.
+    let up = (0..3)
+        .max_by(|&a, &b| {
+            column(&rot, a)[2]
+                .abs()
+                .total_cmp(&column(&rot, b)[2].abs())
+        })
+        .unwrap_or(2);
+    let sign = column(&rot, up)[2].signum();
+    let (e1, e2) = match up {
+        0 => (1, 2),
+        1 => (0, 2),
+        _ => (0, 1),
+    };
+    let c = local.center();
+    let h = local.half();
+    let radius = h[e1].min(h[e2]) - 0.005;
+    let depth = if height < 0.035 { 0.006 } else { 0.008 };
+    let top = if sign > 0.0 {
+        local.max[up] - depth
+    } else {
+        local.min[up] + depth
+    };
+    let base = robot_base(sim);
+    let mut out: Vec<(f64, Grasp)> = (0..8)
+        .map(|k| {
+            let a = k as f64 * std::f64::consts::FRAC_PI_4;
+            let mut l = c;
+            l[e1] += radius * a.cos();
+            l[e2] += radius * a.sin();
+            l[up] = top;
+            let w = add(origin, crate::math::mat_vec(&rot, l));
+            let centre_w = add(origin, crate::math::mat_vec(&rot, c));
+            let r = unit([w[0] - centre_w[0], w[1] - centre_w[1], 0.0]);
+            let toward = unit([base[0] - centre_w[0], base[1] - centre_w[1], 0.0]);
+            (
+                -crate::math::dot(r, toward),
+                Grasp {
+                    point: w,
+                    yaw: yaw_of(r),
+                    tilt: false,
+                },
+            )
+        })
+        .collect();
+    out.sort_by(|a, b| a.0.total_cmp(&b.0));
+    out.into_iter().map(|(_, g)| g).collect()
 }
 
 /// Grasps on the narrow ends of an elongated object: slices across its long axis, from each
