@@ -469,7 +469,8 @@ impl SkillRunner {
                 b.max[2] - 0.012
             };
             for k in 0..8 {
-                let r = crate::math::mat_vec(&rot_z(k as f64 * std::f64::consts::FRAC_PI_4), toward);
+                let r =
+                    crate::math::mat_vec(&rot_z(k as f64 * std::f64::consts::FRAC_PI_4), toward);
                 let p = add([centre[0], centre[1], z], scale(r, rim));
                 out.push(Grasp {
                     point: p,
@@ -496,7 +497,10 @@ impl SkillRunner {
         });
         if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() {
             for (i, o, g) in &scored {
-                eprintln!("candidate {i}: overlap {o:.4} point {:?} yaw {:.2}", g.point, g.yaw);
+                eprintln!(
+                    "candidate {i}: overlap {o:.4} point {:?} yaw {:.2}",
+                    g.point, g.yaw
+                );
             }
         }
         let mut out: Vec<Grasp> = scored.into_iter().map(|(_, _, g)| g).collect();
@@ -791,7 +795,13 @@ impl SkillRunner {
                     self.mv(stage, rot, 0.0, 0.01, 0.8);
                     self.mv(stage, rot, 0.0, 0.003, 0.3);
                     self.mv(add(h, scale(a, -0.05)), rot, 0.0, 0.003, 0.4);
-                    self.mv(add(h, scale(a, 0.004)), rot, 0.0, 0.003, self.settings.contact_speed);
+                    self.mv(
+                        add(h, scale(a, 0.004)),
+                        rot,
+                        0.0,
+                        0.003,
+                        self.settings.contact_speed,
+                    );
                     self.squeeze();
                     self.then(Stage::Grabbed);
                 } else {
