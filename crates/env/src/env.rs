@@ -2,7 +2,7 @@ use std::path::Path;
 
 use cerebra_scene::init_file::InitStates;
 use cerebra_scene::placement::reset_draws;
-use cerebra_scene::{AssetPaths, Scene};
+use cerebra_scene::{AssetPaths, Flavor, Scene};
 use cerebra_sim::{Model, ObjKind, Sim, SimError};
 use serde::Serialize;
 
@@ -33,6 +33,11 @@ pub enum EnvError {
     /// A predicate names something the scene lacks.
     #[error("goal atom {0:?} names an unknown object or region")]
     Atom(String),
+    /// RoboCerebra's goal.json monitor was asked for a class the fork gives none.
+    #[error(
+        "RoboCerebra's goal monitor exists for the coffee-table, kitchen and study classes, not {0}"
+    )]
+    NoMonitor(String),
     /// A benchmark worker thread panicked.
     #[error("a benchmark worker thread panicked")]
     Worker,
@@ -48,9 +53,15 @@ pub struct Task {
 }
 
 impl Task {
-    /// Composes and compiles a BDDL file.
+    /// Composes and compiles a BDDL file; RoboCerebraBench's file names
+    /// (`COFFEE_TABLESCENE_…`, …) get RoboCerebra's versions of the classes.
     pub fn load(bddl: &Path, assets: &AssetPaths) -> Result<Task, EnvError> {
-        let scene = Scene::from_bddl_file(bddl, assets)?;
+        Task::load_as(bddl, assets, Flavor::of_file(bddl))
+    }
+
+    /// Composes and compiles a BDDL file with the classes of `flavor`.
+    pub fn load_as(bddl: &Path, assets: &AssetPaths, flavor: Flavor) -> Result<Task, EnvError> {
+        let scene = Scene::from_bddl_file_as(bddl, assets, flavor)?;
         let model = Model::from_xml_str(&scene.mjcf_text())?;
         Ok(Task { scene, model })
     }

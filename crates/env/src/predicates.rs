@@ -1,6 +1,6 @@
 //! LIBERO's physical predicates, evaluated from MuJoCo contacts, poses and joint positions.
 
-use cerebra_scene::{ObjectInfo, Scene};
+use cerebra_scene::{ObjectInfo, Scene, containment_margins};
 use cerebra_sim::{ObjKind, Sim};
 
 use crate::{EnvError, body_of};
@@ -66,14 +66,17 @@ fn under(sim: &Sim, site: usize, p: [f64; 3]) -> bool {
     h[2] - 0.005 < d[2] && d[2] < h[2] + 0.10 && d[0].abs() < h[0] && d[1].abs() < h[1]
 }
 
-fn in_box(sim: &Sim, site: usize, p: [f64; 3]) -> bool {
+/// `in_box` of a site: `|R·size|` around the site, widened in z by `(above, below)`
+/// ([`containment_margins`]), strict on both sides.
+fn in_box(sim: &Sim, site: usize, p: [f64; 3], (above, below): (f64, f64)) -> bool {
     let ps = sim.site_xpos(site).unwrap_or_default();
     let r = sim.site_xmat(site).unwrap_or_default();
     let h = sim.model().site_size(site).unwrap_or_default();
     let e = mat_vec(&r, h).map(f64::abs);
     let mut lb = [ps[0] - e[0], ps[1] - e[1], ps[2] - e[2]];
-    lb[2] -= 0.01;
-    let ub = [ps[0] + e[0], ps[1] + e[1], ps[2] + e[2]];
+    lb[2] -= below;
+    let mut ub = [ps[0] + e[0], ps[1] + e[1], ps[2] + e[2]];
+    ub[2] += above;
     (0..3).all(|i| p[i] > lb[i] && p[i] < ub[i])
 }
 
@@ -132,7 +135,12 @@ pub fn eval_atom(scene: &Scene, sim: &Sim, atom: &[String]) -> Result<bool, EnvE
             };
             let pa = pos_of(sim, a);
             match resolve(scene, sim, &atom[2])? {
-                Thing::Site(s, _, _) => Ok(in_box(sim, s, pa)),
+                Thing::Site(s, owner, _) => Ok(in_box(
+                    sim,
+                    s,
+                    pa,
+                    containment_margins(scene.flavor, owner.is_none()),
+                )),
                 Thing::Object(_) => Err(bad()),
             }
         }

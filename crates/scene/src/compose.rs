@@ -7,7 +7,7 @@
 use std::path::{Path, PathBuf};
 
 use crate::SceneError;
-use crate::problem::{ProblemClass, WORKSPACE_CATEGORIES};
+use crate::problem::{Flavor, ProblemClass, WORKSPACE_CATEGORIES};
 use crate::task::TaskSpec;
 use crate::xml::{Element, floats, fmt_floats};
 
@@ -85,6 +85,8 @@ pub struct Scene {
     pub spec: TaskSpec,
     /// Its class.
     pub class: ProblemClass,
+    /// Whose version of the class (LIBERO's, or RoboCerebra's fork's).
+    pub flavor: Flavor,
     /// Movable objects then fixtures, in LIBERO's order.
     pub objects: Vec<ObjectInfo>,
     /// The MJCF document.
@@ -92,14 +94,24 @@ pub struct Scene {
 }
 
 impl Scene {
-    /// Reads a BDDL file and composes its scene.
+    /// Reads a BDDL file and composes its scene, in RoboCerebra's version of the class when the
+    /// file is named as RoboCerebraBench names its BDDL files ([`Flavor::of_file`]).
     pub fn from_bddl_file(path: &Path, assets: &AssetPaths) -> Result<Scene, SceneError> {
+        Scene::from_bddl_file_as(path, assets, Flavor::of_file(path))
+    }
+
+    /// Reads a BDDL file and composes its scene in the given flavor.
+    pub fn from_bddl_file_as(
+        path: &Path,
+        assets: &AssetPaths,
+        flavor: Flavor,
+    ) -> Result<Scene, SceneError> {
         let text = std::fs::read_to_string(path).map_err(|e| SceneError::Io {
             path: path.display().to_string(),
             message: e.to_string(),
         })?;
         let spec = TaskSpec::parse(&text, &path.display().to_string())?;
-        compose(spec, assets)
+        compose_as(spec, assets, flavor)
     }
 
     /// The MJCF text.
@@ -352,11 +364,16 @@ pub fn object_xml(assets: &AssetPaths, category: &str) -> Option<PathBuf> {
 }
 
 /// robosuite `MujocoXMLObject` (obj_type "all", no duplicated collision geoms).
+/// Categories whose `bottom_site` RoboCerebra's fork moves to z 0 (`plate.xml`, `white_bowl.xml`,
+/// `popcorn.xml`, `cookies.xml` in its asset tree), so they are placed at table height.
+pub const ROBOCEREBRA_BOTTOM_AT_ZERO: [&str; 4] = ["cookies", "plate", "white_bowl", "popcorn"];
+
 fn load_object(
     assets: &AssetPaths,
     name: &str,
     category: &str,
     movable: bool,
+    flavor: Flavor,
 ) -> Result<(ObjectInfo, Element, Vec<Element>), SceneError> {
     let path = object_xml(assets, category).ok_or_else(|| SceneError::UnknownCategory {
         category: category.to_string(),
@@ -373,7 +390,10 @@ fn load_object(
         .ok_or_else(|| bad("no top-level body"))?
         .clone();
     let site_pos = |n: &str| outer.find_named("site", n).and_then(|s| s.get("pos"));
-    let bottom_offset = v3(site_pos("bottom_site"));
+    let mut bottom_offset = v3(site_pos("bottom_site"));
+    if flavor == Flavor::RoboCerebra && ROBOCEREBRA_BOTTOM_AT_ZERO.contains(&category) {
+        bottom_offset[2] = 0.0;
+    }
     let top_offset = v3(site_pos("top_site"));
     let horizontal_radius = v3(site_pos("horizontal_radius_site"))[0];
     let mut obj = outer
@@ -511,9 +531,45 @@ fn site_infos(obj: &Element) -> Vec<SiteInfo> {
         .collect()
 }
 
-fn arena(class: ProblemClass, assets: &AssetPaths, spec: &TaskSpec) -> Result<Element, SceneError> {
+/// The texture swaps of RoboCerebra's scene XMLs: `(scene class, texture name, file under assets/)`.
+/// The coffee table top loads `textures/table_light_wood.png` (not the marble), the kitchen table
+/// `textures/table_light_wood_512.png`, a file the fork adds to LIBERO's tree (used when the
+/// installed tree has it).
+pub const ROBOCEREBRA_TEXTURES: [(ProblemClass, &str, &str); 2] = [
+    (
+        ProblemClass::CoffeeTable,
+        "tex-short_coffee_table",
+        "textures/table_light_wood.png",
+    ),
+    (
+        ProblemClass::Kitchen,
+        "tex-table",
+        "textures/table_light_wood_512.png",
+    ),
+];
+
+fn arena(
+    class: ProblemClass,
+    flavor: Flavor,
+    assets: &AssetPaths,
+    spec: &TaskSpec,
+) -> Result<Element, SceneError> {
     let path = assets.libero.join(class.scene_xml());
     let mut root = load_mjcf(&path)?;
+    if flavor == Flavor::RoboCerebra {
+        let asset = root.child_or_insert("asset");
+        for (c, tex, file) in ROBOCEREBRA_TEXTURES {
+            let path = assets.libero.join(file);
+            // Only where the installed tree has the file: LIBERO's own tree lacks the fork's
+            // `table_light_wood_512.png`, and then the kitchen keeps LIBERO's wood texture.
+            if c == class
+                && path.is_file()
+                && let Some(t) = asset.find_named_mut("texture", tex)
+            {
+                t.set("file", path.display().to_string());
+            }
+        }
+    }
     let wb_name = class.workspace_body();
     {
         let (floor_tex, wall_tex) = class.styles();
@@ -590,7 +646,7 @@ fn arena(class: ProblemClass, assets: &AssetPaths, spec: &TaskSpec) -> Result<El
     // Cameras.
     {
         let wb = root.child_or_insert("worldbody");
-        for cam in class.cameras() {
+        for cam in class.cameras_for(flavor) {
             if let Some(c) = wb.find_named_mut("camera", cam.name) {
                 c.set("pos", fmt_floats(&cam.pos));
                 c.set("quat", fmt_floats(&cam.quat));
@@ -616,7 +672,7 @@ fn arena(class: ProblemClass, assets: &AssetPaths, spec: &TaskSpec) -> Result<El
             return Err(SceneError::UnresolvedRegion(key));
         };
         let size = [(rg[2] - rg[0]) / 2.0, (rg[3] - rg[1]) / 2.0, 0.007];
-        let pos = class.zone_pos((rg[2] + rg[0]) / 2.0, (rg[3] + rg[1]) / 2.0);
+        let pos = class.zone_pos_for(flavor, &key, (rg[2] + rg[0]) / 2.0, (rg[3] + rg[1]) / 2.0);
         sites.push(
             Element::new("site")
                 .with("name", key)
@@ -730,15 +786,24 @@ fn robot(class: ProblemClass, assets: &AssetPaths) -> Result<Element, SceneError
     Ok(robot)
 }
 
-/// Composes the MJCF of a problem.
+/// Composes the MJCF of a problem with LIBERO's classes.
 pub fn compose(spec: TaskSpec, assets: &AssetPaths) -> Result<Scene, SceneError> {
+    compose_as(spec, assets, Flavor::Libero)
+}
+
+/// Composes the MJCF of a problem with the classes of `flavor`.
+pub fn compose_as(
+    spec: TaskSpec,
+    assets: &AssetPaths,
+    flavor: Flavor,
+) -> Result<Scene, SceneError> {
     let class = ProblemClass::from_problem(&spec.problem)?;
     let base_path = assets.robosuite.join("base.xml");
     let mut world = Element::read(&base_path)?;
     for s in SECTIONS {
         world.child_or_insert(s);
     }
-    let ar = arena(class, assets, &spec)?;
+    let ar = arena(class, flavor, assets, &spec)?;
     merge(&mut world, ar, None)?;
     let rb = robot(class, assets)?;
     merge(&mut world, rb, None)?;
@@ -746,7 +811,7 @@ pub fn compose(spec: TaskSpec, assets: &AssetPaths) -> Result<Scene, SceneError>
     let mut bodies = Vec::new();
     let mut all_assets = Vec::new();
     for (name, cat) in &spec.objects {
-        let (info, body, assets_) = load_object(assets, name, cat, true)?;
+        let (info, body, assets_) = load_object(assets, name, cat, true, flavor)?;
         objects.push(info);
         bodies.push(body);
         all_assets.push(assets_);
@@ -755,7 +820,7 @@ pub fn compose(spec: TaskSpec, assets: &AssetPaths) -> Result<Scene, SceneError>
         if WORKSPACE_CATEGORIES.contains(&cat.as_str()) {
             continue;
         }
-        let (info, body, assets_) = load_object(assets, name, cat, false)?;
+        let (info, body, assets_) = load_object(assets, name, cat, false, flavor)?;
         objects.push(info);
         bodies.push(body);
         all_assets.push(assets_);
@@ -797,6 +862,7 @@ pub fn compose(spec: TaskSpec, assets: &AssetPaths) -> Result<Scene, SceneError>
     Ok(Scene {
         spec,
         class,
+        flavor,
         objects,
         mjcf: world,
     })

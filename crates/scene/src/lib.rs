@@ -18,7 +18,13 @@ pub mod rng;
 mod task;
 pub mod xml;
 
-pub use compose::{AssetPaths, ObjectInfo, Scene, SiteInfo, cache_home, compose, object_xml};
+pub use compose::{
+    AssetPaths, ObjectInfo, ROBOCEREBRA_BOTTOM_AT_ZERO, ROBOCEREBRA_TEXTURES, Scene, SiteInfo,
+    cache_home, compose, compose_as, object_xml,
+};
 pub use error::SceneError;
-pub use problem::{CameraSpec, ProblemClass, WORKSPACE_CATEGORIES};
+pub use problem::{
+    CameraSpec, Flavor, ProblemClass, ROBOCEREBRA_PREFIXES, WORKSPACE_CATEGORIES,
+    containment_margins,
+};
 pub use task::{RegionSpec, TaskSpec};

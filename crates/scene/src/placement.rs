@@ -273,7 +273,7 @@ pub fn reset_draws(
             [rect[0] + bx, rect[2] - bx],
             [rect[1] + by, rect[3] - by],
             [[ws_offset[0], 0.0], [ws_offset[1], 0.0]],
-            0.01 + ws_offset[2] - b,
+            class.object_z_offset(scene.flavor) + ws_offset[2] - b,
             &mut placed,
             &mut out,
         )?;

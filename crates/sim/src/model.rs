@@ -222,6 +222,14 @@ impl Model {
     pub fn body_quat(&self, body: usize) -> Option<[f64; 4]> {
         self.raw.body_quat().get(body).copied()
     }
+    /// Camera position relative to its body, as compiled.
+    pub fn cam_pos(&self, cam: usize) -> Option<[f64; 3]> {
+        self.raw.cam_pos().get(cam).copied()
+    }
+    /// Camera orientation (wxyz) relative to its body, as compiled (normalised).
+    pub fn cam_quat(&self, cam: usize) -> Option<[f64; 4]> {
+        self.raw.cam_quat().get(cam).copied()
+    }
     /// Total mass of the model.
     pub fn total_mass(&self) -> f64 {
         self.raw.body_mass().iter().sum()

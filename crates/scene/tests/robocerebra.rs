@@ -1,0 +1,53 @@
+//! RoboCerebra's asset edits, on the installed LIBERO tree: the fork's `bottom_site` at z 0 for
+//! cookies, plate, white_bowl and popcorn, its coffee-table texture, and LIBERO's scenes unchanged.
+
+use std::path::Path;
+
+use cerebra_scene::{AssetPaths, Flavor, Scene, cache_home};
+
+fn scene(flavor: Flavor) -> Option<Scene> {
+    let home = cache_home();
+    if !home.join("libero/assets").is_dir() {
+        eprintln!(
+            "LIBERO assets missing under {}: run setup/setup.sh",
+            home.display()
+        );
+        return None;
+    }
+    let bddl = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../tools/reference/rc_bddl/COFFEE_TABLESCENE_rc_check.bddl");
+    Some(Scene::from_bddl_file_as(&bddl, &AssetPaths::under(&home), flavor).unwrap())
+}
+
+#[test]
+fn bottom_sites_and_texture() {
+    let (Some(rc), Some(lib)) = (scene(Flavor::RoboCerebra), scene(Flavor::Libero)) else {
+        return;
+    };
+    for cat in ["cookies", "plate"] {
+        let o = |s: &Scene| {
+            s.objects
+                .iter()
+                .find(|o| o.category == cat)
+                .unwrap()
+                .bottom_offset[2]
+        };
+        assert_eq!(o(&rc), 0.0, "{cat} in RoboCerebra's tree");
+        assert!((o(&lib) + 0.06).abs() < 1e-12, "{cat} in LIBERO's tree");
+    }
+    let milk = |s: &Scene| s.object("milk_1").unwrap().bottom_offset;
+    assert_eq!(milk(&rc), milk(&lib), "milk is not edited");
+    let tex = |s: &Scene| {
+        s.mjcf
+            .find_named("texture", "tex-short_coffee_table")
+            .and_then(|t| t.get("file"))
+            .unwrap_or_default()
+            .to_string()
+    };
+    assert!(
+        tex(&rc).ends_with("textures/table_light_wood.png"),
+        "{}",
+        tex(&rc)
+    );
+    assert!(tex(&lib).ends_with("Marble062_COL_4K.png"), "{}", tex(&lib));
+}
