@@ -987,9 +987,9 @@ fn box_overlap(boxes: &[Aabb], pos: [f64; 3], rot: &Mat3, part: ([f64; 3], [f64;
         for sy in [lo[1], hi[1]] {
             for sz in [lo[2], hi[2]] {
                 let w = add(pos, crate::math::mat_vec(rot, [sx, sy, sz]));
-                for i in 0..3 {
-                    hb.min[i] = hb.min[i].min(w[i]);
-                    hb.max[i] = hb.max[i].max(w[i]);
+                for (i, wi) in w.iter().enumerate() {
+                    hb.min[i] = hb.min[i].min(*wi);
+                    hb.max[i] = hb.max[i].max(*wi);
                 }
             }
         }
