@@ -16,12 +16,14 @@ pub struct Aabb {
 }
 
 impl Aabb {
-    const EMPTY: Aabb = Aabb {
+    /// The box that holds nothing (grows from any first point).
+    pub const EMPTY: Aabb = Aabb {
         min: [f64::INFINITY; 3],
         max: [f64::NEG_INFINITY; 3],
     };
 
-    fn grow(&mut self, p: [f64; 3]) {
+    /// Grows the box to hold `p`.
+    pub fn grow(&mut self, p: [f64; 3]) {
         for (i, v) in p.into_iter().enumerate() {
             self.min[i] = self.min[i].min(v);
             self.max[i] = self.max[i].max(v);

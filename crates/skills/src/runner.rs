@@ -550,13 +550,13 @@ impl SkillRunner {
         out.truncate(3);
         // Far from the robot, the best grasp again, leaning outwards, as a last try.
         let base = robot_base(sim);
-        if let Some(first) = out.first().copied() {
-            if norm([first.point[0] - base[0], first.point[1] - base[1], 0.0]) > 0.6 {
-                out.push(Grasp {
-                    tilt: true,
-                    ..first
-                });
-            }
+        if let Some(first) = out.first().copied()
+            && norm([first.point[0] - base[0], first.point[1] - base[1], 0.0]) > 0.6
+        {
+            out.push(Grasp {
+                tilt: true,
+                ..first
+            });
         }
         if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() {
             eprintln!(
@@ -866,10 +866,10 @@ impl SkillRunner {
     }
 
     fn verify(&self, task: &Task, sim: &Sim) -> Result<Option<Command>, Failure> {
-        if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() {
-            if let Some(b) = cerebra_env::body_of(sim, self.skill.object()) {
-                eprintln!("verify {}: object at {:?}", self.skill, sim.xpos(b));
-            }
+        if let Some(b) = cerebra_env::body_of(sim, self.skill.object())
+            && std::env::var_os("CEREBRA_SKILL_DEBUG").is_some()
+        {
+            eprintln!("verify {}: object at {:?}", self.skill, sim.xpos(b));
         }
         let atom = self.skill.effect().words();
         match cerebra_env::predicates::eval_atom(&task.scene, sim, &atom) {
@@ -1544,17 +1544,10 @@ const HAND_BOX: ([f64; 3], [f64; 3]) = ([-0.106, -0.032, -0.125], [0.106, 0.032,
 /// obstacle under its footprint.
 fn hand_floor(sim: &Sim, obstacles: &[usize], pos: [f64; 3], rot: &Mat3) -> f64 {
     let (lo, hi) = HAND_BOX;
-    let mut foot = Aabb {
-        min: [f64::INFINITY; 3],
-        max: [f64::NEG_INFINITY; 3],
-    };
+    let mut foot = Aabb::EMPTY;
     for sx in [lo[0], hi[0]] {
         for sy in [lo[1], hi[1]] {
-            let w = add(pos, crate::math::mat_vec(rot, [sx, sy, hi[2]]));
-            for i in 0..2 {
-                foot.min[i] = foot.min[i].min(w[i]);
-                foot.max[i] = foot.max[i].max(w[i]);
-            }
+            foot.grow(add(pos, crate::math::mat_vec(rot, [sx, sy, hi[2]])));
         }
     }
     // The hand's lowest point sits -hi[2] above the grip site when pointing down.
@@ -1593,19 +1586,12 @@ fn hand_overlap(sim: &Sim, obstacles: &[usize], pos: [f64; 3], rot: &Mat3) -> f6
 }
 
 fn box_overlap(boxes: &[Aabb], pos: [f64; 3], rot: &Mat3, part: ([f64; 3], [f64; 3])) -> f64 {
-    let mut hb = Aabb {
-        min: [f64::INFINITY; 3],
-        max: [f64::NEG_INFINITY; 3],
-    };
+    let mut hb = Aabb::EMPTY;
     let (lo, hi) = part;
     for sx in [lo[0], hi[0]] {
         for sy in [lo[1], hi[1]] {
             for sz in [lo[2], hi[2]] {
-                let w = add(pos, crate::math::mat_vec(rot, [sx, sy, sz]));
-                for i in 0..3 {
-                    hb.min[i] = hb.min[i].min(w[i]);
-                    hb.max[i] = hb.max[i].max(w[i]);
-                }
+                hb.grow(add(pos, crate::math::mat_vec(rot, [sx, sy, sz])));
             }
         }
     }
