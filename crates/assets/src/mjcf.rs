@@ -2,6 +2,7 @@
 
 use std::path::Path;
 
+use cerebra_geom::{quat_mul_wxyz, quat_normalized_wxyz, quat_rotate_wxyz};
 use serde::Serialize;
 
 use crate::error::{Error, Result};
@@ -326,41 +327,13 @@ fn frame_in_object(
             None => [1.0, 0.0, 0.0, 0.0],
             Some(t) => fixed::<4>(t)?,
         };
-        let bq = normalized(bq);
-        let r = rotate(bq, p);
+        let bq = quat_normalized_wxyz(bq);
+        let r = quat_rotate_wxyz(bq, p);
         p = [bp[0] + r[0], bp[1] + r[1], bp[2] + r[2]];
-        q = quat_mul(bq, q);
+        q = quat_mul_wxyz(bq, q);
         cur = body.parent_element();
     }
-    Ok((p, normalized(q)))
-}
-
-fn normalized(q: [f64; 4]) -> [f64; 4] {
-    let n = q.iter().map(|x| x * x).sum::<f64>().sqrt();
-    if n > 0.0 {
-        q.map(|x| x / n)
-    } else {
-        [1.0, 0.0, 0.0, 0.0]
-    }
-}
-
-/// Hamilton product of wxyz quaternions.
-fn quat_mul(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
-    [
-        a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
-        a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
-        a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
-        a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0],
-    ]
-}
-
-/// Rotates `v` by the unit wxyz quaternion `q`.
-fn rotate(q: [f64; 4], v: [f64; 3]) -> [f64; 3] {
-    let qv = quat_mul(
-        quat_mul(q, [0.0, v[0], v[1], v[2]]),
-        [q[0], -q[1], -q[2], -q[3]],
-    );
-    [qv[1], qv[2], qv[3]]
+    Ok((p, quat_normalized_wxyz(q)))
 }
 
 fn attr_msg(attr: &str, element: &str, value: &str) -> String {

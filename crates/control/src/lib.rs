@@ -11,6 +11,10 @@
 
 mod linalg;
 
+use cerebra_geom::{column, cross, mat_mul};
+
+/// robosuite `axisangle2quat` then `quat2mat` (from `cerebra-geom`).
+pub use cerebra_geom::axis_angle_to_mat;
 pub use linalg::{Mat, inv, pinv_sym};
 
 /// OSC_POSE settings (robosuite's `osc_pose.json`).
@@ -71,58 +75,11 @@ pub struct Osc {
     pub initial_joint: [f64; 7],
 }
 
-fn mat3_mul(a: &[f64; 9], b: &[f64; 9]) -> [f64; 9] {
-    let mut o = [0.0; 9];
-    for i in 0..3 {
-        for j in 0..3 {
-            o[3 * i + j] = (0..3).map(|k| a[3 * i + k] * b[3 * k + j]).sum();
-        }
-    }
-    o
-}
-
-/// robosuite `axisangle2quat` then `quat2mat`: the rotation matrix of an axis-angle vector.
-pub fn axis_angle_to_mat(v: [f64; 3]) -> [f64; 9] {
-    let angle = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-    if angle.abs() < 1e-15 {
-        return [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0];
-    }
-    let axis = [v[0] / angle, v[1] / angle, v[2] / angle];
-    let s = (angle / 2.0).sin();
-    let (x, y, z, w) = (axis[0] * s, axis[1] * s, axis[2] * s, (angle / 2.0).cos());
-    // quat2mat (robosuite normalises; the quaternion is unit already)
-    let n = x * x + y * y + z * z + w * w;
-    let s2 = 2.0 / n;
-    let (xx, yy, zz) = (x * x * s2, y * y * s2, z * z * s2);
-    let (xy, xz, yz) = (x * y * s2, x * z * s2, y * z * s2);
-    let (wx, wy, wz) = (w * x * s2, w * y * s2, w * z * s2);
-    [
-        1.0 - (yy + zz),
-        xy - wz,
-        xz + wy,
-        xy + wz,
-        1.0 - (xx + zz),
-        yz - wx,
-        xz - wy,
-        yz + wx,
-        1.0 - (xx + yy),
-    ]
-}
-
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
 /// robosuite `orientation_error(desired, current)`: ½ Σ columnᵢ(current) × columnᵢ(desired).
 pub fn orientation_error(desired: &[f64; 9], current: &[f64; 9]) -> [f64; 3] {
-    let col = |m: &[f64; 9], i: usize| [m[i], m[3 + i], m[6 + i]];
     let mut e = [0.0; 3];
     for i in 0..3 {
-        let c = cross(col(current, i), col(desired, i));
+        let c = cross(column(current, i), column(desired, i));
         for k in 0..3 {
             e[k] += c[k];
         }
@@ -154,7 +111,7 @@ impl Osc {
         }
         if s[3..6].iter().any(|&x| x != 0.0) {
             let r = axis_angle_to_mat([s[3], s[4], s[5]]);
-            self.goal_ori = mat3_mul(&r, &state.ee_ori);
+            self.goal_ori = mat_mul(&r, &state.ee_ori);
         }
         self.goal_pos = [
             state.ee_pos[0] + s[0],

@@ -1,5 +1,6 @@
 //! LIBERO's physical predicates, evaluated from MuJoCo contacts, poses and joint positions.
 
+use cerebra_geom::mat_vec;
 use cerebra_scene::{ObjectInfo, Scene};
 use cerebra_sim::{ObjKind, Sim};
 
@@ -48,14 +49,6 @@ fn contact(sim: &Sim, a: &ObjectInfo, b: &ObjectInfo) -> bool {
         (ga.contains(&c.geom1) && gb.contains(&c.geom2))
             || (ga.contains(&c.geom2) && gb.contains(&c.geom1))
     })
-}
-
-fn mat_vec(r: &[f64; 9], v: [f64; 3]) -> [f64; 3] {
-    [
-        r[0] * v[0] + r[1] * v[1] + r[2] * v[2],
-        r[3] * v[0] + r[4] * v[1] + r[5] * v[2],
-        r[6] * v[0] + r[7] * v[1] + r[8] * v[2],
-    ]
 }
 
 fn under(sim: &Sim, site: usize, p: [f64; 3]) -> bool {

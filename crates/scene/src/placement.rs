@@ -9,6 +9,8 @@
 
 use std::f64::consts::PI;
 
+use cerebra_geom::{mat_vec, quat_mul_xyzw, quat_wxyz_to_mat, quat_xyzw_about};
+
 use crate::compose::ObjectInfo;
 use crate::rng::RandomState;
 use crate::{ProblemClass, Scene, SceneError};
@@ -65,24 +67,12 @@ pub fn rotation_of(category: &str) -> Rotation {
 }
 
 fn xyzw_axis(axis: char, a: f64) -> [f64; 4] {
-    let (s, c) = ((a / 2.0).sin(), (a / 2.0).cos());
-    match axis {
-        'x' => [s, 0.0, 0.0, c],
-        'y' => [0.0, s, 0.0, c],
-        _ => [0.0, 0.0, s, c],
-    }
-}
-
-/// robosuite `quat_multiply` on xyzw quaternions.
-fn quat_multiply_xyzw(q1: [f64; 4], q0: [f64; 4]) -> [f64; 4] {
-    let [x0, y0, z0, w0] = q0;
-    let [x1, y1, z1, w1] = q1;
-    [
-        x1 * w0 + y1 * z0 - z1 * y0 + w1 * x0,
-        -x1 * z0 + y1 * w0 + z1 * x0 + w1 * y0,
-        x1 * y0 - y1 * x0 + z1 * w0 + w1 * z0,
-        -x1 * x0 - y1 * y0 - z1 * z0 + w1 * w0,
-    ]
+    let index = match axis {
+        'x' => 0,
+        'y' => 1,
+        _ => 2,
+    };
+    quat_xyzw_about(index, a)
 }
 
 fn uniform_range(rng: &mut RandomState, lo: f64, hi: f64) -> f64 {
@@ -100,7 +90,7 @@ fn sample_object_quat(rng: &mut RandomState, rot: &Rotation) -> [f64; 4] {
             let mut q = [0.0, 0.0, 0.0, 1.0];
             for (axis, lo, hi) in steps {
                 let a = uniform_range(rng, *lo, *hi);
-                q = quat_multiply_xyzw(xyzw_axis(*axis, a), q);
+                q = quat_mul_xyzw(xyzw_axis(*axis, a), q);
             }
             q
         }
@@ -135,30 +125,6 @@ pub struct ResetDraws {
     pub placed: Vec<(String, Placement, bool)>,
     /// `(joint name, value)`, in the order written (later writes win).
     pub joints: Vec<(String, f64)>,
-}
-
-/// Rotation matrix (row-major) of a wxyz quaternion (robosuite `quat2mat` of its xyzw form).
-fn quat_wxyz_to_mat(q: [f64; 4]) -> [f64; 9] {
-    let [w, x, y, z] = q;
-    let n = w * w + x * x + y * y + z * z;
-    if n < 1e-16 {
-        return [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0];
-    }
-    let s = 2.0 / n;
-    let (xx, yy, zz) = (x * x * s, y * y * s, z * z * s);
-    let (xy, xz, yz) = (x * y * s, x * z * s, y * z * s);
-    let (wx, wy, wz) = (w * x * s, w * y * s, w * z * s);
-    [
-        1.0 - (yy + zz),
-        xy - wz,
-        xz + wy,
-        xy + wz,
-        1.0 - (xx + zz),
-        yz - wx,
-        xz - wy,
-        yz + wx,
-        1.0 - (xx + yy),
-    ]
 }
 
 impl ResetDraws {
@@ -314,11 +280,7 @@ pub fn reset_draws(
         let sp = site_pos(region_key, &out.joints)
             .ok_or_else(|| SceneError::UnresolvedRegion(region_key.clone()))?;
         let r3 = quat_wxyz_to_mat(ref_place.quat);
-        let off = [
-            r3[0] * sp[0] + r3[1] * sp[1] + r3[2] * sp[2],
-            r3[3] * sp[0] + r3[4] * sp[1] + r3[5] * sp[2],
-            r3[6] * sp[0] + r3[7] * sp[1] + r3[8] * sp[2],
-        ];
+        let off = mat_vec(&r3, sp);
         let top = if inside { 0.0 } else { reference.top_offset[2] };
         let base = [ref_place.pos[0], ref_place.pos[1], ref_place.pos[2] + top];
         let r = obj.horizontal_radius;
