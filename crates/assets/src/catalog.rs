@@ -110,12 +110,7 @@ impl CatalogEntry {
     }
 
     fn from_spec(spec: &ClassSpec) -> CatalogEntry {
-        let (file, unavailable) = match spec.file {
-            FileRule::Standard => (standard_file(spec.kind, spec.name), None),
-            FileRule::Named(dir) => (standard_file(spec.kind, dir), None),
-            FileRule::Scene(scene) => (Some(format!("scenes/{scene}")), None),
-            FileRule::Unavailable(why) => (None, Some(why.to_owned())),
-        };
+        let (file, unavailable) = file_of(spec);
         CatalogEntry {
             name: spec.name.to_owned(),
             aliases: spec.aliases.iter().map(|a| (*a).to_owned()).collect(),
@@ -139,6 +134,16 @@ impl CatalogEntry {
             robocerebra_movable: MOVABLE_OBJECT_LIST.contains(&spec.name),
             problem_classes: spec.problems.iter().map(|p| (*p).to_owned()).collect(),
         }
+    }
+}
+
+/// The file of a row, relative to LIBERO's asset tree, or why there is none.
+pub(crate) fn file_of(spec: &ClassSpec) -> (Option<String>, Option<String>) {
+    match spec.file {
+        FileRule::Standard => (standard_file(spec.kind, spec.name), None),
+        FileRule::Named(dir) => (standard_file(spec.kind, dir), None),
+        FileRule::Scene(scene) => (Some(format!("scenes/{scene}")), None),
+        FileRule::Unavailable(why) => (None, Some(why.to_owned())),
     }
 }
 

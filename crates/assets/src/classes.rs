@@ -673,6 +673,22 @@ impl ClassInfo {
         self.spec.affordances.contains(&a)
     }
 
+    /// Whether it is a workspace (a table or the floor, part of the arena).
+    pub fn is_workspace(&self) -> bool {
+        self.spec.kind == Workspace
+    }
+
+    /// The model file, relative to LIBERO's asset tree with `/` separators (for workspaces, the arena's
+    /// scene XML under `scenes/`); `None` when LIBERO ships no asset.
+    pub fn file(&self) -> Option<String> {
+        crate::catalog::file_of(self.spec).0
+    }
+
+    /// The rotation LIBERO's samplers give a movable instance (see [`Rotation`]); `None` for workspaces.
+    pub fn rotation(&self) -> Option<Rotation> {
+        self.spec.rot.rotation()
+    }
+
     /// LIBERO's articulation model, when the class has joints.
     pub fn articulation(&self) -> Option<Articulation> {
         self.spec.articulation.map(Art::model)

@@ -289,12 +289,17 @@ pub fn visual_markers(task: &Task, sim: &Sim) -> Vec<cerebra_sim::Marker> {
         .iter()
         .filter(|o| o.category == "flat_stove")
     {
-        let on = o.joints.iter().any(|j| {
-            sim.model()
-                .id(ObjKind::Joint, j)
-                .and_then(|j| sim.model().jnt_qposadr(j))
-                .is_some_and(|a| sim.qpos()[a] >= 0.5)
-        });
+        let qs: Vec<f64> = o
+            .joints
+            .iter()
+            .filter_map(|j| sim.model().id(ObjKind::Joint, j))
+            .filter_map(|j| sim.model().jnt_qposadr(j))
+            .map(|a| sim.qpos()[a])
+            .collect();
+        let on = cerebra_assets::ClassInfo::of(&o.category)
+            .and_then(|c| c.articulation())
+            .and_then(|a| a.is_on(&qs))
+            .unwrap_or(false);
         if !on {
             continue;
         }

@@ -1,5 +1,6 @@
 //! LIBERO's physical predicates, evaluated from MuJoCo contacts, poses and joint positions.
 
+use cerebra_assets::{Articulation, ClassInfo, JointTest};
 use cerebra_geom::mat_vec;
 use cerebra_scene::{ObjectInfo, Scene};
 use cerebra_sim::{ObjKind, Sim};
@@ -70,20 +71,15 @@ fn in_box(sim: &Sim, site: usize, p: [f64; 3]) -> bool {
     (0..3).all(|i| p[i] > lb[i] && p[i] < ub[i])
 }
 
-/// Joint test for one articulated category: `(open, close, on, off)` predicates.
-fn joint_test(category: &str, kind: &str, q: f64) -> bool {
-    match (category, kind) {
-        ("microwave", "open") => q < -1.3,
-        ("microwave", "close") => q > -0.005,
-        ("wooden_cabinet" | "white_cabinet", "open") => q < -0.14,
-        ("wooden_cabinet" | "white_cabinet", "close") => q > 0.0,
-        ("short_cabinet", "open") => q > 0.10,
-        ("short_cabinet", "close") => q < 0.0,
-        ("short_fridge", "open") => q > 2.0,
-        ("short_fridge", "close") => q < 0.0,
-        ("flat_stove", "turnon") => q >= 0.5,
-        ("flat_stove", "turnoff") => q < 0.0,
-        _ => false,
+/// The per-joint test of `kind` (`open`, `close`, `turnon`, `turnoff`) for a category: LIBERO's
+/// thresholds from the class table of `cerebra-assets`; `None` where the class has no such test.
+fn joint_test(category: &str, kind: &str) -> Option<JointTest> {
+    match (ClassInfo::of(category)?.articulation()?, kind) {
+        (Articulation::OpenClose { open, .. }, "open") => Some(open),
+        (Articulation::OpenClose { close, .. }, "close") => Some(close),
+        (Articulation::OnOff { on, .. }, "turnon") => Some(on),
+        (Articulation::OnOff { off, .. }, "turnoff") => Some(off),
+        _ => None,
     }
 }
 
@@ -142,11 +138,13 @@ pub fn eval_atom(scene: &Scene, sim: &Sim, atom: &[String]) -> Result<bool, EnvE
                 Thing::Site(_, None, _) => return Err(bad()),
             };
             let qs = joint_values(sim, &joints);
+            let test = joint_test(&category, pred);
+            let holds = |q: f64| test.is_some_and(|t| t.holds(q));
             let any = matches!(pred, "open" | "turnon");
             Ok(if any {
-                qs.iter().any(|&q| joint_test(&category, pred, q))
+                qs.iter().any(|&q| holds(q))
             } else {
-                qs.iter().all(|&q| joint_test(&category, pred, q))
+                qs.iter().all(|&q| holds(q))
             })
         }
         _ => Err(bad()),

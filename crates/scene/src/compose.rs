@@ -6,8 +6,10 @@
 
 use std::path::{Path, PathBuf};
 
+use cerebra_assets::ClassInfo;
+
 use crate::SceneError;
-use crate::problem::{ProblemClass, WORKSPACE_CATEGORIES};
+use crate::problem::ProblemClass;
 use crate::task::TaskSpec;
 use crate::xml::{Element, floats, fmt_floats};
 
@@ -320,35 +322,12 @@ fn v3(s: Option<&str>) -> [f64; 3] {
     ]
 }
 
-/// The XML file of a category, searched in LIBERO's four asset families.
+/// The XML file of a category: the class table's file rule (`cerebra-assets`), if it is installed.
+/// Workspaces have none (they are part of the arena).
 pub fn object_xml(assets: &AssetPaths, category: &str) -> Option<PathBuf> {
-    let file = if category == "rack" {
-        "simple_rack"
-    } else {
-        category
-    };
-    let cands = [
-        assets
-            .libero
-            .join("articulated_objects")
-            .join(format!("{file}.xml")),
-        assets
-            .libero
-            .join("stable_hope_objects")
-            .join(file)
-            .join(format!("{file}.xml")),
-        assets
-            .libero
-            .join("stable_scanned_objects")
-            .join(file)
-            .join(format!("{file}.xml")),
-        assets
-            .libero
-            .join("turbosquid_objects")
-            .join(file)
-            .join(format!("{file}.xml")),
-    ];
-    cands.into_iter().find(|p| p.is_file())
+    let info = ClassInfo::of(category).filter(|c| !c.is_workspace())?;
+    let path = assets.libero.join(info.file()?);
+    path.is_file().then_some(path)
 }
 
 /// robosuite `MujocoXMLObject` (obj_type "all", no duplicated collision geoms).
@@ -752,7 +731,7 @@ pub fn compose(spec: TaskSpec, assets: &AssetPaths) -> Result<Scene, SceneError>
         all_assets.push(assets_);
     }
     for (name, cat) in &spec.fixtures {
-        if WORKSPACE_CATEGORIES.contains(&cat.as_str()) {
+        if ClassInfo::of(cat).is_some_and(|c| c.is_workspace()) {
             continue;
         }
         let (info, body, assets_) = load_object(assets, name, cat, false)?;

@@ -20,5 +20,5 @@ pub mod xml;
 
 pub use compose::{AssetPaths, ObjectInfo, Scene, SiteInfo, cache_home, compose, object_xml};
 pub use error::SceneError;
-pub use problem::{CameraSpec, ProblemClass, WORKSPACE_CATEGORIES};
+pub use problem::{CameraSpec, ProblemClass};
 pub use task::{RegionSpec, TaskSpec};

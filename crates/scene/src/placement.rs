@@ -7,8 +7,7 @@
 //! Fixtures get proper wxyz yaw quaternions; movable objects get LIBERO's xyzw arrays,
 //! which LIBERO writes unchanged into the wxyz free-joint slots (replicated here).
 
-use std::f64::consts::PI;
-
+use cerebra_assets::{Articulation, Axis, AxisRotation, ClassInfo, Rotation};
 use cerebra_geom::{mat_vec, quat_mul_xyzw, quat_wxyz_to_mat, quat_xyzw_about};
 
 use crate::compose::ObjectInfo;
@@ -24,53 +23,24 @@ pub struct Placement {
     pub quat: [f64; 4],
 }
 
-/// Rotation rule of a category for the movable-object samplers.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Rotation {
-    /// A range about one axis.
-    Axis(char, f64, f64),
-    /// Several axes, composed in order starting from the identity.
-    Multi(Vec<(char, f64, f64)>),
-}
-
-/// LIBERO's per-class rotation (`self.rotation`, `self.rotation_axis`).
+/// LIBERO's per-class rotation (`self.rotation`, `self.rotation_axis`), from the class table of
+/// `cerebra-assets`; a category without one (a workspace, an unknown class) gets none (x, 0).
 pub fn rotation_of(category: &str) -> Rotation {
-    let h = PI / 2.0;
-    match category {
-        "alphabet_soup" | "tomato_sauce" => Rotation::Axis('z', h, h),
-        "butter" | "chocolate_pudding" | "cream_cheese" | "popcorn" => {
-            Rotation::Axis('x', 0.0, 0.0)
-        }
-        "ketchup"
-        | "macaroni_and_cheese"
-        | "mayo"
-        | "milk"
-        | "orange_juice"
-        | "salad_dressing"
-        | "new_salad_dressing" => Rotation::Multi(vec![('x', h, h), ('z', h, h)]),
-        "bbq_sauce" | "cherries" | "cookies" | "corn" => Rotation::Axis('x', h, h),
-        "akita_black_bowl"
-        | "white_bowl"
-        | "plate"
-        | "basket"
-        | "chefmate_8_frypan"
-        | "glazed_rim_porcelain_ramekin" => Rotation::Axis('x', h, h),
-        "rack" => Rotation::Axis('x', 0.0, 0.0),
-        "white_storage_box" => Rotation::Axis('y', 0.0, 0.0),
-        "black_book" | "yellow_book" => Rotation::Axis('x', -h, -PI / 4.0),
-        "red_coffee_mug" | "porcelain_mug" | "white_yellow_mug" => Rotation::Axis('x', -h, -h),
-        "flat_stove" => Rotation::Axis('y', 0.0, 0.0),
-        "microwave" | "slide_cabinet" | "window" | "faucet" | "basin_faucet" | "short_cabinet"
-        | "short_fridge" | "wooden_cabinet" | "white_cabinet" => Rotation::Axis('x', PI / 4.0, h),
-        _ => Rotation::Axis('x', 0.0, 0.0),
-    }
+    ClassInfo::of(category)
+        .and_then(|c| c.rotation())
+        .unwrap_or(Rotation::Single {
+            rotation: AxisRotation {
+                axis: Axis::X,
+                range: [0.0, 0.0],
+            },
+        })
 }
 
-fn xyzw_axis(axis: char, a: f64) -> [f64; 4] {
+fn xyzw_axis(axis: Axis, a: f64) -> [f64; 4] {
     let index = match axis {
-        'x' => 0,
-        'y' => 1,
-        _ => 2,
+        Axis::X => 0,
+        Axis::Y => 1,
+        Axis::Z => 2,
     };
     quat_xyzw_about(index, a)
 }
@@ -82,36 +52,32 @@ fn uniform_range(rng: &mut RandomState, lo: f64, hi: f64) -> f64 {
 
 fn sample_object_quat(rng: &mut RandomState, rot: &Rotation) -> [f64; 4] {
     match rot {
-        Rotation::Axis(axis, lo, hi) => {
-            let a = uniform_range(rng, *lo, *hi);
-            xyzw_axis(*axis, a)
+        Rotation::Single { rotation } => {
+            let a = uniform_range(rng, rotation.range[0], rotation.range[1]);
+            xyzw_axis(rotation.axis, a)
         }
-        Rotation::Multi(steps) => {
+        Rotation::Composed { steps } => {
             let mut q = [0.0, 0.0, 0.0, 1.0];
-            for (axis, lo, hi) in steps {
-                let a = uniform_range(rng, *lo, *hi);
-                q = quat_mul_xyzw(xyzw_axis(*axis, a), q);
+            for step in steps {
+                let a = uniform_range(rng, step.range[0], step.range[1]);
+                q = quat_mul_xyzw(xyzw_axis(step.axis, a), q);
             }
             q
         }
     }
 }
 
-/// Default joint ranges the property samplers draw from: `(open|close|turnon|turnoff)`.
+/// The joint range LIBERO's property samplers draw from for `(open|close|turnon|turnoff)`: the
+/// `*_init` ranges of the class table's articulation model.
 fn property_range(category: &str, state: &str) -> Option<(f64, f64)> {
-    Some(match (category, state) {
-        ("microwave", "open") => (-2.094, -1.3),
-        ("microwave", "close") => (-0.005, 0.0),
-        ("wooden_cabinet" | "white_cabinet", "open") => (-0.16, -0.14),
-        ("wooden_cabinet" | "white_cabinet", "close") => (0.0, 0.005),
-        ("short_cabinet", "open") => (0.10, 0.16),
-        ("short_cabinet", "close") => (-0.005, 0.0),
-        ("short_fridge", "open") => (2.0, 2.7),
-        ("short_fridge", "close") => (-0.005, 0.0),
-        ("flat_stove", "turnon") => (0.5, 2.1),
-        ("flat_stove", "turnoff") => (-0.005, 0.0),
+    let r = match (ClassInfo::of(category)?.articulation()?, state) {
+        (Articulation::OpenClose { open_init, .. }, "open") => open_init,
+        (Articulation::OpenClose { close_init, .. }, "close") => close_init,
+        (Articulation::OnOff { on_init, .. }, "turnon") => on_init,
+        (Articulation::OnOff { off_init, .. }, "turnoff") => off_init,
         _ => return None,
-    })
+    };
+    Some((r[0], r[1]))
 }
 
 /// `site_pos(site, joint values)`: a site's world position at the start of the reset.

@@ -241,13 +241,3 @@ impl ProblemClass {
         }
     }
 }
-
-/// Fixture categories that are the workspace itself and are never instantiated.
-pub const WORKSPACE_CATEGORIES: [&str; 6] = [
-    "table",
-    "kitchen_table",
-    "living_room_table",
-    "study_table",
-    "floor",
-    "coffee_table",
-];
