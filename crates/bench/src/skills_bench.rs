@@ -43,7 +43,7 @@ pub fn libero_horizon(suite: &str) -> usize {
 /// Settings of a skills benchmark.
 #[derive(Debug, Clone)]
 pub struct Config {
-    /// The cache root (`cerebra_scene::cache_home()`).
+    /// The cache root (`cerebra_assets::Install::root`).
     pub home: PathBuf,
     /// Suites to run.
     pub suites: Vec<String>,

@@ -189,3 +189,51 @@ fn assets_show_and_list() {
         stderr(&unknown)
     );
 }
+
+/// `scene probe` finds the cache the way `doctor` does, through `cerebra_assets::Install`: here setup
+/// lives under `$XDG_CACHE_HOME` (a scratch folder whose `cerebra` links to the real cache root), with
+/// `$CEREBRA_HOME` unset and `$HOME` pointing nowhere. The probe lists every object and fixture of the
+/// BDDL file, the workspace (`main_table`) included.
+#[test]
+fn scene_probe_finds_the_cache_under_xdg_cache_home() {
+    let bddl = libero_bddl(SPATIAL0);
+    let root = cerebra_assets::Install::discover()
+        .unwrap()
+        .root()
+        .to_path_buf();
+    let xdg = scratch("xdg-cache");
+    let link = xdg.join("cerebra");
+    let _ = std::fs::remove_file(&link);
+    std::os::unix::fs::symlink(&root, &link).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_cerebra"))
+        .args(["scene", "probe", bddl.to_str().unwrap(), "--row", "0"])
+        .args(["--output-format", "json"])
+        .env_remove("CEREBRA_HOME")
+        .env("XDG_CACHE_HOME", &xdg)
+        .env("HOME", xdg.join("no-such-home"))
+        .env("CEREBRA_NO_PROGRESS", "1")
+        .output()
+        .expect("the cerebra binary runs");
+    assert!(o.status.success(), "{}{}", stdout(&o), stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let objects = v["objects"].as_object().unwrap();
+    let text = std::fs::read_to_string(&bddl).unwrap();
+    let problem = cerebra_bddl::parse(&text).unwrap();
+    let listed: Vec<String> = problem
+        .fixtures()
+        .chain(problem.objects())
+        .map(|i| i.name.as_str().to_owned())
+        .collect();
+    assert!(listed.iter().any(|n| n == "main_table"), "{listed:?}");
+    for name in &listed {
+        assert!(
+            objects.contains_key(name),
+            "{name} missing from {objects:?}"
+        );
+    }
+    assert_eq!(objects.len(), listed.len(), "{objects:?}");
+    // The table top is at 0.90 m, its body at 0.875 m (LIBERO's measured tabletop).
+    let z = objects["main_table"]["pos"][2].as_f64().unwrap();
+    assert!((z - 0.875).abs() < 1e-9, "{z}");
+    let _ = std::fs::remove_dir_all(&xdg);
+}

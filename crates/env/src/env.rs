@@ -220,7 +220,8 @@ pub struct Probe {
     pub nq: usize,
     /// nv.
     pub nv: usize,
-    /// Objects and fixtures by instance name.
+    /// Every object and fixture of the BDDL file by instance name, the workspace included (the
+    /// pose of the arena's workspace body: `table`, `floor`, …).
     pub objects: std::collections::BTreeMap<String, Pose>,
     /// Grip-site position.
     pub eef_pos: [f64; 3],
@@ -240,6 +241,22 @@ impl Task {
             if let Some(b) = body_of(sim, &o.name) {
                 objects.insert(
                     o.name.clone(),
+                    Pose {
+                        pos: sim.xpos(b).unwrap_or_default(),
+                        quat_wxyz: sim.xquat(b).unwrap_or_default(),
+                    },
+                );
+            }
+        }
+        // The workspace instances LIBERO lists with the fixtures (`main_table - table`): the
+        // arena's workspace body.
+        let workspace = self.scene.class.workspace_body();
+        for (name, category) in &self.scene.spec.fixtures {
+            let is_workspace =
+                cerebra_assets::ClassInfo::of(category).is_some_and(|c| c.is_workspace());
+            if let (true, Some(b)) = (is_workspace, sim.model().id(ObjKind::Body, workspace)) {
+                objects.insert(
+                    name.clone(),
                     Pose {
                         pos: sim.xpos(b).unwrap_or_default(),
                         quat_wxyz: sim.xquat(b).unwrap_or_default(),

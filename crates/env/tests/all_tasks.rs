@@ -2,12 +2,15 @@
 //! `.pruned_init` file loads into it (width `1 + nq + nv`, finite kinematics after `mj_forward`).
 
 use cerebra_env::Task;
+use cerebra_scene::AssetPaths;
 use cerebra_scene::init_file::InitStates;
-use cerebra_scene::{AssetPaths, cache_home};
 
 #[test]
 fn all_130_tasks_compose_and_every_init_row_loads() {
-    let home = cache_home();
+    let home = cerebra_assets::Install::discover()
+        .expect("a cache root")
+        .root()
+        .to_path_buf();
     let bddl_root = home.join("libero/bddl_files");
     assert!(
         bddl_root.is_dir(),

@@ -11,11 +11,14 @@
 use std::path::{Path, PathBuf};
 
 use cerebra_env::{Task, init_row};
-use cerebra_scene::{AssetPaths, cache_home};
+use cerebra_scene::AssetPaths;
 use serde_json::Value;
 
 fn home_or_hint() -> PathBuf {
-    let home = cache_home();
+    let home = cerebra_assets::Install::discover()
+        .expect("a cache root")
+        .root()
+        .to_path_buf();
     assert!(
         home.join("libero/bddl_files").is_dir(),
         "LIBERO data missing under {}: run setup/setup.sh first",

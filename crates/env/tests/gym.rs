@@ -1,11 +1,14 @@
 //! The Gymnasium-shaped environment on a real LIBERO task.
 
 use cerebra_env::{Env, EnvConfig, Task, init_row};
-use cerebra_scene::{AssetPaths, cache_home};
+use cerebra_scene::AssetPaths;
 
 #[test]
 fn reset_step_observe_and_state_round_trip() {
-    let home = cache_home();
+    let home = cerebra_assets::Install::discover()
+        .expect("a cache root")
+        .root()
+        .to_path_buf();
     assert!(
         home.join("libero/bddl_files").is_dir(),
         "LIBERO data missing: run setup/setup.sh first"

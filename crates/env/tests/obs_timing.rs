@@ -7,7 +7,7 @@
 use std::path::PathBuf;
 
 use cerebra_env::{Env, EnvConfig, ObsTiming, Observation, Task, init_row};
-use cerebra_scene::{AssetPaths, cache_home};
+use cerebra_scene::AssetPaths;
 use serde_json::Value;
 
 fn arr(v: &Value) -> Vec<f64> {
@@ -86,7 +86,10 @@ fn run(task: &Task, row: &[f64], actions: &[[f64; 7]], timing: ObsTiming) -> Obs
 
 #[test]
 fn step_observations_follow_libero_timing() {
-    let home = cache_home();
+    let home = cerebra_assets::Install::discover()
+        .expect("a cache root")
+        .root()
+        .to_path_buf();
     assert!(
         home.join("libero/bddl_files").is_dir(),
         "LIBERO data missing under {}: run setup/setup.sh first",

@@ -6,7 +6,7 @@
 
 use std::path::{Path, PathBuf};
 
-use cerebra_assets::ClassInfo;
+use cerebra_assets::{ClassInfo, Install};
 
 use crate::SceneError;
 use crate::problem::ProblemClass;
@@ -23,27 +23,24 @@ pub struct AssetPaths {
 }
 
 impl AssetPaths {
-    /// Paths under a setup cache root (`$CEREBRA_HOME`).
-    pub fn under(home: &Path) -> AssetPaths {
+    /// The asset trees of an installation (the cache layout is [`Install`]'s).
+    pub fn of(install: &Install) -> AssetPaths {
         AssetPaths {
-            libero: home.join("libero").join("assets"),
-            robosuite: home.join("robosuite").join("assets"),
+            libero: install.libero_assets_dir(),
+            robosuite: install.robosuite_assets_dir(),
         }
     }
 
-    /// `$CEREBRA_HOME`, else `~/.cache/cerebra`.
-    pub fn discover() -> AssetPaths {
-        AssetPaths::under(&cache_home())
+    /// Paths under a setup cache root: [`AssetPaths::of`] the installation at `home`.
+    pub fn under(home: &Path) -> AssetPaths {
+        AssetPaths::of(&Install::at(home))
     }
-}
 
-/// The setup cache root: `$CEREBRA_HOME`, else `$HOME/.cache/cerebra`.
-pub fn cache_home() -> PathBuf {
-    if let Some(h) = std::env::var_os("CEREBRA_HOME") {
-        return PathBuf::from(h);
+    /// The installation [`Install::discover`] finds (`$CEREBRA_HOME`, else
+    /// `$XDG_CACHE_HOME/cerebra`, else `~/.cache/cerebra`).
+    pub fn discover() -> Result<AssetPaths, cerebra_assets::Error> {
+        Ok(AssetPaths::of(&Install::discover()?))
     }
-    let home = std::env::var_os("HOME").unwrap_or_else(|| "/root".into());
-    PathBuf::from(home).join(".cache").join("cerebra")
 }
 
 /// A site inside an object or fixture, as LIBERO's `SiteObject` records it.

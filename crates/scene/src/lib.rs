@@ -18,7 +18,7 @@ pub mod rng;
 mod task;
 pub mod xml;
 
-pub use compose::{AssetPaths, ObjectInfo, Scene, SiteInfo, cache_home, compose, object_xml};
+pub use compose::{AssetPaths, ObjectInfo, Scene, SiteInfo, compose, object_xml};
 pub use error::SceneError;
 pub use problem::{CameraSpec, ProblemClass};
 pub use task::{RegionSpec, TaskSpec};

@@ -6,7 +6,10 @@ use cerebra_skills::{Command, Settings, SkillRunner};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let home = cerebra_scene::cache_home();
+    let home = cerebra_assets::Install::discover()
+        .expect("a cache root")
+        .root()
+        .to_path_buf();
     let bddl = home
         .join("libero/bddl_files")
         .join(format!("{}.bddl", args[1]));

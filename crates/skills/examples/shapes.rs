@@ -2,7 +2,10 @@
 use cerebra_env::Task;
 use std::collections::BTreeMap;
 fn main() {
-    let home = cerebra_scene::cache_home();
+    let home = cerebra_assets::Install::discover()
+        .expect("a cache root")
+        .root()
+        .to_path_buf();
     let mut seen = BTreeMap::new();
     for suite in [
         "libero_spatial",

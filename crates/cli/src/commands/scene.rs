@@ -3,8 +3,9 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, bail};
+use cerebra_assets::Install;
 use cerebra_env::{Task, init_row};
-use cerebra_scene::{AssetPaths, cache_home};
+use cerebra_scene::AssetPaths;
 use cerebra_sim::{ObjKind, RenderSettings, Renderer, Sim};
 
 use crate::output::{Global, OutputFormat, Status, print_json, print_stdout};
@@ -70,14 +71,15 @@ pub enum Cmd {
 }
 
 fn load(bddl: &Path) -> anyhow::Result<Task> {
-    let home = cache_home();
-    if !home.join("libero/assets").is_dir() {
+    let install = Install::discover()?;
+    let libero = install.libero_assets_dir();
+    if !libero.is_dir() {
         bail!(
-            "LIBERO assets not found under {}; run setup/setup.sh",
-            home.display()
+            "LIBERO assets not found at {}; run setup/setup.sh",
+            libero.display()
         );
     }
-    Task::load(bddl, &AssetPaths::under(&home))
+    Task::load(bddl, &AssetPaths::of(&install))
         .with_context(|| format!("could not build the scene of {}", bddl.display()))
 }
 
@@ -85,8 +87,9 @@ fn default_init(bddl: &Path) -> Option<PathBuf> {
     let suite = bddl.parent()?.file_name()?;
     let stem = bddl.file_stem()?.to_str()?;
     Some(
-        cache_home()
-            .join("libero/init_files")
+        Install::discover()
+            .ok()?
+            .init_dir()
             .join(suite)
             .join(format!("{stem}.pruned_init")),
     )

@@ -3,7 +3,8 @@
 use std::path::PathBuf;
 
 use anyhow::Context;
-use cerebra_scene::{AssetPaths, cache_home};
+use cerebra_assets::Install;
+use cerebra_scene::AssetPaths;
 
 use crate::output::{OutputFormat, Status, print_json, print_stdout};
 
@@ -33,10 +34,12 @@ pub struct Args {
 
 /// Runs the benchmark.
 pub fn run(args: Args) -> anyhow::Result<Status> {
-    let home = cache_home();
+    let install = Install::discover()?;
     let task = "pick_up_the_black_bowl_between_the_plate_and_the_ramekin_and_place_it_on_the_plate";
     let bddl = args.bddl.unwrap_or_else(|| {
-        home.join("libero/bddl_files/libero_spatial")
+        install
+            .bddl_dir()
+            .join("libero_spatial")
             .join(format!("{task}.bddl"))
     });
     let init = args.init.unwrap_or_else(|| {
@@ -46,7 +49,8 @@ pub fn run(args: Args) -> anyhow::Result<Status> {
             .map(PathBuf::from)
             .unwrap_or_default();
         let stem = bddl.file_stem().and_then(|s| s.to_str()).unwrap_or("");
-        home.join("libero/init_files")
+        install
+            .init_dir()
             .join(suite)
             .join(format!("{stem}.pruned_init"))
     });
@@ -54,7 +58,7 @@ pub fn run(args: Args) -> anyhow::Result<Status> {
     let report = cerebra_env::bench::run(
         &bddl,
         &init,
-        &AssetPaths::under(&home),
+        &AssetPaths::of(&install),
         args.steps.max(10),
         args.control_only,
     )
