@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 
 use cerebra_env::monitors::{GoalLists, GoalMonitor};
 use cerebra_env::{Task, body_of};
-use cerebra_scene::{AssetPaths, Flavor, cache_home};
+use cerebra_scene::{AssetPaths, Flavor};
 use cerebra_sim::{ObjKind, Sim};
 use serde_json::Value;
 
@@ -197,7 +197,7 @@ fn compare(path: &Path, assets: &AssetPaths) -> Figures {
 
 #[test]
 fn robocerebra_scenes_match_the_fork() {
-    let home = cache_home();
+    let home = cerebra_assets::Install::discover().expect("a cache root").root().to_path_buf();
     if !home.join("libero/assets").is_dir() {
         eprintln!(
             "LIBERO assets missing under {}: run setup/setup.sh",
@@ -235,7 +235,7 @@ fn robocerebra_scenes_match_the_fork() {
 
 #[test]
 fn multi_region_targets_are_false_and_resume_forces_progress() {
-    let home = cache_home();
+    let home = cerebra_assets::Install::discover().expect("a cache root").root().to_path_buf();
     if !home.join("libero/assets").is_dir() {
         return;
     }

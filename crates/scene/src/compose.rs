@@ -6,8 +6,10 @@
 
 use std::path::{Path, PathBuf};
 
+use cerebra_assets::{ClassInfo, Install};
+
 use crate::SceneError;
-use crate::problem::{Flavor, ProblemClass, WORKSPACE_CATEGORIES};
+use crate::problem::{Flavor, ProblemClass};
 use crate::task::TaskSpec;
 use crate::xml::{Element, floats, fmt_floats};
 
@@ -21,27 +23,24 @@ pub struct AssetPaths {
 }
 
 impl AssetPaths {
-    /// Paths under a setup cache root (`$CEREBRA_HOME`).
-    pub fn under(home: &Path) -> AssetPaths {
+    /// The asset trees of an installation (the cache layout is [`Install`]'s).
+    pub fn of(install: &Install) -> AssetPaths {
         AssetPaths {
-            libero: home.join("libero").join("assets"),
-            robosuite: home.join("robosuite").join("assets"),
+            libero: install.libero_assets_dir(),
+            robosuite: install.robosuite_assets_dir(),
         }
     }
 
-    /// `$CEREBRA_HOME`, else `~/.cache/cerebra`.
-    pub fn discover() -> AssetPaths {
-        AssetPaths::under(&cache_home())
+    /// Paths under a setup cache root: [`AssetPaths::of`] the installation at `home`.
+    pub fn under(home: &Path) -> AssetPaths {
+        AssetPaths::of(&Install::at(home))
     }
-}
 
-/// The setup cache root: `$CEREBRA_HOME`, else `$HOME/.cache/cerebra`.
-pub fn cache_home() -> PathBuf {
-    if let Some(h) = std::env::var_os("CEREBRA_HOME") {
-        return PathBuf::from(h);
+    /// The installation [`Install::discover`] finds (`$CEREBRA_HOME`, else
+    /// `$XDG_CACHE_HOME/cerebra`, else `~/.cache/cerebra`).
+    pub fn discover() -> Result<AssetPaths, cerebra_assets::Error> {
+        Ok(AssetPaths::of(&Install::discover()?))
     }
-    let home = std::env::var_os("HOME").unwrap_or_else(|| "/root".into());
-    PathBuf::from(home).join(".cache").join("cerebra")
 }
 
 /// A site inside an object or fixture, as LIBERO's `SiteObject` records it.
@@ -332,35 +331,12 @@ fn v3(s: Option<&str>) -> [f64; 3] {
     ]
 }
 
-/// The XML file of a category, searched in LIBERO's four asset families.
+/// The XML file of a category: the class table's file rule (`cerebra-assets`), if it is installed.
+/// Workspaces have none (they are part of the arena).
 pub fn object_xml(assets: &AssetPaths, category: &str) -> Option<PathBuf> {
-    let file = if category == "rack" {
-        "simple_rack"
-    } else {
-        category
-    };
-    let cands = [
-        assets
-            .libero
-            .join("articulated_objects")
-            .join(format!("{file}.xml")),
-        assets
-            .libero
-            .join("stable_hope_objects")
-            .join(file)
-            .join(format!("{file}.xml")),
-        assets
-            .libero
-            .join("stable_scanned_objects")
-            .join(file)
-            .join(format!("{file}.xml")),
-        assets
-            .libero
-            .join("turbosquid_objects")
-            .join(file)
-            .join(format!("{file}.xml")),
-    ];
-    cands.into_iter().find(|p| p.is_file())
+    let info = ClassInfo::of(category).filter(|c| !c.is_workspace())?;
+    let path = assets.libero.join(info.file()?);
+    path.is_file().then_some(path)
 }
 
 /// robosuite `MujocoXMLObject` (obj_type "all", no duplicated collision geoms).
@@ -817,7 +793,7 @@ pub fn compose_as(
         all_assets.push(assets_);
     }
     for (name, cat) in &spec.fixtures {
-        if WORKSPACE_CATEGORIES.contains(&cat.as_str()) {
+        if ClassInfo::of(cat).is_some_and(|c| c.is_workspace()) {
             continue;
         }
         let (info, body, assets_) = load_object(assets, name, cat, false, flavor)?;

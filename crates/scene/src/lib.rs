@@ -20,11 +20,8 @@ pub mod xml;
 
 pub use compose::{
     AssetPaths, ObjectInfo, ROBOCEREBRA_BOTTOM_AT_ZERO, ROBOCEREBRA_TEXTURES, Scene, SiteInfo,
-    cache_home, compose, compose_as, object_xml,
+    compose, compose_as, object_xml,
 };
 pub use error::SceneError;
-pub use problem::{
-    CameraSpec, Flavor, ProblemClass, ROBOCEREBRA_PREFIXES, WORKSPACE_CATEGORIES,
-    containment_margins,
-};
+pub use problem::{CameraSpec, Flavor, ProblemClass, ROBOCEREBRA_PREFIXES, containment_margins};
 pub use task::{RegionSpec, TaskSpec};
