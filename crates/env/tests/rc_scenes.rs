@@ -197,7 +197,10 @@ fn compare(path: &Path, assets: &AssetPaths) -> Figures {
 
 #[test]
 fn robocerebra_scenes_match_the_fork() {
-    let home = cerebra_assets::Install::discover().expect("a cache root").root().to_path_buf();
+    let home = cerebra_assets::Install::discover()
+        .expect("a cache root")
+        .root()
+        .to_path_buf();
     if !home.join("libero/assets").is_dir() {
         eprintln!(
             "LIBERO assets missing under {}: run setup/setup.sh",
@@ -235,7 +238,10 @@ fn robocerebra_scenes_match_the_fork() {
 
 #[test]
 fn multi_region_targets_are_false_and_resume_forces_progress() {
-    let home = cerebra_assets::Install::discover().expect("a cache root").root().to_path_buf();
+    let home = cerebra_assets::Install::discover()
+        .expect("a cache root")
+        .root()
+        .to_path_buf();
     if !home.join("libero/assets").is_dir() {
         return;
     }

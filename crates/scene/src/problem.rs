@@ -392,7 +392,6 @@ impl ProblemClass {
     }
 }
 
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -6,7 +6,10 @@ use std::path::Path;
 use cerebra_scene::{AssetPaths, Flavor, Scene};
 
 fn scene(flavor: Flavor) -> Option<Scene> {
-    let home = cerebra_assets::Install::discover().expect("a cache root").root().to_path_buf();
+    let home = cerebra_assets::Install::discover()
+        .expect("a cache root")
+        .root()
+        .to_path_buf();
     if !home.join("libero/assets").is_dir() {
         eprintln!(
             "LIBERO assets missing under {}: run setup/setup.sh",

@@ -1394,68 +1394,27 @@ impl SkillRunner {
     }
 }
 
-/// Grasps straddling the rim of a round, wide object (a bowl, a mug), worked out in the
-/// object's own frame so that a tilted object (a bowl resting on a ramekin) is met where its
-/// rim really is: eight points round the rim, the one facing the robot first.
+/// Grasps straddling the rim of a round, wide object (a bowl, a mug): eight points round the
+/// rim at its top, the one facing the robot first, fingers closing radially across the wall.
 fn rim_grasps(sim: &Sim, o: &ObjectInfo, height: f64) -> Vec<Grasp> {
-    let Some(body) = cerebra_env::body_of(sim, &o.name) else {
+    let Some((_, half_long, half_short, centre)) = planar_shape(sim, o) else {
         return Vec::new();
     };
-    let (Some(origin), Some(rot)) = (sim.xpos(body), sim.xmat(body)) else {
-        return Vec::new();
-    };
-    let geoms = collision_geoms(sim, o);
-    let local = crate::geometry::frame_bounds(sim, &geoms, origin, &rot);
-    if local.is_empty() {
-        return Vec::new();
-    }
-    // The body axis closest to world up, and the two spanning the rim.
-    let up = (0..3)
-        .max_by(|&a, &b| {
-            column(&rot, a)[2]
-                .abs()
-                .total_cmp(&column(&rot, b)[2].abs())
-        })
-        .unwrap_or(2);
-    let sign = column(&rot, up)[2].signum();
-    let (e1, e2) = match up {
-        0 => (1, 2),
-        1 => (0, 2),
-        _ => (0, 1),
-    };
-    let c = local.center();
-    let h = local.half();
-    let radius = h[e1].min(h[e2]) - 0.005;
-    let depth = if height < 0.035 { 0.006 } else { 0.008 };
-    let top = if sign > 0.0 {
-        local.max[up] - depth
-    } else {
-        local.min[up] + depth
-    };
+    let b = world_bounds(sim, &collision_geoms(sim, o));
     let base = robot_base(sim);
-    let mut out: Vec<(f64, Grasp)> = (0..8)
+    let toward = unit([base[0] - centre[0], base[1] - centre[1], 0.0]);
+    let rim = half_short.min(half_long) - 0.005;
+    let z = b.max[2] - if height < 0.035 { 0.006 } else { 0.012 };
+    (0..8)
         .map(|k| {
-            let a = k as f64 * std::f64::consts::FRAC_PI_4;
-            let mut l = c;
-            l[e1] += radius * a.cos();
-            l[e2] += radius * a.sin();
-            l[up] = top;
-            let w = add(origin, crate::math::mat_vec(&rot, l));
-            let centre_w = add(origin, crate::math::mat_vec(&rot, c));
-            let r = unit([w[0] - centre_w[0], w[1] - centre_w[1], 0.0]);
-            let toward = unit([base[0] - centre_w[0], base[1] - centre_w[1], 0.0]);
-            (
-                -crate::math::dot(r, toward),
-                Grasp {
-                    point: w,
-                    yaw: yaw_of(r),
-                    tilt: false,
-                },
-            )
+            let r = crate::math::mat_vec(&rot_z(k as f64 * std::f64::consts::FRAC_PI_4), toward);
+            Grasp {
+                point: add([centre[0], centre[1], z], scale(r, rim)),
+                yaw: yaw_of(r),
+                tilt: false,
+            }
         })
-        .collect();
-    out.sort_by(|a, b| a.0.total_cmp(&b.0));
-    out.into_iter().map(|(_, g)| g).collect()
+        .collect()
 }
 
 /// Grasps on the narrow ends of an elongated object: slices across its long axis, from each
