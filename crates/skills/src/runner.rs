@@ -791,7 +791,13 @@ impl SkillRunner {
             (1.0, -1.0),
             (-1.0, 1.0),
         ] {
-            let local = [0.85 * h[0] * i, 0.85 * h[1] * j, 0.0];
+            // Containers (`place_in`) keep clear of their walls; surfaces can use their edges.
+            let f = if self.skill.action == ActionType::PlaceIn {
+                0.5
+            } else {
+                0.85
+            };
+            let local = [f * h[0] * i, f * h[1] * j, 0.0];
             let p = add(c, crate::math::mat_vec(&r, local));
             let d = clearance(p);
             if d > best.0 + 0.005 {
