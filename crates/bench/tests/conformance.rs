@@ -186,6 +186,56 @@ fn an_old_format_goal_json_imports_and_evaluates_with_the_released_resume_rule()
 }
 
 #[test]
+fn steps_without_goal_entries_or_recorded_skills_are_grounded_from_their_text() {
+    let base = starter("ideal_living_pack_basket");
+    let root = scratch("ground");
+    let dir = place_case(&base, &root, TaskType::Ideal);
+    // Old format again: steps 2..5 own no entry, and nothing else records their skill, so the
+    // import grounds the step text ("place the tomato sauce in the basket ...").
+    std::fs::write(
+        dir.join("goal.json"),
+        r#"{
+  "alphabet_soup_1": [["pick", "alphabet_soup_1"], ["in", "alphabet_soup_1", "basket_1_contain_region"]],
+  "tomato_sauce_1": [["pick", "tomato_sauce_1"], ["in", "tomato_sauce_1", "basket_1_contain_region"]],
+  "milk_1": [["pick", "milk_1"], ["in", "milk_1", "basket_1_contain_region"]]
+}
+"#,
+    )
+    .unwrap();
+    let _ = std::fs::remove_file(dir.join("task_description.json"));
+    let imp = case_folder::import(&dir, None).unwrap();
+    let got: Vec<String> = imp
+        .task
+        .spec
+        .steps
+        .iter()
+        .map(|s| s.skill.to_string())
+        .collect();
+    let want: Vec<String> = base
+        .spec
+        .steps
+        .iter()
+        .map(|s| s.skill.to_string())
+        .collect();
+    assert_eq!(got[2..], want[2..]);
+    // A step whose text grounds to nothing names the file, the step and why.
+    let text = std::fs::read_to_string(dir.join("task_description.txt")).unwrap();
+    let first = base.spec.steps[3].instruction.clone();
+    std::fs::write(
+        dir.join("task_description.txt"),
+        text.replace(&first, "juggle the teapot"),
+    )
+    .unwrap();
+    let err = case_folder::import(&dir, None).unwrap_err().to_string();
+    assert!(
+        err.contains("task_description.txt") && err.contains("step 4"),
+        "{err}"
+    );
+    assert!(err.contains("does not ground"), "{err}");
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+#[test]
 fn random_disturbance_costs_a_planner_that_does_not_replan_and_not_one_that_does() {
     let tasks: Vec<Task> = starter_tasks()
         .unwrap()

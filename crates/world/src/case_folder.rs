@@ -492,12 +492,16 @@ pub fn import(dir: &Path, task_type: Option<TaskType>) -> Result<Imported, TaskE
                     .and_then(|k| Skill::parse(k).ok())
             })
             .or_else(|| infer_skill(&goals, &info))
-            .ok_or_else(|| {
+            .map(Ok)
+            // No goal.json entry and no recorded skill: ground the step's own text.
+            .unwrap_or_else(|| crate::ground(text, &info))
+            .map_err(|e| {
                 TaskError::new(
                     &desc_path,
                     format!(
-                        "step {} ('{text}'): no goal or skill to infer a canonical skill from",
-                        s + 1
+                        "step {} ('{text}'): no goal or recorded skill, and the text does not ground: {}",
+                        s + 1,
+                        e.reason
                     ),
                 )
             })?;
