@@ -333,12 +333,25 @@ impl SkillRunner {
     }
 
     fn mv(&mut self, pos: [f64; 3], rot: Mat3, grip: f64, tol: f64, speed: f64) {
+        self.mv_within(pos, rot, grip, tol, speed, 150);
+    }
+
+    /// Like [`SkillRunner::mv`], giving up after `budget` control steps.
+    fn mv_within(
+        &mut self,
+        pos: [f64; 3],
+        rot: Mat3,
+        grip: f64,
+        tol: f64,
+        speed: f64,
+        budget: usize,
+    ) {
         let pos = [pos[0], pos[1], pos[2].min(CEILING)];
         self.ops.push_back(Op::Move {
             target: Target { pos, rot, grip },
             tol,
             speed,
-            budget: 150,
+            budget,
             best: (f64::INFINITY, 0),
         });
     }
@@ -358,6 +371,14 @@ impl SkillRunner {
             at: None,
             last: f64::INFINITY,
         });
+    }
+
+    /// Opens the hand, rises by `rise` and checks the result.
+    fn let_go(&mut self, sim: &Sim, rise: f64) {
+        let (p, rot) = self.gripper.pose(sim);
+        self.hold(OPEN, 6);
+        self.mv(add(p, [0.0, 0.0, rise]), rot, OPEN, 0.02, 0.6);
+        self.then(Stage::Verify);
     }
 
     fn then(&mut self, stage: Stage) {
@@ -986,17 +1007,7 @@ impl SkillRunner {
                     self.mv(front, rot, CLOSE, 0.005, 0.5);
                     let q = joint_q(sim, j).unwrap_or(0.0);
                     let push = add(front, scale(pull, q - 0.09));
-                    self.ops.push_back(Op::Move {
-                        target: Target {
-                            pos: push,
-                            rot,
-                            grip: CLOSE,
-                        },
-                        tol: 0.005,
-                        speed: 0.5,
-                        budget: 120,
-                        best: (f64::INFINITY, 0),
-                    });
+                    self.mv_within(push, rot, CLOSE, 0.005, 0.5, 120);
                     self.then(Stage::Pulled);
                 }
             }
@@ -1035,17 +1046,7 @@ impl SkillRunner {
                 let (p, _) = self.gripper.pose(sim);
                 let q = joint_q(sim, j).unwrap_or(0.0);
                 let to = add(p, scale(pull, (0.16 + q).max(0.02) + 0.01));
-                self.ops.push_back(Op::Move {
-                    target: Target {
-                        pos: to,
-                        rot,
-                        grip: CLOSE,
-                    },
-                    tol: 0.005,
-                    speed: 0.4,
-                    budget: 120,
-                    best: (f64::INFINITY, 0),
-                });
+                self.mv_within(to, rot, CLOSE, 0.005, 0.4, 120);
                 self.then(Stage::Pulled);
             }
             Stage::Pulled => {
@@ -1204,17 +1205,7 @@ impl SkillRunner {
                     let base = add([h[0], h[1], z], scale(t, -0.01));
                     for k in 1..=n {
                         let w = about(base, dq * k as f64 / n as f64);
-                        self.ops.push_back(Op::Move {
-                            target: Target {
-                                pos: w,
-                                rot,
-                                grip: CLOSE,
-                            },
-                            tol: 0.01,
-                            speed: 0.5,
-                            budget: 40,
-                            best: (f64::INFINITY, 0),
-                        });
+                        self.mv_within(w, rot, CLOSE, 0.01, 0.5, 40);
                     }
                     self.then(Stage::Pulled);
                 }
@@ -1234,26 +1225,18 @@ impl SkillRunner {
                 let n = (dq.abs() / 0.12).ceil().max(1.0) as usize;
                 for k in 1..=n {
                     let a = dq * k as f64 / n as f64;
-                    self.ops.push_back(Op::Move {
-                        target: Target {
-                            pos: about(p, a),
-                            rot: mat_mul(&rot_z(a * axis[2].signum()), &rot),
-                            grip: CLOSE,
-                        },
-                        tol: 0.01,
-                        speed: 0.4,
-                        budget: 40,
-                        best: (f64::INFINITY, 0),
-                    });
+                    self.mv_within(
+                        about(p, a),
+                        mat_mul(&rot_z(a * axis[2].signum()), &rot),
+                        CLOSE,
+                        0.01,
+                        0.4,
+                        40,
+                    );
                 }
                 self.then(Stage::Pulled);
             }
-            Stage::Pulled => {
-                let (p, rot) = self.gripper.pose(sim);
-                self.hold(OPEN, 6);
-                self.mv(add(p, [0.0, 0.0, 0.10]), rot, OPEN, 0.02, 0.6);
-                self.then(Stage::Verify);
-            }
+            Stage::Pulled => self.let_go(sim, 0.10),
             _ => {
                 if done(q) {
                     return Ok(Some(Command::Done));
@@ -1343,27 +1326,12 @@ impl SkillRunner {
                 let n = (turn_z.abs() / 0.3).ceil().max(1.0) as usize;
                 for k in 1..=n {
                     let r = mat_mul(&rot_z(turn_z * k as f64 / n as f64), &rot);
-                    self.ops.push_back(Op::Move {
-                        target: Target {
-                            pos: p,
-                            rot: r,
-                            grip: CLOSE,
-                        },
-                        tol: 0.01,
-                        speed: 0.3,
-                        budget: 40,
-                        best: (f64::INFINITY, 0),
-                    });
+                    self.mv_within(p, r, CLOSE, 0.01, 0.3, 40);
                 }
                 let _ = target;
                 self.then(Stage::Pulled);
             }
-            Stage::Pulled => {
-                let (p, rot) = self.gripper.pose(sim);
-                self.hold(OPEN, 6);
-                self.mv(add(p, [0.0, 0.0, 0.08]), rot, OPEN, 0.02, 0.6);
-                self.then(Stage::Verify);
-            }
+            Stage::Pulled => self.let_go(sim, 0.08),
             _ => {
                 if let Ok(Some(c)) = self.verify(task, sim) {
                     return Ok(Some(c));
