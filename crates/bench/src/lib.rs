@@ -19,6 +19,7 @@ pub mod journal;
 pub mod metrics;
 pub mod progress;
 pub mod report;
+pub mod rollout;
 pub mod run;
 pub mod skills_bench;
 pub mod speed;

@@ -93,7 +93,13 @@ impl Labels {
             Some(p) => format!("{}, planner {planner}", p.baseline()),
             None => String::new(),
         };
-        let backend = config["backend"].as_str().unwrap_or("").to_string();
+        let backend = match config["policy"].as_str() {
+            Some(p) => format!(
+                "{} (System 1: {p})",
+                config["backend"].as_str().unwrap_or("")
+            ),
+            None => config["backend"].as_str().unwrap_or("").to_string(),
+        };
         let trials = match config["trials"].as_u64() {
             Some(10) => "10 per task (the paper's setting)".to_string(),
             Some(5) => "5 per task (the released evaluator's default)".to_string(),
@@ -104,7 +110,9 @@ impl Labels {
             "proxy: questions from the predicate log, answered from the planner's own history"
                 .into()
         } else {
-            "questions over the recorded frames".into()
+            "proxy: questions from the predicate log read from the simulator, answered from the \
+             planner's own history"
+                .into()
         };
         Labels {
             baseline,
@@ -208,7 +216,7 @@ impl Results {
 
     /// A markdown report: the per-type table and the memory table.
     pub fn markdown(&self) -> String {
-        let acc_c = if self.labels.backend == "symbolic" {
+        let acc_c = if self.labels.acc_c.starts_with("proxy") {
             "Acc_C (proxy)"
         } else {
             "Acc_C"
@@ -283,7 +291,7 @@ impl Results {
         let mut s = format!(
             "% {}\n\\begin{{tabular}}{{lrrrrrrr}}\n\\toprule\nTask type & SR & 95\\% CI & Success & Acc$_P$ & Len & $\\eta$ & Acc$_C${} \\\\\n\\midrule\n",
             self.labels.line(),
-            if self.labels.backend == "symbolic" {
+            if self.labels.acc_c.starts_with("proxy") {
                 " (proxy)"
             } else {
                 ""

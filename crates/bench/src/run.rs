@@ -6,8 +6,8 @@
 
 use std::collections::{BTreeMap, HashMap};
 use std::panic::AssertUnwindSafe;
-use std::path::Path;
-use std::sync::Mutex;
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use cerebra_planners::llm::{LlmConfig, LlmPlanner, fnv128_hex};
@@ -18,7 +18,11 @@ use cerebra_world::{Task, TaskType, WorldState};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
-use crate::episode::{EpisodeConfig, EpisodeKey, EpisodeRecord, gt_steps, run_episode};
+use crate::backend::{PhysicalAnchors, PhysicalBackend, PhysicalOptions, anchors_for};
+use crate::episode::{
+    EpisodeConfig, EpisodeKey, EpisodeRecord, Switching, gt_steps, run_episode, run_episode_on,
+};
+use crate::rollout::Rollout;
 use crate::journal::{self, Journal, JournalError};
 
 /// Which planner to run.
@@ -98,7 +102,7 @@ impl TaskRef {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RunConfig {
-    /// `symbolic`.
+    /// `symbolic` or `physical`.
     pub backend: String,
     /// The planner.
     pub planner: PlannerChoice,
@@ -112,6 +116,10 @@ pub struct RunConfig {
     pub tasks: Vec<TaskRef>,
     /// The harness version.
     pub version: String,
+    /// System 1 on the physical backend (`scripted`); absent on the symbolic backend, whose
+    /// executor is the skill operator.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub policy: Option<String>,
 }
 
 impl RunConfig {
@@ -232,6 +240,62 @@ pub struct ExecOptions<'a> {
     /// Tasks that could not be loaded, by id, with the error: their episodes are recorded as failed
     /// with that reason.
     pub load_errors: BTreeMap<String, String>,
+    /// Settings of the physical backend (required when the configuration's backend is
+    /// `physical`).
+    pub physical: Option<PhysicalRun>,
+}
+
+/// Settings of a run on the physical backend.
+#[derive(Debug, Clone, Default)]
+pub struct PhysicalRun {
+    /// The cache root (assets; recorded anchors under `anchors/physical/`).
+    pub home: PathBuf,
+    /// Each task's anchor states ([`prepare_anchors`]), by task id.
+    pub anchors: BTreeMap<String, Arc<PhysicalAnchors>>,
+    /// Write each episode's rollout record under `<dir>/<task>/trial<k>-seed<s>.jsonl`.
+    pub rollouts: Option<PathBuf>,
+    /// Also write an mp4 per episode beside its JSONL (needs `rollouts`).
+    pub video: bool,
+}
+
+/// The anchor states of every task for the physical backend ([`anchors_for`]: demonstration
+/// states, or the cached scripted GT run, recorded where missing), computed on `threads` workers.
+/// A task whose scene cannot be composed gets an empty set naming the error.
+pub fn prepare_anchors(
+    tasks: &[Task],
+    home: &Path,
+    threads: usize,
+) -> BTreeMap<String, Arc<PhysicalAnchors>> {
+    let next = AtomicUsize::new(0);
+    let out: Mutex<BTreeMap<String, Arc<PhysicalAnchors>>> = Mutex::new(BTreeMap::new());
+    let threads = threads.max(1).min(tasks.len().max(1));
+    std::thread::scope(|s| {
+        for _ in 0..threads {
+            s.spawn(|| {
+                loop {
+                    let i = next.fetch_add(1, Ordering::SeqCst);
+                    let Some(t) = tasks.get(i) else { break };
+                    let a = std::panic::catch_unwind(AssertUnwindSafe(|| anchors_for(t, home)))
+                        .unwrap_or_else(|_| {
+                            Err(crate::backend::BackendError {
+                                backend: "physical",
+                                message: "internal error: recording anchors panicked".into(),
+                            })
+                        })
+                        .unwrap_or_else(|e| PhysicalAnchors {
+                            seed: crate::backend::ANCHOR_SEED,
+                            states: Vec::new(),
+                            source: "nothing".into(),
+                            stopped: Some(e.to_string()),
+                        });
+                    if let Ok(mut m) = out.lock() {
+                        m.insert(t.spec.id.clone(), Arc::new(a));
+                    }
+                }
+            });
+        }
+    });
+    out.into_inner().unwrap_or_default()
 }
 
 /// Runs the jobs not yet in `done`, in parallel, appending each finished episode to the journal.
@@ -270,6 +334,9 @@ pub fn execute(
     std::thread::scope(|s| {
         for _ in 0..threads {
             s.spawn(|| {
+                // The physical backend of the last task this worker ran (scenes are composed
+                // once per task and worker; renderers live on their thread).
+                let mut cache: Option<PhysicalBackend> = None;
                 loop {
                     if opts.stop.is_some_and(|f| f.load(Ordering::SeqCst)) {
                         break;
@@ -284,6 +351,13 @@ pub fn execute(
                     let Some(key) = pending.get(i) else { break };
                     let r = match opts.load_errors.get(&key.task) {
                         Some(e) => EpisodeRecord::input_error((*key).clone(), None, e.clone()),
+                        None if cfg.backend == "physical" => run_one_physical(
+                            &by_id,
+                            cfg,
+                            (*key).clone(),
+                            &mut cache,
+                            opts.physical.as_ref(),
+                        ),
                         None => run_one(&by_id, &anchors, cfg, (*key).clone()),
                     };
                     if let Some(j) = journal
@@ -359,6 +433,88 @@ fn run_one(
             "internal error: the episode panicked".into(),
         )
     })
+}
+
+fn run_one_physical<'t>(
+    by_id: &HashMap<&str, &'t Task>,
+    cfg: &RunConfig,
+    key: EpisodeKey,
+    cache: &mut Option<PhysicalBackend<'t>>,
+    run: Option<&PhysicalRun>,
+) -> EpisodeRecord {
+    let Some(task) = by_id.get(key.task.as_str()).copied() else {
+        let why = format!("task '{}' is not loaded", key.task);
+        return EpisodeRecord::input_error(key, None, why);
+    };
+    let Some(run) = run else {
+        return EpisodeRecord::input_error(
+            key,
+            Some(task),
+            "the physical backend was not configured".into(),
+        );
+    };
+    let Some(anchors) = run.anchors.get(&task.spec.id).cloned() else {
+        let why = format!("task '{}': no anchor states were prepared", task.spec.id);
+        return EpisodeRecord::input_error(key, Some(task), why);
+    };
+    if cache.as_ref().is_none_or(|b| !b.is_for(task)) {
+        *cache = None;
+        let scene = match crate::backend::compose(task, &run.home) {
+            Ok(s) => s,
+            Err(e) => return EpisodeRecord::input_error(key, Some(task), e.to_string()),
+        };
+        *cache = Some(PhysicalBackend::new(
+            task,
+            scene,
+            anchors,
+            PhysicalBackend::scripted(task),
+            PhysicalOptions {
+                start_at_anchor: cfg.episode.switching == Switching::Anchor,
+                ..PhysicalOptions::default()
+            },
+        ));
+    }
+    let Some(backend) = cache.as_mut() else {
+        return EpisodeRecord::input_error(key, Some(task), "no backend".into());
+    };
+    let mut planner = match cfg.planner.make(task, key.seed) {
+        Ok(p) => p,
+        Err(e) => return EpisodeRecord::input_error(key, Some(task), format!("planner: {e}")),
+    };
+    if let Some(dir) = &run.rollouts {
+        let stem = format!("trial{}-seed{}", key.trial, key.seed);
+        match Rollout::create(
+            &dir.join(&task.spec.id),
+            &stem,
+            task,
+            key.trial,
+            key.seed,
+            run.video,
+        ) {
+            Ok(r) => backend.set_rollout(Some(r)),
+            Err(e) => eprintln!("warning: rollout record: {e}"),
+        }
+    }
+    let k2 = key.clone();
+    let rec = std::panic::catch_unwind(AssertUnwindSafe(|| {
+        run_episode_on(backend, task, planner.as_mut(), &cfg.episode, k2)
+    }));
+    match rec {
+        Ok(r) => {
+            if let Err(e) = backend.finish_rollout() {
+                eprintln!("warning: rollout record: {e}");
+            }
+            r
+        }
+        Err(_) => {
+            *cache = None;
+            EpisodeRecord::input_error(
+                key,
+                Some(task),
+                "internal error: the episode panicked".into(),
+            )
+        }
+    }
 }
 
 /// Merged shards.

@@ -92,6 +92,7 @@ pub fn bench_symbolic(tasks: &[Task], seconds: f64) -> SpeedReport {
         seed: 0,
         tasks: tasks.iter().map(TaskRef::of).collect(),
         version: env!("CARGO_PKG_VERSION").into(),
+        policy: None,
     };
     let jobs = rc.jobs();
     let start = Instant::now();

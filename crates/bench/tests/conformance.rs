@@ -61,6 +61,7 @@ fn run(
         seed: 7,
         tasks: tasks.iter().map(TaskRef::of).collect(),
         version: "test".into(),
+        policy: None,
     };
     execute(
         tasks,

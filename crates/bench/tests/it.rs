@@ -34,6 +34,7 @@ fn config(
         seed: 7,
         tasks: tasks.iter().map(TaskRef::of).collect(),
         version: "test".into(),
+        policy: None,
     }
 }
 

@@ -55,6 +55,13 @@ impl Task {
         Ok(Task { scene, model })
     }
 
+    /// Composes and compiles BDDL text; `name` (a file or task name) is used in error messages.
+    pub fn from_bddl_text(text: &str, name: &str, assets: &AssetPaths) -> Result<Task, EnvError> {
+        let scene = Scene::from_bddl_text(text, name, assets)?;
+        let model = Model::from_xml_str(&scene.mjcf_text())?;
+        Ok(Task { scene, model })
+    }
+
     /// LIBERO's benchmark flow up to the state: `seed(seed)`, `reset()` (fixture poses from the
     /// NumPy stream), then, if given, `set_init_state(row)`; otherwise the sampled object poses.
     pub fn reset(&self, seed: u32, init_row: Option<&[f64]>) -> Result<Sim, EnvError> {

@@ -256,6 +256,17 @@ impl Env {
         self.sim.as_ref()
     }
 
+    /// The simulation, for direct writes (rendering extra frames, scene changes); the caller keeps
+    /// the state consistent (call `forward` after writing positions).
+    pub fn sim_mut(&mut self) -> Option<&mut Sim> {
+        self.sim.as_mut()
+    }
+
+    /// The seed of the last reset (its fixture poses), if any.
+    pub fn reset_seed(&self) -> Option<u32> {
+        self.last_draws.as_ref().map(|(s, _)| *s)
+    }
+
     fn observe(&mut self) -> Result<Observation, EnvError> {
         let sim = self.sim.as_mut().ok_or(EnvError::NotReset)?;
         observe(&self.task, &self.config, &mut self.renderers, sim)

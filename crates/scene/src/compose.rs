@@ -102,6 +102,12 @@ impl Scene {
         compose(spec, assets)
     }
 
+    /// Composes the scene of BDDL text; `name` (a file or task name) is used in error messages.
+    pub fn from_bddl_text(text: &str, name: &str, assets: &AssetPaths) -> Result<Scene, SceneError> {
+        let spec = TaskSpec::parse(text, name)?;
+        compose(spec, assets)
+    }
+
     /// The MJCF text.
     pub fn mjcf_text(&self) -> String {
         self.mjcf.to_xml()

@@ -20,8 +20,13 @@
 //! step, and the monitor runs exactly once per tick, as the released evaluator checks once per
 //! env step.
 
+mod physical;
 mod symbolic;
 
+pub use physical::{
+    ANCHOR_SEED, MOVE_DY, PhysicalAnchors, PhysicalBackend, PhysicalOptions, PhysicalState,
+    RECORD_BUDGET, SETTLE_STEPS, anchor_key, anchors_for, compose, record_anchors,
+};
 pub use symbolic::SymbolicBackend;
 
 use cerebra_world::{Facts, SceneEvent, Skill, View};

@@ -307,7 +307,7 @@ impl Run<'_> {
                     ),
                     FailureKind::System1 => (
                         Culprit::Executor,
-                        format!("tick {}: System 1 failed {skill}", self.tick),
+                        format!("tick {}: System 1 failed {skill}: {}", self.tick, f.reason),
                     ),
                     FailureKind::Disturbed => (
                         Culprit::Disturbance,

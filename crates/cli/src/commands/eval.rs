@@ -1,4 +1,4 @@
-//! `cerebra eval`: evaluate a System 2 planner on the symbolic backend.
+//! `cerebra eval`: evaluate a System 2 planner on the symbolic or the physical backend.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -7,7 +7,9 @@ use cerebra_bench::episode::{EpisodeConfig, ObservationMode, Protocol, Switching
 use cerebra_bench::journal::Journal;
 use cerebra_bench::progress::Bar;
 use cerebra_bench::report::Results;
-use cerebra_bench::run::{ExecOptions, PlannerChoice, RunConfig, Shard, TaskRef, execute};
+use cerebra_bench::run::{
+    ExecOptions, PhysicalRun, PlannerChoice, RunConfig, Shard, TaskRef, execute,
+};
 use cerebra_planners::llm::{LlmConfig, Secret};
 use cerebra_world::{AnchorSource, Task, TaskType};
 
@@ -35,6 +37,8 @@ pub enum PlannerArg {
 pub enum BackendArg {
     /// The discrete symbolic world.
     Symbolic,
+    /// MuJoCo with LIBERO's scenes; System 1 is the scripted controller.
+    Physical,
 }
 
 /// Protocols.
@@ -122,16 +126,26 @@ pub struct Args {
     /// Step switching.
     #[arg(long, value_enum, default_value = "anchor")]
     pub switching: SwitchingArg,
-    /// What the planner observes (recorded in every result). Default: symbolic, the only view the
-    /// symbolic backend has; `images` needs a rendering backend.
-    #[arg(long, value_enum, default_value = "symbolic")]
-    pub observation: ObservationArg,
+    /// What the planner observes (recorded in every result). Default: symbolic on the symbolic
+    /// backend (its only view), images-symbolic on the physical backend (rendered agentview frames
+    /// at every planner query, plus the facts read from the simulator).
+    #[arg(long, value_enum)]
+    pub observation: Option<ObservationArg>,
     /// Where the leave-the-table-then-return rule applies (default: as released).
     #[arg(long, value_enum, default_value = "released")]
     pub table_rule: TableRuleArg,
-    /// Ticks (subgoals) per segment.
-    #[arg(long, default_value_t = 6)]
-    pub segment_ticks: usize,
+    /// Ticks per segment. Default: 6 subgoals on the symbolic backend, 150 control steps on the
+    /// physical backend (the released evaluator's `switch_steps`).
+    #[arg(long)]
+    pub segment_ticks: Option<usize>,
+    /// Physical backend: write a per-step JSONL rollout record of every episode under
+    /// `DIR/<task>/` (default: `<report>/rollouts` when `--report` is given).
+    #[arg(long)]
+    pub rollouts: Option<PathBuf>,
+    /// Physical backend: also write an mp4 per episode beside its rollout record, with the active
+    /// subgoal written on the frame.
+    #[arg(long)]
+    pub video: bool,
     /// Probability that System 1 fails a valid subgoal.
     #[arg(long, default_value_t = 0.0)]
     pub executor_failure: f64,
@@ -266,18 +280,23 @@ pub fn load_tasks(dirs: &[PathBuf], types: &[String]) -> anyhow::Result<(Vec<Tas
 
 /// Runs `cerebra eval`.
 pub fn run(global: &Global, a: Args) -> anyhow::Result<Status> {
-    let BackendArg::Symbolic = a.backend;
+    let physical = a.backend == BackendArg::Physical;
     let observation = if a.blind {
         ObservationMode::Blind
     } else {
         match a.observation {
-            ObservationArg::Images => ObservationMode::Images,
-            ObservationArg::ImagesSymbolic => ObservationMode::ImagesSymbolic,
-            ObservationArg::Symbolic => ObservationMode::Symbolic,
-            ObservationArg::Blind => ObservationMode::Blind,
+            Some(ObservationArg::Images) => ObservationMode::Images,
+            Some(ObservationArg::ImagesSymbolic) => ObservationMode::ImagesSymbolic,
+            Some(ObservationArg::Symbolic) => ObservationMode::Symbolic,
+            Some(ObservationArg::Blind) => ObservationMode::Blind,
+            None if physical => ObservationMode::ImagesSymbolic,
+            None => ObservationMode::Symbolic,
         }
     };
-    if observation.images() {
+    if (a.video || a.rollouts.is_some()) && !physical {
+        anyhow::bail!("--rollouts and --video record physical episodes; add --backend physical");
+    }
+    if observation.images() && !physical {
         anyhow::bail!(
             "--observation {}: the symbolic backend renders no camera images; use --observation \
              symbolic or blind",
@@ -292,7 +311,7 @@ pub fn run(global: &Global, a: Args) -> anyhow::Result<Status> {
         .iter()
         .filter(|t| matches!(t.anchor_source(), AnchorSource::Demo { .. }))
         .count();
-    if with_demo > 0 {
+    if with_demo > 0 && !physical {
         eprintln!(
             "note: {with_demo} of {} task(s) carry demo.hdf5 anchor states; the symbolic backend \
              uses its own anchors, replayed from the canonical plan",
@@ -327,7 +346,8 @@ pub fn run(global: &Global, a: Args) -> anyhow::Result<Status> {
         });
     }
     let cfg = RunConfig {
-        backend: "symbolic".into(),
+        backend: if physical { "physical" } else { "symbolic" }.into(),
+        policy: physical.then(|| "scripted".to_string()),
         planner,
         episode: EpisodeConfig {
             protocol: match a.protocol {
@@ -345,7 +365,10 @@ pub fn run(global: &Global, a: Args) -> anyhow::Result<Status> {
                 SwitchingArg::Anchor => Switching::Anchor,
                 SwitchingArg::Free => Switching::Free,
             },
-            segment_ticks: a.segment_ticks.max(1),
+            segment_ticks: a
+                .segment_ticks
+                .unwrap_or(if physical { 150 } else { 6 })
+                .max(1),
             executor_failure: a.executor_failure.clamp(0.0, 1.0),
             ..EpisodeConfig::default()
         },
@@ -394,9 +417,51 @@ pub fn run(global: &Global, a: Args) -> anyhow::Result<Status> {
             jobs.len()
         );
     }
+    let threads = if a.threads == 0 {
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    } else {
+        a.threads
+    };
+    let physical_run = if physical {
+        let home = cerebra_assets::Install::discover()?.root().to_path_buf();
+        let t0 = std::time::Instant::now();
+        let anchors = cerebra_bench::run::prepare_anchors(&tasks, &home, threads);
+        for t in &tasks {
+            if let Some(an) = anchors.get(&t.spec.id) {
+                eprintln!(
+                    "anchors: {}: {} of {} steps from {}{}",
+                    t.spec.id,
+                    an.states.len(),
+                    t.spec.steps.len(),
+                    an.source,
+                    an.stopped
+                        .as_ref()
+                        .map(|w| format!(" ({w})"))
+                        .unwrap_or_default()
+                );
+            }
+        }
+        eprintln!("anchors ready in {:.1} s", t0.elapsed().as_secs_f64());
+        Some(PhysicalRun {
+            home,
+            anchors,
+            rollouts: a
+                .rollouts
+                .clone()
+                .or_else(|| a.results.report.as_ref().map(|r| r.join("rollouts"))),
+            video: a.video,
+        })
+    } else {
+        None
+    };
+    if a.video && physical_run.as_ref().is_some_and(|p| p.rollouts.is_none()) {
+        anyhow::bail!("--video needs --rollouts DIR or --report DIR");
+    }
     let bar = Bar::new(global.no_progress || a.results.output_format == OutputFormat::Json);
+    let t0 = std::time::Instant::now();
     let opts = ExecOptions {
-        threads: a.threads,
+        physical: physical_run,
+        threads,
         load_errors: errors
             .iter()
             .map(|(k, (_, e))| (k.clone(), e.clone()))
@@ -404,6 +469,11 @@ pub fn run(global: &Global, a: Args) -> anyhow::Result<Status> {
         ..ExecOptions::default()
     };
     let records = execute(&tasks, &cfg, &jobs, &done, journal.as_ref(), &bar, &opts)?;
+    eprintln!(
+        "episodes: {} in {:.1} s on {threads} worker(s)",
+        records.len(),
+        t0.elapsed().as_secs_f64()
+    );
     let results = Results::new(cfg.to_json(), &records, all_jobs.len() - records.len());
     a.results.emit(&results, &cfg.planner.label())?;
     Ok(Status::Success)
