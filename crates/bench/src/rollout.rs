@@ -34,6 +34,9 @@ pub const FRAME_EVERY: usize = 10;
 /// Frames per second of the written video.
 pub const VIDEO_FPS: u32 = 10;
 
+/// Video frames: `(width, height, RGB top row first)`.
+type Frames = Vec<(usize, usize, Vec<u8>)>;
+
 /// The rollout record of one episode being written.
 #[derive(Debug)]
 pub struct Rollout {
@@ -42,7 +45,7 @@ pub struct Rollout {
     tracked: Vec<Predicate>,
     names: Vec<String>,
     last: Option<Vec<bool>>,
-    video: Option<(PathBuf, Vec<(usize, usize, Vec<u8>)>)>,
+    video: Option<(PathBuf, Frames)>,
     error: Option<String>,
     t: usize,
 }
@@ -313,7 +316,12 @@ mod tests {
     fn captions_draw_inside_the_frame() {
         let (w, h) = (64, 32);
         let mut rgb = vec![200u8; w * h * 3];
-        caption(&mut rgb, w, h, "pick(akita_black_bowl_1) and a long tail of text");
+        caption(
+            &mut rgb,
+            w,
+            h,
+            "pick(akita_black_bowl_1) and a long tail of text",
+        );
         assert!(rgb.contains(&255));
         // Below the band the frame is untouched.
         assert!(rgb[(31 * w) * 3..].iter().all(|&c| c == 200));

@@ -7,8 +7,8 @@
 use std::collections::{BTreeMap, HashMap};
 use std::panic::AssertUnwindSafe;
 use std::path::{Path, PathBuf};
-use std::sync::{Arc, Mutex};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex};
 
 use cerebra_planners::llm::{LlmConfig, LlmPlanner, fnv128_hex};
 use cerebra_planners::{
@@ -22,8 +22,8 @@ use crate::backend::{PhysicalAnchors, PhysicalBackend, PhysicalOptions, anchors_
 use crate::episode::{
     EpisodeConfig, EpisodeKey, EpisodeRecord, Switching, gt_steps, run_episode, run_episode_on,
 };
-use crate::rollout::Rollout;
 use crate::journal::{self, Journal, JournalError};
+use crate::rollout::Rollout;
 
 /// Which planner to run.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -280,6 +280,7 @@ pub fn prepare_anchors(
                             Err(crate::backend::BackendError {
                                 backend: "physical",
                                 message: "internal error: recording anchors panicked".into(),
+                                system1: false,
                             })
                         })
                         .unwrap_or_else(|e| PhysicalAnchors {
@@ -287,6 +288,7 @@ pub fn prepare_anchors(
                             states: Vec::new(),
                             source: "nothing".into(),
                             stopped: Some(e.to_string()),
+                            stopped_by_system1: false,
                         });
                     if let Ok(mut m) = out.lock() {
                         m.insert(t.spec.id.clone(), Arc::new(a));

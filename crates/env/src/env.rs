@@ -286,6 +286,25 @@ impl Task {
     }
 }
 
+impl Task {
+    /// Like [`Task::evaluate_goal`], with atoms that cannot be evaluated (a predicate the
+    /// physical predicates lack, such as `in` between two objects) counted as false.
+    pub fn evaluate_goal_lenient(&self, sim: &Sim) -> GoalValue {
+        let mut atoms = Vec::new();
+        let mut success = true;
+        for atom in &self.scene.spec.goal {
+            let value = crate::predicates::eval_atom(&self.scene, sim, atom).unwrap_or(false);
+            success = success && value;
+            atoms.push(AtomValue {
+                pred: atom.first().cloned().unwrap_or_default(),
+                args: atom.get(1..).unwrap_or_default().to_vec(),
+                value,
+            });
+        }
+        GoalValue { atoms, success }
+    }
+}
+
 /// LIBERO's visual state changes, as render markers: the red burner disk of every stove that
 /// is on (LIBERO toggles the burner site's alpha each step; the composed model keeps it hidden).
 pub fn visual_markers(task: &Task, sim: &Sim) -> Vec<cerebra_sim::Marker> {

@@ -213,8 +213,10 @@ impl Env {
             ObsTiming::EndOfStep => ctl.step(sim, &action),
         }
         self.steps += 1;
-        // LIBERO checks success on the data as the last mj_step leaves it.
-        let info = self.task.evaluate_goal(sim)?;
+        // LIBERO checks success on the data as the last mj_step leaves it. An atom the predicates
+        // cannot evaluate counts as false here (so the episode can still run); `evaluate_goal`
+        // reports it.
+        let info = self.task.evaluate_goal_lenient(sim);
         let obs = match sampled {
             Some(obs) => obs?,
             None => {

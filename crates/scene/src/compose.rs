@@ -103,7 +103,11 @@ impl Scene {
     }
 
     /// Composes the scene of BDDL text; `name` (a file or task name) is used in error messages.
-    pub fn from_bddl_text(text: &str, name: &str, assets: &AssetPaths) -> Result<Scene, SceneError> {
+    pub fn from_bddl_text(
+        text: &str,
+        name: &str,
+        assets: &AssetPaths,
+    ) -> Result<Scene, SceneError> {
         let spec = TaskSpec::parse(text, name)?;
         compose(spec, assets)
     }

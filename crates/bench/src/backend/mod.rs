@@ -116,6 +116,9 @@ pub struct BackendError {
     pub backend: &'static str,
     /// What went wrong, naming the step, object or file.
     pub message: String,
+    /// The error is System 1's doing (an anchor state is missing because the scripted GT run
+    /// that records anchors failed the step), not the task input's.
+    pub system1: bool,
 }
 
 /// What the engine may do with the world inside a tick and between subgoals.

@@ -73,6 +73,9 @@ pub struct PhysicalAnchors {
     pub source: String,
     /// Why the GT run stopped before the last step (`None` when every step has an anchor).
     pub stopped: Option<String>,
+    /// It stopped because System 1 did not complete a step (not because the scene failed).
+    #[serde(default)]
+    pub stopped_by_system1: bool,
 }
 
 /// Settings of a physical backend.
@@ -97,6 +100,7 @@ fn err(message: String) -> BackendError {
     BackendError {
         backend: "physical",
         message,
+        system1: false,
     }
 }
 
@@ -106,12 +110,8 @@ fn err(message: String) -> BackendError {
 /// [`BackendError`] naming the task's BDDL file.
 pub fn compose(task: &Task, home: &Path) -> Result<cerebra_env::Task, BackendError> {
     let name = task.dir.join(&task.spec.scene).display().to_string();
-    cerebra_env::Task::from_bddl_text(
-        &task.bddl,
-        &name,
-        &cerebra_scene::AssetPaths::under(home),
-    )
-    .map_err(|e| err(format!("{name}: {e}")))
+    cerebra_env::Task::from_bddl_text(&task.bddl, &name, &cerebra_scene::AssetPaths::under(home))
+        .map_err(|e| err(format!("{name}: {e}")))
 }
 
 fn env_config() -> EnvConfig {
@@ -173,11 +173,12 @@ impl<'a> PhysicalBackend<'a> {
         opts: PhysicalOptions,
     ) -> Self {
         let class = scene.scene.class;
-        let mut pick_regions: Vec<String> = cerebra_assets::robocerebra::COMMON_CHECK_INSIDE_REGIONS
-            .iter()
-            .map(|(c, s)| format!("{c}_1_{s}"))
-            .filter(|r| task.info.regions.contains_key(r))
-            .collect();
+        let mut pick_regions: Vec<String> =
+            cerebra_assets::robocerebra::COMMON_CHECK_INSIDE_REGIONS
+                .iter()
+                .map(|(c, s)| format!("{c}_1_{s}"))
+                .filter(|r| task.info.regions.contains_key(r))
+                .collect();
         if let Some(t) = &task.info.table_region {
             pick_regions.push(t.clone());
         }
@@ -361,8 +362,7 @@ impl<'a> PhysicalBackend<'a> {
     fn hidden(&self, obj: &str) -> bool {
         self.task.info.regions.iter().any(|(r, info)| {
             info.enclosed_by.as_ref().is_some_and(|part| {
-                !self.atom(&["open".into(), part.clone()])
-                    && self.inside(obj, r)
+                !self.atom(&["open".into(), part.clone()]) && self.inside(obj, r)
             })
         })
     }
@@ -495,7 +495,10 @@ impl<'a> PhysicalBackend<'a> {
             Err(e) => return Err(format!("simulator error: {e}")),
         }
         if self.unstable() {
-            return Err("simulator: the state became unstable (MuJoCo flagged bad qpos, qvel or qacc)".into());
+            return Err(
+                "simulator: the state became unstable (MuJoCo flagged bad qpos, qvel or qacc)"
+                    .into(),
+            );
         }
         Ok(())
     }
@@ -681,17 +684,20 @@ impl Backend for PhysicalBackend<'_> {
                 seed: self.anchors.seed,
                 flat: flat.clone(),
             }),
-            None => Err(err(format!(
-                "task '{}' has no anchor state for step {} ({} from {}): {}",
-                self.task.spec.id,
-                step + 1,
-                self.anchors.states.len(),
-                self.anchors.source,
-                self.anchors
-                    .stopped
-                    .clone()
-                    .unwrap_or_else(|| "the task has fewer steps".into())
-            ))),
+            None => Err(BackendError {
+                system1: self.anchors.stopped_by_system1,
+                ..err(format!(
+                    "task '{}' has no anchor state for step {} ({} from {}): {}",
+                    self.task.spec.id,
+                    step + 1,
+                    self.anchors.states.len(),
+                    self.anchors.source,
+                    self.anchors
+                        .stopped
+                        .clone()
+                        .unwrap_or_else(|| "the task has fewer steps".into())
+                ))
+            }),
         }
     }
 
@@ -816,6 +822,7 @@ pub fn record_anchors(
         states: Vec::new(),
         source: String::new(),
         stopped: None,
+        stopped_by_system1: false,
     });
     let mut b = PhysicalBackend::new(task, scene, empty, policy, PhysicalOptions::default());
     let mut out = PhysicalAnchors {
@@ -823,8 +830,12 @@ pub fn record_anchors(
         states: Vec::new(),
         source: "the scripted GT run".into(),
         stopped: None,
+        stopped_by_system1: false,
     };
-    if let Err(e) = b.reset_to(ANCHOR_SEED, None).and_then(|()| b.settle_steps()) {
+    if let Err(e) = b
+        .reset_to(ANCHOR_SEED, None)
+        .and_then(|()| b.settle_steps())
+    {
         out.stopped = Some(e.message);
         return out;
     }
@@ -863,20 +874,23 @@ pub fn record_anchors(
                 s + 1,
                 step.skill
             ));
+            out.stopped_by_system1 = true;
             return out;
         }
     }
     out
 }
 
-/// The key of a task's cached anchors: its content digest, the harness version and the System 1
-/// settings.
+/// The key of a task's cached anchors: its content digest, the harness version, a digest of
+/// System 1's sources taken at build time (skills, policies, control, env, scene, sim; see
+/// `build.rs`) and the System 1 settings.
 pub fn anchor_key(task: &Task) -> String {
     let digest = crate::run::TaskRef::of(task).digest;
     cerebra_planners::llm::fnv128_hex(
         format!(
-            "{digest}/{}/{ANCHOR_FORMAT}/{:?}",
+            "{digest}/{}/{ANCHOR_FORMAT}/{}/{:?}",
             env!("CARGO_PKG_VERSION"),
+            env!("CEREBRA_SYSTEM1_DIGEST"),
             Settings::default()
         )
         .as_bytes(),
@@ -895,6 +909,7 @@ pub fn anchors_for(task: &Task, home: &Path) -> Result<PhysicalAnchors, BackendE
             states: a.states.as_ref().clone(),
             source: "demo.hdf5".into(),
             stopped: None,
+            stopped_by_system1: false,
         });
     }
     let dir = home.join("anchors").join("physical");

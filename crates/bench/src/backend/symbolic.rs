@@ -42,6 +42,7 @@ impl<'a> SymbolicBackend<'a> {
         BackendError {
             backend: "symbolic",
             message,
+            system1: false,
         }
     }
 }

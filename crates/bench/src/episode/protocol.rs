@@ -512,7 +512,11 @@ pub fn run_episode_on<B: Backend>(
     if skip > 0 {
         let restored = b.anchor(skip).and_then(|a| b.restore(&a));
         if let Err(e) = restored {
-            return EpisodeRecord::input_error(key, Some(task), e.to_string());
+            let mut r = EpisodeRecord::input_error(key, Some(task), e.to_string());
+            if e.system1 {
+                r.culprit = Some(Culprit::Executor);
+            }
+            return r;
         }
     }
     let table = match cfg.table_rule {
@@ -746,7 +750,12 @@ fn start_segment<B: Backend>(run: &mut Run, b: &mut B, s: usize, skip: usize) ->
     } else if teleport {
         let restored = b.anchor(s).and_then(|a| b.restore(&a));
         if let Err(e) = restored {
-            run.note_fault(Culprit::Input, format!("segment {}: {e}", s + 1));
+            let who = if e.system1 {
+                Culprit::Executor
+            } else {
+                Culprit::Input
+            };
+            run.note_fault(who, format!("segment {}: {e}", s + 1));
             return false;
         }
         run.forced += run.force_before(s);
