@@ -1,9 +1,11 @@
-//! The benchmark harness: episodes on the symbolic backend, the six task types, protocols and
+//! The benchmark harness: episodes on the symbolic and the physical backends, the six task types, protocols and
 //! switching modes, metrics, the resumable journal, shards, merging and reports.
 //!
 //! # Overview
 //! - [`backend`]: the [`backend::Backend`] trait that owns every world operation of an episode,
-//!   and [`backend::SymbolicBackend`], its symbolic implementation.
+//!   [`backend::SymbolicBackend`], its symbolic implementation, and [`backend::PhysicalBackend`]
+//!   (MuJoCo with LIBERO's scenes, a System 1 policy, facts read from the simulator).
+//! - [`rollout`]: per-step JSONL records of physical episodes and captioned mp4s.
 //! - [`episode`]: one episode ([`episode::run_episode`]): GT-plan, Planner and HPE protocols under
 //!   anchor (paper) or free-running switching, task-type semantics, disturbances, VideoQA.
 //! - [`metrics`]: SR (Eq. 1), pooled SR, success, Acc_P, Len, η, Acc_C, the memory metrics, Wilson

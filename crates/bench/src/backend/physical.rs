@@ -781,7 +781,21 @@ impl Backend for PhysicalBackend<'_> {
                 break;
             }
         }
-        if ticks == 0 && budget > 0 {
+        if self.broken.is_some() {
+            // A frozen episode spends the rest of the budget at once (each tick still one monitor
+            // check), so it ends instead of asking the planner again at every tick.
+            while ticks < budget {
+                ticks += 1;
+                self.ticks += 1;
+                on_tick(
+                    self,
+                    Tick {
+                        index: ticks - 1,
+                        settle: false,
+                    },
+                );
+            }
+        } else if ticks == 0 && budget > 0 {
             // Every subgoal costs at least one tick (one monitor check on the unchanged state), so
             // a loop of subgoals that finish at once still runs out of time.
             ticks = 1;
