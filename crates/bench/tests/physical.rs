@@ -123,3 +123,68 @@ fn gt_plan_in_paper_mode_runs_in_physics_and_writes_its_rollout() {
     let again = episode(&t, None);
     assert_eq!(again, r);
 }
+
+/// Runs one closed-loop HPE episode of `task` with the LLM planner against a local server that
+/// answers `pick(white_bowl_1)` first and "done" afterwards; returns every request body.
+fn llm_requests(task: &Task, observation: ObservationMode) -> Vec<Value> {
+    use cerebra_planners::llm::{LlmConfig, LlmPlanner};
+    use cerebra_planners::mock_server::{MockServer, Reply};
+    let server = MockServer::start(|r| {
+        let answer = if r.index == 0 {
+            r#"{"mode": "execute", "skill": "pick(white_bowl_1)", "done": false}"#
+        } else {
+            r#"{"mode": "execute", "skill": null, "done": true, "answer": false, "memory": [], "plan": []}"#
+        };
+        Reply::chat(answer, 10, 10)
+    })
+    .expect("server");
+    let home = home();
+    let anchors = Arc::new(anchors_for(task, &home).expect("anchors"));
+    let scene = compose(task, &home).expect("scene");
+    let mut b = PhysicalBackend::new(
+        task,
+        scene,
+        anchors,
+        PhysicalBackend::scripted(task),
+        PhysicalOptions::default(),
+    );
+    let mut planner = LlmPlanner::new(LlmConfig {
+        base_url: server.url(),
+        model: "test".into(),
+        vision: observation.images(),
+        ..LlmConfig::default()
+    })
+    .expect("planner");
+    let cfg = EpisodeConfig {
+        protocol: Protocol::Hpe,
+        switching: Switching::Free,
+        segment_ticks: 150,
+        observation,
+        qa_questions: 0,
+        ..EpisodeConfig::default()
+    };
+    let key = EpisodeKey {
+        task: task.spec.id.clone(),
+        task_type: task.spec.task_type,
+        trial: 0,
+        seed: 3,
+    };
+    let r = run_episode_on(&mut b, task, &mut planner, &cfg, key);
+    assert!(r.ticks >= 1, "{r:?}");
+    server.log().iter().map(|q| q.json()).collect()
+}
+
+fn has_image(v: &Value) -> bool {
+    v.to_string().contains("data:image/png;base64,")
+}
+
+#[test]
+fn the_llm_planner_sees_rendered_frames_and_blind_withholds_them() {
+    let t = task("Ideal/ideal_kitchen_bowl_microwave");
+    let seen = llm_requests(&t, ObservationMode::Images);
+    assert!(!seen.is_empty());
+    assert!(seen.iter().any(has_image), "frames reach the planner");
+    let blind = llm_requests(&t, ObservationMode::Blind);
+    assert!(!blind.is_empty());
+    assert!(!blind.iter().any(has_image), "--blind withholds them");
+}
