@@ -51,7 +51,7 @@ pub const SETTLE_STEPS: usize = 10;
 /// The Random Disturbance shift in metres (RC: base y ± 0.15).
 pub const MOVE_DY: f64 = 0.15;
 /// Bumped whenever recorded anchors would change (their format or the way they are recorded).
-const ANCHOR_FORMAT: u32 = 1;
+const ANCHOR_FORMAT: u32 = 2;
 
 /// A saved physical state: the reset seed (its fixture poses) and the flat MuJoCo state.
 #[derive(Debug, Clone, PartialEq)]
@@ -289,6 +289,34 @@ impl<'a> PhysicalBackend<'a> {
             && p[2] < top + 0.007 + 0.05
     }
 
+    /// `in obj <site>` with RoboCerebra's containment margins (`site_object.py`,
+    /// `target_zones.py`): the site's box `pos ± |R·size|`, its upper bound raised by 0.05 m and its
+    /// lower bound lowered by 0.02 m for a site of an object or fixture (0.01 m for a workspace
+    /// zone), strict on the object's body position. `None` when `region` is no site.
+    fn in_site(&self, obj: &str, region: &str) -> Option<bool> {
+        let sim = self.sim()?;
+        let site = sim.model().id(ObjKind::Site, region)?;
+        let (p, _) = self.body_pose(obj)?;
+        let ps = sim.site_xpos(site)?;
+        let r = sim.site_xmat(site)?;
+        let h = sim.model().site_size(site)?;
+        let e = [
+            (r[0] * h[0] + r[1] * h[1] + r[2] * h[2]).abs(),
+            (r[3] * h[0] + r[4] * h[1] + r[5] * h[2]).abs(),
+            (r[6] * h[0] + r[7] * h[1] + r[8] * h[2]).abs(),
+        ];
+        let owned = self
+            .scene()
+            .objects
+            .iter()
+            .any(|o| o.sites.iter().any(|s| s.name == region));
+        let mut lb = [ps[0] - e[0], ps[1] - e[1], ps[2] - e[2]];
+        let mut ub = [ps[0] + e[0], ps[1] + e[1], ps[2] + e[2]];
+        ub[2] += 0.05;
+        lb[2] -= if owned { 0.02 } else { 0.01 };
+        Some((0..3).all(|i| p[i] > lb[i] && p[i] < ub[i]))
+    }
+
     fn is_table(&self, region: &str) -> bool {
         self.task.info.table_region.as_deref() == Some(region)
     }
@@ -297,7 +325,8 @@ impl<'a> PhysicalBackend<'a> {
         if self.is_table(region) {
             self.in_table(obj)
         } else {
-            self.atom(&["in".into(), obj.to_string(), region.to_string()])
+            self.in_site(obj, region)
+                .unwrap_or_else(|| self.atom(&["in".into(), obj.to_string(), region.to_string()]))
         }
     }
 
