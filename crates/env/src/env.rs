@@ -66,6 +66,13 @@ impl Task {
         Ok(Task { scene, model })
     }
 
+    /// Composes and compiles BDDL text; `name` (a file or task name) is used in error messages.
+    pub fn from_bddl_text(text: &str, name: &str, assets: &AssetPaths) -> Result<Task, EnvError> {
+        let scene = Scene::from_bddl_text(text, name, assets)?;
+        let model = Model::from_xml_str(&scene.mjcf_text())?;
+        Ok(Task { scene, model })
+    }
+
     /// LIBERO's benchmark flow up to the state: `seed(seed)`, `reset()` (fixture poses from the
     /// NumPy stream), then, if given, `set_init_state(row)`; otherwise the sampled object poses.
     pub fn reset(&self, seed: u32, init_row: Option<&[f64]>) -> Result<Sim, EnvError> {
@@ -304,6 +311,25 @@ impl Task {
             });
         }
         Ok(GoalValue { atoms, success })
+    }
+}
+
+impl Task {
+    /// Like [`Task::evaluate_goal`], with atoms that cannot be evaluated (a predicate the
+    /// physical predicates lack, such as `in` between two objects) counted as false.
+    pub fn evaluate_goal_lenient(&self, sim: &Sim) -> GoalValue {
+        let mut atoms = Vec::new();
+        let mut success = true;
+        for atom in &self.scene.spec.goal {
+            let value = crate::predicates::eval_atom(&self.scene, sim, atom).unwrap_or(false);
+            success = success && value;
+            atoms.push(AtomValue {
+                pred: atom.first().cloned().unwrap_or_default(),
+                args: atom.get(1..).unwrap_or_default().to_vec(),
+                value,
+            });
+        }
+        GoalValue { atoms, success }
     }
 }
 

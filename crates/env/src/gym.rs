@@ -213,8 +213,10 @@ impl Env {
             ObsTiming::EndOfStep => ctl.step(sim, &action),
         }
         self.steps += 1;
-        // LIBERO checks success on the data as the last mj_step leaves it.
-        let info = self.task.evaluate_goal(sim)?;
+        // LIBERO checks success on the data as the last mj_step leaves it. An atom the predicates
+        // cannot evaluate counts as false here (so the episode can still run); `evaluate_goal`
+        // reports it.
+        let info = self.task.evaluate_goal_lenient(sim);
         let obs = match sampled {
             Some(obs) => obs?,
             None => {
@@ -254,6 +256,17 @@ impl Env {
     /// The simulation, for direct reads.
     pub fn sim(&self) -> Option<&Sim> {
         self.sim.as_ref()
+    }
+
+    /// The simulation, for direct writes (rendering extra frames, scene changes); the caller keeps
+    /// the state consistent (call `forward` after writing positions).
+    pub fn sim_mut(&mut self) -> Option<&mut Sim> {
+        self.sim.as_mut()
+    }
+
+    /// The seed of the last reset (its fixture poses), if any.
+    pub fn reset_seed(&self) -> Option<u32> {
+        self.last_draws.as_ref().map(|(s, _)| *s)
     }
 
     fn observe(&mut self) -> Result<Observation, EnvError> {

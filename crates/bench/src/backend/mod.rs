@@ -20,8 +20,13 @@
 //! step, and the monitor runs exactly once per tick, as the released evaluator checks once per
 //! env step.
 
+mod physical;
 mod symbolic;
 
+pub use physical::{
+    ANCHOR_SEED, MOVE_DY, PhysicalAnchors, PhysicalBackend, PhysicalOptions, PhysicalState,
+    RECORD_BUDGET, SETTLE_STEPS, anchor_key, anchors_for, compose, record_anchors,
+};
 pub use symbolic::SymbolicBackend;
 
 use cerebra_world::{Facts, SceneEvent, Skill, View};
@@ -111,6 +116,9 @@ pub struct BackendError {
     pub backend: &'static str,
     /// What went wrong, naming the step, object or file.
     pub message: String,
+    /// The error is System 1's doing (an anchor state is missing because the scripted GT run
+    /// that records anchors failed the step), not the task input's.
+    pub system1: bool,
 }
 
 /// What the engine may do with the world inside a tick and between subgoals.
