@@ -106,8 +106,13 @@ impl Labels {
             Some(n) => format!("{n} per task"),
             None => String::new(),
         };
+        let observation = ep["observation"].as_str().unwrap_or("symbolic");
         let acc_c = if backend == "symbolic" {
             "proxy: questions from the predicate log, answered from the planner's own history"
+                .into()
+        } else if planner.starts_with("llm") && observation.starts_with("images") {
+            "questions from the predicate log read from the simulator, asked over the episode's \
+             camera frames (up to 8, attached to every question)"
                 .into()
         } else {
             "proxy: questions from the predicate log read from the simulator, answered from the \

@@ -127,6 +127,11 @@ fn gt_plan_in_paper_mode_runs_in_physics_and_writes_its_rollout() {
 /// Runs one closed-loop HPE episode of `task` with the LLM planner against a local server that
 /// answers `pick(white_bowl_1)` first and "done" afterwards; returns every request body.
 fn llm_requests(task: &Task, observation: ObservationMode) -> Vec<Value> {
+    llm_requests_with_qa(task, observation, 0)
+}
+
+/// Like [`llm_requests`], asking `qa` VideoQA questions at the end.
+fn llm_requests_with_qa(task: &Task, observation: ObservationMode, qa: usize) -> Vec<Value> {
     use cerebra_planners::llm::{LlmConfig, LlmPlanner};
     use cerebra_planners::mock_server::{MockServer, Reply};
     let server = MockServer::start(|r| {
@@ -160,7 +165,7 @@ fn llm_requests(task: &Task, observation: ObservationMode) -> Vec<Value> {
         switching: Switching::Free,
         segment_ticks: 150,
         observation,
-        qa_questions: 0,
+        qa_questions: qa,
         ..EpisodeConfig::default()
     };
     let key = EpisodeKey {
@@ -187,4 +192,28 @@ fn the_llm_planner_sees_rendered_frames_and_blind_withholds_them() {
     let blind = llm_requests(&t, ObservationMode::Blind);
     assert!(!blind.is_empty());
     assert!(!blind.iter().any(has_image), "--blind withholds them");
+}
+
+#[test]
+fn videoqa_questions_are_asked_over_the_frames_the_planner_saw() {
+    let t = task("Ideal/ideal_kitchen_bowl_microwave");
+    let is_qa = |v: &Value| v.to_string().contains("Question:");
+    let images = llm_requests_with_qa(&t, ObservationMode::Images, 2);
+    let qa: Vec<&Value> = images.iter().filter(|v| is_qa(v)).collect();
+    assert!(!qa.is_empty(), "the questions reach the planner");
+    for q in &qa {
+        let n = q.to_string().matches("data:image/png;base64,").count();
+        assert!((1..=8).contains(&n), "{n} frames attached");
+        assert!(
+            q.to_string()
+                .contains("attached camera frames show the episode")
+        );
+    }
+    let blind = llm_requests_with_qa(&t, ObservationMode::Blind, 2);
+    let qa: Vec<&Value> = blind.iter().filter(|v| is_qa(v)).collect();
+    assert!(!qa.is_empty());
+    assert!(
+        !qa.iter().any(|v| has_image(v)),
+        "blind questions carry no frames"
+    );
 }

@@ -127,8 +127,9 @@ pub struct Args {
     #[arg(long, value_enum, default_value = "anchor")]
     pub switching: SwitchingArg,
     /// What the planner observes (recorded in every result). Default: symbolic on the symbolic
-    /// backend (its only view), images-symbolic on the physical backend (rendered agentview frames
-    /// at every planner query, plus the facts read from the simulator).
+    /// backend (its only view); on the physical backend images (rendered agentview frames at every
+    /// planner query: the paper's setting), or images-symbolic for the built-in symbolic planner,
+    /// which reads only the facts.
     #[arg(long, value_enum)]
     pub observation: Option<ObservationArg>,
     /// Where the leave-the-table-then-return rule applies (default: as released).
@@ -289,7 +290,14 @@ pub fn run(global: &Global, a: Args) -> anyhow::Result<Status> {
             Some(ObservationArg::ImagesSymbolic) => ObservationMode::ImagesSymbolic,
             Some(ObservationArg::Symbolic) => ObservationMode::Symbolic,
             Some(ObservationArg::Blind) => ObservationMode::Blind,
-            None if physical => ObservationMode::ImagesSymbolic,
+            // The paper's setting on physics is images; the built-in symbolic planner reads
+            // only the symbolic view, so it gets the facts beside the frames.
+            None if physical
+                && matches!(a.planner, PlannerArg::Symbolic | PlannerArg::SymbolicNomem) =>
+            {
+                ObservationMode::ImagesSymbolic
+            }
+            None if physical => ObservationMode::Images,
             None => ObservationMode::Symbolic,
         }
     };

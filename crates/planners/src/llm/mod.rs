@@ -39,8 +39,14 @@ pub struct LlmPlanner {
     memory: MemoryBank,
     brief: Option<Brief>,
     events: Vec<String>,
+    /// The camera frames seen this episode (PNG), thinned to at most [`QA_FRAMES`] spread over
+    /// it: what VideoQA questions are asked over.
+    frames: Vec<Vec<u8>>,
     episode_start: Usage,
 }
+
+/// Frames kept for VideoQA answers.
+pub const QA_FRAMES: usize = 8;
 
 fn b64(data: &[u8]) -> String {
     const T: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
@@ -209,6 +215,7 @@ impl LlmPlanner {
             memory: MemoryBank::new(remember),
             brief: None,
             events: Vec::new(),
+            frames: Vec::new(),
             episode_start: Usage::default(),
         })
     }
@@ -253,17 +260,15 @@ impl LlmPlanner {
         s
     }
 
-    fn user(&self, body: String, obs: Option<&Observation>) -> Value {
-        let image = obs
-            .and_then(|o| o.image.as_ref())
-            .filter(|_| self.client.config().vision);
-        match image {
-            Some(png) => json!([
-                {"type": "text", "text": body},
-                {"type": "image_url", "image_url": {"url": format!("data:image/png;base64,{}", b64(png)), "detail": "low"}}
-            ]),
-            None => Value::String(body),
+    fn user(&self, body: String, frames: &[Vec<u8>]) -> Value {
+        if frames.is_empty() || !self.client.config().vision {
+            return Value::String(body);
         }
+        let mut parts = vec![json!({"type": "text", "text": body})];
+        parts.extend(frames.iter().map(|png| {
+            json!({"type": "image_url", "image_url": {"url": format!("data:image/png;base64,{}", b64(png)), "detail": "low"}})
+        }));
+        Value::Array(parts)
     }
 
     fn context(&self, obs: &Observation) -> Result<String, PlannerError> {
@@ -314,10 +319,21 @@ impl LlmPlanner {
         obs: Option<&Observation>,
         check: impl Fn(&Value, &SceneInfo) -> Result<T, String>,
     ) -> Result<T, PlannerError> {
+        let image: Vec<Vec<u8>> = obs.and_then(|o| o.image.clone()).into_iter().collect();
+        self.ask_with_frames(role, body, &image, check)
+    }
+
+    fn ask_with_frames<T>(
+        &mut self,
+        role: &str,
+        body: String,
+        frames: &[Vec<u8>],
+        check: impl Fn(&Value, &SceneInfo) -> Result<T, String>,
+    ) -> Result<T, PlannerError> {
         let info = self.brief()?.scene.clone();
         let mut messages = vec![
             json!({"role": "system", "content": self.system(role, &info)}),
-            json!({"role": "user", "content": self.user(body, obs)}),
+            json!({"role": "user", "content": self.user(body, frames)}),
         ];
         let first = self.client.complete(&messages)?;
         match extract_json(&first.content).and_then(|v| check(&v, &info)) {
@@ -361,6 +377,7 @@ impl Planner for LlmPlanner {
         self.memory = MemoryBank::new(self.client.config().memory);
         self.brief = Some(brief.clone());
         self.events.clear();
+        self.frames.clear();
         self.episode_start = self.client.usage;
         Ok(())
     }
@@ -408,6 +425,17 @@ impl Planner for LlmPlanner {
     }
 
     fn observe(&mut self, obs: &Observation) {
+        if let Some(png) = obs.image.as_ref().filter(|_| obs.mode.images()) {
+            if self.frames.len() >= QA_FRAMES {
+                // Keep every other frame: the kept ones stay spread over the whole episode.
+                let mut i = 0;
+                self.frames.retain(|_| {
+                    i += 1;
+                    i % 2 == 0
+                });
+            }
+            self.frames.push(png.clone());
+        }
         if let Some(b) = &self.brief
             && obs.mode.symbolic()
         {
@@ -429,13 +457,26 @@ impl Planner for LlmPlanner {
 
     fn answer(&mut self, question: &str, _query: &QaQuery) -> Result<bool, PlannerError> {
         let b = self.brief()?;
+        let frames = if self.client.config().vision {
+            self.frames.clone()
+        } else {
+            Vec::new()
+        };
+        let seen = if frames.is_empty() {
+            String::new()
+        } else {
+            format!(
+                "The {} attached camera frames show the episode, in order.\n",
+                frames.len()
+            )
+        };
         let body = format!(
-            "Task: {}\nWhat happened, in order:\n{}\nMemory bank:\n{}Question: {question}\nReply as {{\"answer\": true|false}}.",
+            "Task: {}\n{seen}What happened, in order:\n{}\nMemory bank:\n{}Question: {question}\nReply as {{\"answer\": true|false}}.",
             b.instruction,
             self.events.join("\n"),
             self.memory.describe()
         );
-        self.ask("qa", body, None, |v, _| parse_answer(v))
+        self.ask_with_frames("qa", body, &frames, |v, _| parse_answer(v))
     }
 
     fn usage(&self) -> Usage {
