@@ -373,6 +373,17 @@ impl SkillRunner {
         });
     }
 
+    /// Starts the skill over while fewer than `tries` attempts were made; then it is blocked.
+    fn retry(&mut self, tries: usize) -> Result<Option<Command>, Failure> {
+        self.attempt += 1;
+        if self.attempt < tries {
+            self.then(Stage::Start);
+            Ok(None)
+        } else {
+            Err(Failure::Blocked)
+        }
+    }
+
     /// Opens the hand, rises by `rise` and checks the result.
     fn let_go(&mut self, sim: &Sim, rise: f64) {
         let (p, rot) = self.gripper.pose(sim);
@@ -1071,12 +1082,7 @@ impl SkillRunner {
                 if ok {
                     return Ok(Some(Command::Done));
                 }
-                self.attempt += 1;
-                if self.attempt < 2 {
-                    self.then(Stage::Start);
-                    return Ok(None);
-                }
-                return Err(Failure::Blocked);
+                return self.retry(2);
             }
         }
         Ok(None)
@@ -1241,12 +1247,7 @@ impl SkillRunner {
                 if done(q) {
                     return Ok(Some(Command::Done));
                 }
-                self.attempt += 1;
-                if self.attempt < 2 {
-                    self.then(Stage::Start);
-                    return Ok(None);
-                }
-                return Err(Failure::Blocked);
+                return self.retry(2);
             }
         }
         Ok(None)
@@ -1336,12 +1337,7 @@ impl SkillRunner {
                 if let Ok(Some(c)) = self.verify(task, sim) {
                     return Ok(Some(c));
                 }
-                self.attempt += 1;
-                if self.attempt < 3 {
-                    self.then(Stage::Start);
-                    return Ok(None);
-                }
-                return Err(Failure::Blocked);
+                return self.retry(3);
             }
         }
         Ok(None)
