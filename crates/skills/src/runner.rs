@@ -8,6 +8,7 @@
 
 use std::collections::VecDeque;
 
+use cerebra_assets::{Articulation, ClassInfo, Cmp, JointTest};
 use cerebra_env::Task;
 use cerebra_scene::ObjectInfo;
 use cerebra_sim::{ObjKind, Sim};
@@ -166,6 +167,23 @@ pub struct SkillRunner {
     work_rot: Option<Mat3>,
     /// The handle of the part being worked.
     handle: Option<Aabb>,
+}
+
+/// LIBERO's `(open, close)` or `(on, off)` joint tests of a category, from the assets class table.
+fn joint_tests(category: &str) -> Option<(JointTest, JointTest)> {
+    match ClassInfo::of(category)?.articulation()? {
+        Articulation::OpenClose { open, close, .. } => Some((open, close)),
+        Articulation::OnOff { on, off, .. } => Some((on, off)),
+        _ => None,
+    }
+}
+
+/// The direction a test asks the joint to move in: +1 for `q > v`, −1 for `q < v`.
+fn direction(t: &JointTest) -> f64 {
+    match t.cmp {
+        Cmp::Gt | Cmp::Ge => 1.0,
+        Cmp::Lt | Cmp::Le => -1.0,
+    }
 }
 
 /// Downward pitch of the approach to a drawer handle.
@@ -1070,12 +1088,17 @@ impl SkillRunner {
                 };
                 self.mv(back, rot, OPEN, 0.02, 0.6);
                 self.mv(add(back, [0.0, 0.0, 0.06]), rot, OPEN, 0.02, 0.8);
-                let _ = category;
                 self.then(Stage::Verify);
             }
             _ => {
                 let q = joint_q(sim, j).unwrap_or(0.0);
-                let ok = if opening { q < -0.14 } else { q > 0.0 };
+                let ok = joint_tests(&category).is_some_and(|(open, close)| {
+                    if opening {
+                        open.holds(q)
+                    } else {
+                        close.holds(q)
+                    }
+                });
                 if let Ok(Some(c)) = self.verify(task, sim) {
                     return Ok(Some(c));
                 }
@@ -1104,21 +1127,15 @@ impl SkillRunner {
         let part = self.skill.object().to_string();
         let q = joint_q(sim, j).unwrap_or(0.0);
         // LIBERO's thresholds: which way opens, and how far.
-        let (open_sign, open_at, closed_at) = match category {
-            "microwave" => (-1.0, -1.3, -0.005),
-            "short_cabinet" => (1.0, 0.10, 0.0),
-            "short_fridge" => (1.0, 2.0, 0.0),
-            other => {
-                return Err(Failure::Unsupported(format!(
-                    "no door thresholds for '{other}'"
-                )));
-            }
-        };
+        // LIBERO's thresholds (which way opens, and how far) from the class table.
+        let (open_t, close_t) = joint_tests(category)
+            .ok_or_else(|| Failure::Unsupported(format!("no door thresholds for '{category}'")))?;
+        let (open_sign, open_at, closed_at) = (direction(&open_t), open_t.value, close_t.value);
         let done = |q: f64| {
             if opening {
-                open_sign * (q - open_at) > 0.0
+                open_t.holds(q)
             } else {
-                open_sign * (q - closed_at) < 0.0
+                close_t.holds(q)
             }
         };
         let axis = unit(sim.joint_axis(j).unwrap_or([0.0, 0.0, 1.0]));
@@ -1258,13 +1275,19 @@ impl SkillRunner {
         let (j, category) = self.part_joint(task, sim, &part)?;
         let on = self.skill.action == ActionType::TurnOn;
         let q = joint_q(sim, j).unwrap_or(0.0);
-        // LIBERO: on at q >= 0.5, off below 0. Turn past the threshold by a margin.
-        let turn = if on { 0.9 - q.min(0.4) } else { -(q + 0.25) };
+        // LIBERO's on and off thresholds (class table); turn past them by a margin.
+        let (on_t, off_t) = joint_tests(&category)
+            .ok_or_else(|| Failure::Unsupported(format!("'{part}' has no switch thresholds")))?;
+        let turn = if on {
+            on_t.value + 0.4 - q.min(on_t.value - 0.1)
+        } else {
+            off_t.value - 0.25 - q
+        };
         let axis = unit(sim.joint_axis(j).unwrap_or([0.0, 0.0, 1.0]));
         let turn_z = turn * axis[2].signum();
         match stage {
             Stage::Start => {
-                if (on && q >= 0.5) || (!on && q < 0.0) {
+                if (on && on_t.holds(q)) || (!on && off_t.holds(q)) {
                     return Ok(Some(Command::Done));
                 }
                 let body = sim.model().jnt_body(j).unwrap_or(0);
@@ -1318,7 +1341,6 @@ impl SkillRunner {
                 self.mv(point, rot, OPEN, 0.004, self.settings.contact_speed);
                 self.squeeze();
                 self.then(Stage::Grabbed);
-                let _ = category;
             }
             Stage::Grabbed => {
                 let (p, rot) = self.gripper.pose(sim);
