@@ -62,7 +62,9 @@ fn under(sim: &Sim, site: usize, p: [f64; 3]) -> bool {
 
 /// `in_box` of a site: `|R·size|` around the site, widened in z by `(above, below)`
 /// ([`containment_margins`]), strict on both sides.
-fn in_box(sim: &Sim, site: usize, p: [f64; 3], (above, below): (f64, f64)) -> bool {
+/// Whether `p` lies strictly inside site `site`'s box (`pos ± |R·size|`), its top raised by
+/// `above` and its bottom lowered by `below` (see `cerebra_scene::containment_margins`).
+pub fn in_box(sim: &Sim, site: usize, p: [f64; 3], (above, below): (f64, f64)) -> bool {
     let ps = sim.site_xpos(site).unwrap_or_default();
     let r = sim.site_xmat(site).unwrap_or_default();
     let h = sim.model().site_size(site).unwrap_or_default();

@@ -223,7 +223,7 @@ impl SkillRunner {
                 )));
             }
         }
-        let mut r = SkillRunner {
+        Ok(SkillRunner {
             skill: skill.clone(),
             settings,
             gripper,
@@ -235,10 +235,7 @@ impl SkillRunner {
             start_z: 0.0,
             work_rot: None,
             handle: None,
-        };
-        r.ops.clear();
-        r.ops.push_back(Op::Decide(Stage::Start));
-        Ok(r)
+        })
     }
 
     /// The skill.
@@ -439,20 +436,10 @@ impl SkillRunner {
         self.mv([to[0], to[1], z], rot, grip, 0.015, speed);
     }
 
-    /// Of `yaw + kπ` (the gripper is symmetric), the one that keeps the wrist joint furthest
-    /// inside its limits while turning least.
+    /// Of `yaw + kπ` (the gripper is symmetric), the one that keeps the wrist joint inside its
+    /// limits while turning least.
     fn yaw_near_current(&self, sim: &Sim, yaw: f64) -> f64 {
-        let (_, rot) = self.gripper.pose(sim);
-        let cur = yaw_of(column(&rot, 0));
-        // The hand's yaw turns against the wrist joint: q7 ≈ const − yaw.
-        let q7 = sim.qpos()[6];
-        let pi = std::f64::consts::PI;
-        let base = cur + wrap(yaw - cur);
-        [base - pi, base, base + pi]
-            .into_iter()
-            .filter(|y| (q7 - (y - cur)).abs() < 2.6)
-            .min_by(|a, b| (a - cur).abs().total_cmp(&(b - cur).abs()))
-            .unwrap_or(base)
+        self.yaw_for_turn(sim, yaw, 0.0)
     }
 
     /// The hand rotation for a grasp: top-down, leaning away from the robot for points near
@@ -492,6 +479,7 @@ impl SkillRunner {
     fn yaw_for_turn(&self, sim: &Sim, yaw: f64, turn: f64) -> f64 {
         let (_, rot) = self.gripper.pose(sim);
         let cur = yaw_of(column(&rot, 0));
+        // The hand's yaw turns against the wrist joint: q7 ≈ const − yaw.
         let q7 = sim.qpos()[6];
         let pi = std::f64::consts::PI;
         let base = cur + wrap(yaw - cur);

@@ -297,24 +297,14 @@ impl<'a> PhysicalBackend<'a> {
         let sim = self.sim()?;
         let site = sim.model().id(ObjKind::Site, region)?;
         let (p, _) = self.body_pose(obj)?;
-        let ps = sim.site_xpos(site)?;
-        let r = sim.site_xmat(site)?;
-        let h = sim.model().site_size(site)?;
-        let e = [
-            (r[0] * h[0] + r[1] * h[1] + r[2] * h[2]).abs(),
-            (r[3] * h[0] + r[4] * h[1] + r[5] * h[2]).abs(),
-            (r[6] * h[0] + r[7] * h[1] + r[8] * h[2]).abs(),
-        ];
         let owned = self
             .scene()
             .objects
             .iter()
             .any(|o| o.sites.iter().any(|s| s.name == region));
-        let mut lb = [ps[0] - e[0], ps[1] - e[1], ps[2] - e[2]];
-        let mut ub = [ps[0] + e[0], ps[1] + e[1], ps[2] + e[2]];
-        ub[2] += 0.05;
-        lb[2] -= if owned { 0.02 } else { 0.01 };
-        Some((0..3).all(|i| p[i] > lb[i] && p[i] < ub[i]))
+        let margins =
+            cerebra_scene::containment_margins(cerebra_scene::Flavor::RoboCerebra, !owned);
+        Some(cerebra_env::predicates::in_box(sim, site, p, margins))
     }
 
     fn is_table(&self, region: &str) -> bool {
