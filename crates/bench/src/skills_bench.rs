@@ -14,7 +14,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use cerebra_env::{Env, EnvConfig, Task};
+use cerebra_env::{CompiledTask, Env, EnvConfig};
 use cerebra_policies::{Policy, PolicyInput, PolicyStatus, ScriptedPolicy, StepCommand};
 use cerebra_skills::Settings;
 use cerebra_world::Skill;
@@ -190,7 +190,7 @@ type Frames = Vec<(usize, usize, Vec<u8>)>;
 /// render one camera).
 fn episode(
     job: &Job,
-    task: &Task,
+    task: &CompiledTask,
     env: &mut Env,
     settings: &Settings,
     mut frames: Option<&mut Frames>,
@@ -232,7 +232,7 @@ fn episode(
             return rec;
         }
     };
-    let record = |obs: &cerebra_env::Observation, frames: &mut Option<&mut Frames>| {
+    let record = |obs: &cerebra_env::GymObservation, frames: &mut Option<&mut Frames>| {
         if let (Some(f), Some(img)) = (frames.as_deref_mut(), obs.images.values().next()) {
             f.push((img.width, img.height, img.rgb.clone()));
         }
@@ -326,7 +326,7 @@ pub fn run_one(
             .join(format!("{task}.pruned_init")),
         row,
     };
-    let t = Task::load(&job.bddl, &cerebra_scene::AssetPaths::under(home))
+    let t = CompiledTask::load(&job.bddl, &cerebra_scene::AssetPaths::under(home))
         .map_err(|e| format!("{}: {e}", job.bddl.display()))?;
     let mut env = Env::new(t.clone(), env_config(false));
     Ok(episode(&job, &t, &mut env, settings, None))
@@ -365,12 +365,12 @@ pub fn run(cfg: &Config) -> Result<Report, String> {
     std::thread::scope(|s| {
         for _ in 0..cfg.workers.max(1) {
             s.spawn(|| {
-                let mut cached: Option<(PathBuf, Task, Env)> = None;
+                let mut cached: Option<(PathBuf, CompiledTask, Env)> = None;
                 loop {
                     let i = next.fetch_add(1, Ordering::Relaxed);
                     let Some(job) = jobs.get(i) else { break };
                     if cached.as_ref().is_none_or(|(p, _, _)| p != &job.bddl) {
-                        cached = match Task::load(&job.bddl, &assets) {
+                        cached = match CompiledTask::load(&job.bddl, &assets) {
                             Ok(t) => {
                                 Some((job.bddl.clone(), t.clone(), Env::new(t, env_config(false))))
                             }
@@ -549,7 +549,7 @@ fn record_failures(
             continue;
         }
         *n += 1;
-        let task = Task::load(&job.bddl, &assets).map_err(|e| e.to_string())?;
+        let task = CompiledTask::load(&job.bddl, &assets).map_err(|e| e.to_string())?;
         let mut env = Env::new(task.clone(), env_config(true));
         let mut frames = Frames::new();
         episode(job, &task, &mut env, &cfg.settings, Some(&mut frames));

@@ -48,7 +48,8 @@ fn a_step_without_skill_is_grounded_from_its_text_or_fails_clearly() {
     let bddl = home.join(
         "libero/bddl_files/libero_object/pick_up_the_alphabet_soup_and_place_it_in_the_basket.bddl",
     );
-    let task = cerebra_env::Task::load(&bddl, &cerebra_scene::AssetPaths::under(&home)).unwrap();
+    let task =
+        cerebra_env::CompiledTask::load(&bddl, &cerebra_scene::AssetPaths::under(&home)).unwrap();
     let scene = cerebra_world::Scene::parse(&std::fs::read_to_string(&bddl).unwrap()).unwrap();
     let info = std::sync::Arc::new(cerebra_world::SceneInfo::new(&scene));
     let mut env = cerebra_env::Env::new(

@@ -8,7 +8,7 @@ use cerebra_scene::AssetPaths;
 use cerebra_sim::{ObjKind, RenderSettings, Renderer};
 use serde::Serialize;
 
-use crate::{EnvError, SUBSTEPS, Task, init_row};
+use crate::{CompiledTask, EnvError, SUBSTEPS, init_row};
 
 /// One measured figure.
 #[derive(Debug, Clone, Serialize)]
@@ -56,7 +56,7 @@ pub fn run(
     steps: usize,
     control_only: bool,
 ) -> Result<SimBench, EnvError> {
-    let task = Task::load(bddl, assets)?;
+    let task = CompiledTask::load(bddl, assets)?;
     let row = init_row(init, 0)?;
     let actions = fixed_actions();
     let mut figures = Vec::new();

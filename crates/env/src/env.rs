@@ -2,7 +2,7 @@ use std::path::Path;
 
 use cerebra_scene::init_file::InitStates;
 use cerebra_scene::placement::reset_draws;
-use cerebra_scene::{AssetPaths, Flavor, Scene};
+use cerebra_scene::{AssetPaths, ComposedScene, Flavor};
 use cerebra_sim::{Model, ObjKind, Sim, SimError};
 use serde::Serialize;
 
@@ -45,32 +45,40 @@ pub enum EnvError {
 
 /// A composed and compiled task.
 #[derive(Debug, Clone)]
-pub struct Task {
+pub struct CompiledTask {
     /// The scene.
-    pub scene: Scene,
+    pub scene: ComposedScene,
     /// The compiled model (fixtures at the origin until a reset places them).
     pub model: Model,
 }
 
-impl Task {
+impl CompiledTask {
     /// Composes and compiles a BDDL file; RoboCerebraBench's file names
     /// (`COFFEE_TABLESCENE_…`, …) get RoboCerebra's versions of the classes.
-    pub fn load(bddl: &Path, assets: &AssetPaths) -> Result<Task, EnvError> {
-        Task::load_as(bddl, assets, Flavor::of_file(bddl))
+    pub fn load(bddl: &Path, assets: &AssetPaths) -> Result<CompiledTask, EnvError> {
+        CompiledTask::load_as(bddl, assets, Flavor::of_file(bddl))
     }
 
     /// Composes and compiles a BDDL file with the classes of `flavor`.
-    pub fn load_as(bddl: &Path, assets: &AssetPaths, flavor: Flavor) -> Result<Task, EnvError> {
-        let scene = Scene::from_bddl_file_as(bddl, assets, flavor)?;
+    pub fn load_as(
+        bddl: &Path,
+        assets: &AssetPaths,
+        flavor: Flavor,
+    ) -> Result<CompiledTask, EnvError> {
+        let scene = ComposedScene::from_bddl_file_as(bddl, assets, flavor)?;
         let model = Model::from_xml_str(&scene.mjcf_text())?;
-        Ok(Task { scene, model })
+        Ok(CompiledTask { scene, model })
     }
 
     /// Composes and compiles BDDL text; `name` (a file or task name) is used in error messages.
-    pub fn from_bddl_text(text: &str, name: &str, assets: &AssetPaths) -> Result<Task, EnvError> {
-        let scene = Scene::from_bddl_text(text, name, assets)?;
+    pub fn from_bddl_text(
+        text: &str,
+        name: &str,
+        assets: &AssetPaths,
+    ) -> Result<CompiledTask, EnvError> {
+        let scene = ComposedScene::from_bddl_text(text, name, assets)?;
         let model = Model::from_xml_str(&scene.mjcf_text())?;
-        Ok(Task { scene, model })
+        Ok(CompiledTask { scene, model })
     }
 
     /// LIBERO's benchmark flow up to the state: `seed(seed)`, `reset()` (fixture poses from the
@@ -251,7 +259,7 @@ pub struct Probe {
     pub goal: GoalValue,
 }
 
-impl Task {
+impl CompiledTask {
     /// Measures the state of `sim`.
     pub fn probe(&self, sim: &Sim) -> Result<Probe, EnvError> {
         let mut objects = std::collections::BTreeMap::new();
@@ -314,7 +322,7 @@ impl Task {
     }
 }
 
-impl Task {
+impl CompiledTask {
     /// Like [`Task::evaluate_goal`], with atoms that cannot be evaluated (a predicate the
     /// physical predicates lack, such as `in` between two objects) counted as false.
     pub fn evaluate_goal_lenient(&self, sim: &Sim) -> GoalValue {
@@ -335,7 +343,7 @@ impl Task {
 
 /// LIBERO's visual state changes, as render markers: the red burner disk of every stove that
 /// is on (LIBERO toggles the burner site's alpha each step; the composed model keeps it hidden).
-pub fn visual_markers(task: &Task, sim: &Sim) -> Vec<cerebra_sim::Marker> {
+pub fn visual_markers(task: &CompiledTask, sim: &Sim) -> Vec<cerebra_sim::Marker> {
     let mut out = Vec::new();
     for o in task
         .scene

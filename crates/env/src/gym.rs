@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 
 use cerebra_sim::{ObjKind, RenderSettings, Renderer, Sim};
 
-use crate::{Controller, EnvError, GoalValue, SUBSTEPS, Task, body_of};
+use crate::{CompiledTask, Controller, EnvError, GoalValue, SUBSTEPS, body_of};
 
 /// Environment settings.
 #[derive(Debug, Clone, PartialEq)]
@@ -77,7 +77,7 @@ pub struct Image {
 /// An observation with LIBERO's keys (`robot0_*`, `{object}_pos`, `{object}_quat` (xyzw),
 /// `{camera}_image`).
 #[derive(Debug, Clone, Default, PartialEq)]
-pub struct Observation {
+pub struct GymObservation {
     /// Vector observations by LIBERO key.
     pub vectors: BTreeMap<String, Vec<f64>>,
     /// Images by LIBERO key (`agentview_image`, …).
@@ -88,7 +88,7 @@ pub struct Observation {
 #[derive(Debug, Clone)]
 pub struct StepResult {
     /// The observation after the step.
-    pub obs: Observation,
+    pub obs: GymObservation,
     /// The goal conjunction holds (LIBERO's `done`).
     pub terminated: bool,
     /// The horizon was reached.
@@ -99,7 +99,7 @@ pub struct StepResult {
 
 /// The environment. Not `Send` once it renders (renderers live on their thread).
 pub struct Env {
-    task: Task,
+    task: CompiledTask,
     config: EnvConfig,
     sim: Option<Sim>,
     ctl: Option<Controller>,
@@ -120,7 +120,7 @@ impl std::fmt::Debug for Env {
 
 impl Env {
     /// An environment on a loaded task.
-    pub fn new(task: Task, config: EnvConfig) -> Env {
+    pub fn new(task: CompiledTask, config: EnvConfig) -> Env {
         Env {
             task,
             config,
@@ -134,7 +134,7 @@ impl Env {
     }
 
     /// The task.
-    pub fn task(&self) -> &Task {
+    pub fn task(&self) -> &CompiledTask {
         &self.task
     }
 
@@ -143,7 +143,7 @@ impl Env {
         &mut self,
         seed: u32,
         init_state: Option<&[f64]>,
-    ) -> Result<Observation, EnvError> {
+    ) -> Result<GymObservation, EnvError> {
         // The same seed gives the same fixture poses: reuse the placed model and only reset the
         // data (LIBERO rebuilds everything; the result is the same state, in well under 1 ms).
         match (self.sim.as_mut(), &self.last_draws) {
@@ -240,7 +240,7 @@ impl Env {
     /// Loads `[time, qpos…, qvel…]` (LIBERO's `set_init_state`; the controller is untouched).
     /// Like LIBERO's forced observable update, this moves [`ObsTiming::Libero`]'s sample one
     /// substep earlier.
-    pub fn set_flat_state(&mut self, state: &[f64]) -> Result<Observation, EnvError> {
+    pub fn set_flat_state(&mut self, state: &[f64]) -> Result<GymObservation, EnvError> {
         self.sim
             .as_mut()
             .ok_or(EnvError::NotReset)?
@@ -269,7 +269,7 @@ impl Env {
         self.last_draws.as_ref().map(|(s, _)| *s)
     }
 
-    fn observe(&mut self) -> Result<Observation, EnvError> {
+    fn observe(&mut self) -> Result<GymObservation, EnvError> {
         let sim = self.sim.as_mut().ok_or(EnvError::NotReset)?;
         observe(&self.task, &self.config, &mut self.renderers, sim)
     }
@@ -277,13 +277,13 @@ impl Env {
 
 /// LIBERO's observation keys, read from `sim` as it stands (no forward pass).
 fn observe(
-    task: &Task,
+    task: &CompiledTask,
     config: &EnvConfig,
     renderers: &mut [(usize, Renderer)],
     sim: &mut Sim,
-) -> Result<Observation, EnvError> {
+) -> Result<GymObservation, EnvError> {
     {
-        let mut obs = Observation::default();
+        let mut obs = GymObservation::default();
         let q = sim.qpos().to_vec();
         let v = sim.qvel().to_vec();
         let jp: Vec<f64> = q[..7].to_vec();

@@ -5,7 +5,7 @@ mod control_loop;
 mod env;
 mod gym;
 pub use control_loop::{Controller, RobotIds, SUBSTEPS};
-pub use gym::{Env, EnvConfig, Image, ObsTiming, Observation, StepResult};
+pub use gym::{Env, EnvConfig, GymObservation, Image, ObsTiming, StepResult};
 pub mod bench;
 pub mod monitors;
 pub mod predicates;

@@ -17,7 +17,7 @@
 
 use std::collections::BTreeMap;
 
-use cerebra_scene::{ProblemClass, Scene};
+use cerebra_scene::{ComposedScene, ProblemClass};
 use cerebra_sim::Sim;
 
 use crate::predicates::eval_atom;
@@ -269,7 +269,7 @@ impl GoalMonitor {
     /// The monitor of `goal` in `scene`, whose class must be the coffee table, kitchen or study.
     /// Tracked regions: the common list, then the scene's table region, each kept only if the
     /// BDDL defines it.
-    pub fn new(scene: &Scene, goal: GoalLists) -> Result<GoalMonitor, EnvError> {
+    pub fn new(scene: &ComposedScene, goal: GoalLists) -> Result<GoalMonitor, EnvError> {
         let rules = MonitorRules::of(scene.class)
             .ok_or_else(|| EnvError::NoMonitor(format!("{:?}", scene.class)))?;
         let keys: Vec<String> = scene.spec.regions.iter().map(|r| r.key()).collect();
@@ -363,7 +363,12 @@ impl GoalMonitor {
     }
 
     /// The tracked regions that contain `obj` now, in the fork's order.
-    pub fn regions_of(&self, scene: &Scene, sim: &Sim, obj: &str) -> Result<Vec<String>, EnvError> {
+    pub fn regions_of(
+        &self,
+        scene: &ComposedScene,
+        sim: &Sim,
+        obj: &str,
+    ) -> Result<Vec<String>, EnvError> {
         let mut out = Vec::new();
         for r in &self.tracked {
             if eval_atom(scene, sim, &["in".to_string(), obj.to_string(), r.clone()])? {
@@ -379,7 +384,7 @@ impl GoalMonitor {
     /// that is being watched, as the fork does: the monitors count calls.
     pub fn eval_item(
         &mut self,
-        scene: &Scene,
+        scene: &ComposedScene,
         sim: &Sim,
         item: &[String],
     ) -> Result<bool, EnvError> {
@@ -414,7 +419,7 @@ impl GoalMonitor {
     /// The fork's `_check_success(goal)`: for each key, the current item only; one whose target
     /// is the rule's table name first needs the key's object out of that region, then back in;
     /// a success advances the key by one. Then the skip flag is cleared where the class does so.
-    pub fn check(&mut self, scene: &Scene, sim: &Sim) -> Result<CheckResult, EnvError> {
+    pub fn check(&mut self, scene: &ComposedScene, sim: &Sim) -> Result<CheckResult, EnvError> {
         let mut completion = Vec::with_capacity(self.goal.len());
         for i in 0..self.goal.len() {
             let (key, items) = &self.goal[i];

@@ -2,7 +2,7 @@
 
 use cerebra_assets::{Articulation, ClassInfo, JointTest};
 use cerebra_geom::mat_vec;
-use cerebra_scene::{ObjectInfo, Scene, containment_margins};
+use cerebra_scene::{ComposedScene, ObjectInfo, containment_margins};
 use cerebra_sim::{ObjKind, Sim};
 
 use crate::{EnvError, body_of};
@@ -13,7 +13,7 @@ enum Thing<'a> {
     Site(usize, Option<&'a ObjectInfo>, Vec<String>),
 }
 
-fn resolve<'a>(scene: &'a Scene, sim: &Sim, name: &str) -> Result<Thing<'a>, EnvError> {
+fn resolve<'a>(scene: &'a ComposedScene, sim: &Sim, name: &str) -> Result<Thing<'a>, EnvError> {
     if let Some(o) = scene.object(name) {
         return Ok(Thing::Object(o));
     }
@@ -98,7 +98,7 @@ fn joint_values(sim: &Sim, joints: &[String]) -> Vec<f64> {
 }
 
 /// Evaluates one goal atom `[pred, args…]`.
-pub fn eval_atom(scene: &Scene, sim: &Sim, atom: &[String]) -> Result<bool, EnvError> {
+pub fn eval_atom(scene: &ComposedScene, sim: &Sim, atom: &[String]) -> Result<bool, EnvError> {
     let bad = || EnvError::Atom(atom.join(" "));
     let pred = atom.first().ok_or_else(bad)?.as_str();
     match (pred, atom.len()) {

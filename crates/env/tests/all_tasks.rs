@@ -1,7 +1,7 @@
 //! Every one of LIBERO's 130 tasks composes and compiles, and every row of every `.init` and
 //! `.pruned_init` file loads into it (width `1 + nq + nv`, finite kinematics after `mj_forward`).
 
-use cerebra_env::Task;
+use cerebra_env::CompiledTask;
 use cerebra_scene::AssetPaths;
 use cerebra_scene::init_file::InitStates;
 
@@ -36,7 +36,7 @@ fn all_130_tasks_compose_and_every_init_row_loads() {
         files.sort();
         for f in files {
             let stem = f.file_stem().unwrap().to_str().unwrap().to_string();
-            let task = match Task::load(&f, &assets) {
+            let task = match CompiledTask::load(&f, &assets) {
                 Ok(t) => t,
                 Err(e) => {
                     problems.push(format!("{suite}/{stem}: {e}"));

@@ -10,7 +10,7 @@
 
 use std::path::{Path, PathBuf};
 
-use cerebra_env::{Task, init_row};
+use cerebra_env::{CompiledTask, init_row};
 use cerebra_scene::AssetPaths;
 use serde_json::Value;
 
@@ -101,7 +101,7 @@ fn compare(path: &Path, home: &Path, t: &mut Tally) {
         .join(suite)
         .join(format!("{task}.pruned_init"));
     let assets = AssetPaths::under(home);
-    let tk = match Task::load(&bddl, &assets) {
+    let tk = match CompiledTask::load(&bddl, &assets) {
         Ok(tk) => tk,
         Err(e) => {
             t.failures.push(format!("{task}: {e}"));

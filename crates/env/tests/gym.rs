@@ -1,6 +1,6 @@
 //! The Gymnasium-shaped environment on a real LIBERO task.
 
-use cerebra_env::{Env, EnvConfig, Task, init_row};
+use cerebra_env::{CompiledTask, Env, EnvConfig, init_row};
 use cerebra_scene::AssetPaths;
 
 #[test]
@@ -20,7 +20,7 @@ fn reset_step_observe_and_state_round_trip() {
     let init = home
         .join("libero/init_files/libero_spatial")
         .join(format!("{t}.pruned_init"));
-    let task = Task::load(&bddl, &AssetPaths::under(&home)).unwrap();
+    let task = CompiledTask::load(&bddl, &AssetPaths::under(&home)).unwrap();
     let row = init_row(&init, 0).unwrap();
     let mut env = Env::new(
         task,

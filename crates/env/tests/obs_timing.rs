@@ -6,7 +6,7 @@
 
 use std::path::PathBuf;
 
-use cerebra_env::{Env, EnvConfig, ObsTiming, Observation, Task, init_row};
+use cerebra_env::{CompiledTask, Env, EnvConfig, GymObservation, ObsTiming, init_row};
 use cerebra_scene::AssetPaths;
 use serde_json::Value;
 
@@ -35,7 +35,7 @@ struct Err {
 }
 
 impl Err {
-    fn of(obs: &Observation, libero: &serde_json::Map<String, Value>) -> Err {
+    fn of(obs: &GymObservation, libero: &serde_json::Map<String, Value>) -> Err {
         let mut e = Err::default();
         for (k, v) in libero {
             let want = arr(v);
@@ -67,7 +67,12 @@ impl Err {
     }
 }
 
-fn run(task: &Task, row: &[f64], actions: &[[f64; 7]], timing: ObsTiming) -> Observation {
+fn run(
+    task: &CompiledTask,
+    row: &[f64],
+    actions: &[[f64; 7]],
+    timing: ObsTiming,
+) -> GymObservation {
     let mut env = Env::new(
         task.clone(),
         EnvConfig {
@@ -120,7 +125,7 @@ fn step_observations_follow_libero_timing() {
             .join("libero/init_files")
             .join(suite)
             .join(format!("{name}.pruned_init"));
-        let task = Task::load(&bddl, &AssetPaths::under(&home)).unwrap();
+        let task = CompiledTask::load(&bddl, &AssetPaths::under(&home)).unwrap();
         let row = init_row(&init, row_k).unwrap();
         let actions: Vec<[f64; 7]> = g["actions"]
             .as_array()

@@ -10,7 +10,7 @@
 use std::path::{Path, PathBuf};
 
 use cerebra_env::monitors::{GoalLists, GoalMonitor};
-use cerebra_env::{Task, body_of};
+use cerebra_env::{CompiledTask, body_of};
 use cerebra_scene::{AssetPaths, Flavor};
 use cerebra_sim::{ObjKind, Sim};
 use serde_json::Value;
@@ -75,7 +75,7 @@ fn compare(path: &Path, assets: &AssetPaths) -> Figures {
         .join("../../tools/reference/rc_bddl")
         .join(d["bddl"].as_str().unwrap());
     assert_eq!(Flavor::of_file(&bddl), Flavor::RoboCerebra);
-    let task = Task::load(&bddl, assets).unwrap();
+    let task = CompiledTask::load(&bddl, assets).unwrap();
     assert_eq!(task.scene.flavor, Flavor::RoboCerebra);
     let m = &task.model;
     assert_eq!(m.nq() as u64, d["nq"].as_u64().unwrap(), "nq");
@@ -247,7 +247,7 @@ fn multi_region_targets_are_false_and_resume_forces_progress() {
     }
     let bddl = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../tools/reference/rc_bddl/KITCHEN_TABLESCENE_rc_check.bddl");
-    let task = Task::load(&bddl, &AssetPaths::under(&home)).unwrap();
+    let task = CompiledTask::load(&bddl, &AssetPaths::under(&home)).unwrap();
     let sim = task.reset(0, None).unwrap();
     let s = |v: &[&str]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>();
     let goal: GoalLists = vec![(

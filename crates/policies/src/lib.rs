@@ -9,7 +9,7 @@
 
 use std::sync::Arc;
 
-use cerebra_env::{Observation, Task};
+use cerebra_env::{CompiledTask, GymObservation};
 use cerebra_sim::Sim;
 use cerebra_skills::{Command, Failure, Settings, SkillRunner};
 use cerebra_world::{SceneInfo, Skill};
@@ -39,9 +39,9 @@ impl StepCommand {
 #[derive(Debug, Clone, Copy)]
 pub struct PolicyInput<'a> {
     /// The observation with LIBERO's keys.
-    pub obs: &'a Observation,
+    pub obs: &'a GymObservation,
     /// The task (scene facts).
-    pub task: &'a Task,
+    pub task: &'a CompiledTask,
     /// The simulation, for privileged policies (the scripted controller); learned policies use
     /// only `obs`.
     pub sim: &'a Sim,

@@ -10,7 +10,7 @@ use cerebra_assets::{ClassInfo, Install};
 
 use crate::SceneError;
 use crate::problem::{Flavor, ProblemClass};
-use crate::task::TaskSpec;
+use crate::task::ProblemSpec;
 use crate::xml::{Element, floats, fmt_floats};
 
 /// Where the installed assets live.
@@ -79,9 +79,9 @@ pub struct ObjectInfo {
 
 /// A composed scene: the MJCF and what LIBERO knows about its parts.
 #[derive(Debug, Clone)]
-pub struct Scene {
+pub struct ComposedScene {
     /// The problem.
-    pub spec: TaskSpec,
+    pub spec: ProblemSpec,
     /// Its class.
     pub class: ProblemClass,
     /// Whose version of the class (LIBERO's, or RoboCerebra's fork's).
@@ -92,11 +92,11 @@ pub struct Scene {
     pub mjcf: Element,
 }
 
-impl Scene {
+impl ComposedScene {
     /// Reads a BDDL file and composes its scene, in RoboCerebra's version of the class when the
     /// file is named as RoboCerebraBench names its BDDL files ([`Flavor::of_file`]).
-    pub fn from_bddl_file(path: &Path, assets: &AssetPaths) -> Result<Scene, SceneError> {
-        Scene::from_bddl_file_as(path, assets, Flavor::of_file(path))
+    pub fn from_bddl_file(path: &Path, assets: &AssetPaths) -> Result<ComposedScene, SceneError> {
+        ComposedScene::from_bddl_file_as(path, assets, Flavor::of_file(path))
     }
 
     /// Reads a BDDL file and composes its scene in the given flavor.
@@ -104,12 +104,12 @@ impl Scene {
         path: &Path,
         assets: &AssetPaths,
         flavor: Flavor,
-    ) -> Result<Scene, SceneError> {
+    ) -> Result<ComposedScene, SceneError> {
         let text = std::fs::read_to_string(path).map_err(|e| SceneError::Io {
             path: path.display().to_string(),
             message: e.to_string(),
         })?;
-        let spec = TaskSpec::parse(&text, &path.display().to_string())?;
+        let spec = ProblemSpec::parse(&text, &path.display().to_string())?;
         compose_as(spec, assets, flavor)
     }
 
@@ -118,8 +118,8 @@ impl Scene {
         text: &str,
         name: &str,
         assets: &AssetPaths,
-    ) -> Result<Scene, SceneError> {
-        let spec = TaskSpec::parse(text, name)?;
+    ) -> Result<ComposedScene, SceneError> {
+        let spec = ProblemSpec::parse(text, name)?;
         compose(spec, assets)
     }
 
@@ -538,7 +538,7 @@ fn arena(
     class: ProblemClass,
     flavor: Flavor,
     assets: &AssetPaths,
-    spec: &TaskSpec,
+    spec: &ProblemSpec,
 ) -> Result<Element, SceneError> {
     let path = assets.libero.join(class.scene_xml());
     let mut root = load_mjcf(&path)?;
@@ -773,16 +773,16 @@ fn robot(class: ProblemClass, assets: &AssetPaths) -> Result<Element, SceneError
 }
 
 /// Composes the MJCF of a problem with LIBERO's classes.
-pub fn compose(spec: TaskSpec, assets: &AssetPaths) -> Result<Scene, SceneError> {
+pub fn compose(spec: ProblemSpec, assets: &AssetPaths) -> Result<ComposedScene, SceneError> {
     compose_as(spec, assets, Flavor::Libero)
 }
 
 /// Composes the MJCF of a problem with the classes of `flavor`.
 pub fn compose_as(
-    spec: TaskSpec,
+    spec: ProblemSpec,
     assets: &AssetPaths,
     flavor: Flavor,
-) -> Result<Scene, SceneError> {
+) -> Result<ComposedScene, SceneError> {
     let class = ProblemClass::from_problem(&spec.problem)?;
     let base_path = assets.robosuite.join("base.xml");
     let mut world = Element::read(&base_path)?;
@@ -845,7 +845,7 @@ pub fn compose_as(
         ("offwidth".into(), "1024".into()),
         ("offheight".into(), "1024".into()),
     ]);
-    Ok(Scene {
+    Ok(ComposedScene {
         spec,
         class,
         flavor,

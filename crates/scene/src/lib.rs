@@ -1,6 +1,6 @@
 //! BDDL problem + LIBERO assets → MJCF text, with LIBERO's merge, naming and qpos layout.
 //!
-//! - [`TaskSpec`] is the flat view of a BDDL problem that scene building needs, read with
+//! - [`ProblemSpec`] is the flat view of a BDDL problem that scene building needs, read with
 //!   `cerebra-bddl` (the one BDDL parser of the workspace).
 //! - [`compose`] / [`Scene::from_bddl_file`] build the MJCF the way robosuite 1.4 and LIBERO
 //!   merge arena, robot, gripper, mount, objects and fixtures.
@@ -19,9 +19,9 @@ mod task;
 pub mod xml;
 
 pub use compose::{
-    AssetPaths, ObjectInfo, ROBOCEREBRA_BOTTOM_AT_ZERO, ROBOCEREBRA_TEXTURES, Scene, SiteInfo,
-    compose, compose_as, object_xml,
+    AssetPaths, ComposedScene, ObjectInfo, ROBOCEREBRA_BOTTOM_AT_ZERO, ROBOCEREBRA_TEXTURES,
+    SiteInfo, compose, compose_as, object_xml,
 };
 pub use error::SceneError;
 pub use problem::{CameraSpec, Flavor, ProblemClass, ROBOCEREBRA_PREFIXES, containment_margins};
-pub use task::{RegionSpec, TaskSpec};
+pub use task::{ProblemSpec, RegionSpec};

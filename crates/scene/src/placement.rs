@@ -12,7 +12,7 @@ use cerebra_geom::{mat_vec, quat_mul_xyzw, quat_wxyz_to_mat, quat_xyzw_about};
 
 use crate::compose::ObjectInfo;
 use crate::rng::RandomState;
-use crate::{ProblemClass, Scene, SceneError};
+use crate::{ComposedScene, ProblemClass, SceneError};
 
 /// A sampled pose.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -111,7 +111,7 @@ impl ResetDraws {
 /// `site_xpos` after `mj_step1` at that point of the reset); it is called only for tasks that
 /// place objects on sites of other objects.
 pub fn reset_draws(
-    scene: &Scene,
+    scene: &ComposedScene,
     seed: u32,
     loads: usize,
     site_pos: &mut SitePosFn<'_>,

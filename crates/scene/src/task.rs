@@ -1,6 +1,6 @@
 //! The parts of a LIBERO BDDL problem that scene building needs.
 //!
-//! The file is read by `cerebra-bddl` (the project's one BDDL parser); [`TaskSpec`] is the
+//! The file is read by `cerebra-bddl` (the project's one BDDL parser); [`ProblemSpec`] is the
 //! flat, lower-cased view of it that the MJCF builder, the samplers and the predicates use.
 
 use crate::SceneError;
@@ -29,7 +29,7 @@ impl RegionSpec {
 
 /// The problem: what the scene builder, the samplers and the predicates read.
 #[derive(Debug, Clone, PartialEq, Default)]
-pub struct TaskSpec {
+pub struct ProblemSpec {
     /// `(problem NAME)`, lower-cased.
     pub problem: String,
     /// Free words of `(:language …)`.
@@ -46,21 +46,21 @@ pub struct TaskSpec {
     pub goal: Vec<Vec<String>>,
 }
 
-impl TaskSpec {
+impl ProblemSpec {
     /// Reads a BDDL problem from text with `cerebra-bddl`'s parser; `origin` names it in
     /// errors (rendered with line, column and hint).
-    pub fn parse(src: &str, origin: &str) -> Result<TaskSpec, SceneError> {
+    pub fn parse(src: &str, origin: &str) -> Result<ProblemSpec, SceneError> {
         let problem = cerebra_bddl::parse(src).map_err(|e| SceneError::Bddl {
             path: origin.to_string(),
             message: e.to_diagnostic().render(origin, Some(src)),
         })?;
-        Ok(TaskSpec::from_problem(&problem))
+        Ok(ProblemSpec::from_problem(&problem))
     }
 
     /// The scene builder's view of a parsed problem: lower-cased names (LIBERO's), untyped
     /// instances under `fixture` / `object`, a missing yaw range as `(0 0)` and a missing
     /// colour as `(0 0 1 0)`, as LIBERO reads them.
-    pub fn from_problem(problem: &cerebra_bddl::Problem) -> TaskSpec {
+    pub fn from_problem(problem: &cerebra_bddl::Problem) -> ProblemSpec {
         let pairs = |it: &mut dyn Iterator<Item = cerebra_bddl::Instance<'_>>| {
             it.map(|i| (i.name.name.clone(), i.category.to_string()))
                 .collect::<Vec<_>>()
@@ -70,7 +70,7 @@ impl TaskSpec {
                 .chain(a.args.iter().map(|x| x.name.clone()))
                 .collect()
         };
-        TaskSpec {
+        ProblemSpec {
             problem: problem.name.name.clone(),
             language: problem.language_instruction(),
             regions: problem

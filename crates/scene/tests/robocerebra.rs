@@ -3,9 +3,9 @@
 
 use std::path::Path;
 
-use cerebra_scene::{AssetPaths, Flavor, Scene};
+use cerebra_scene::{AssetPaths, ComposedScene, Flavor};
 
-fn scene(flavor: Flavor) -> Option<Scene> {
+fn scene(flavor: Flavor) -> Option<ComposedScene> {
     let home = cerebra_assets::Install::discover()
         .expect("a cache root")
         .root()
@@ -19,7 +19,7 @@ fn scene(flavor: Flavor) -> Option<Scene> {
     }
     let bddl = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../tools/reference/rc_bddl/COFFEE_TABLESCENE_rc_check.bddl");
-    Some(Scene::from_bddl_file_as(&bddl, &AssetPaths::under(&home), flavor).unwrap())
+    Some(ComposedScene::from_bddl_file_as(&bddl, &AssetPaths::under(&home), flavor).unwrap())
 }
 
 #[test]
@@ -28,7 +28,7 @@ fn bottom_sites_and_texture() {
         return;
     };
     for cat in ["cookies", "plate"] {
-        let o = |s: &Scene| {
+        let o = |s: &ComposedScene| {
             s.objects
                 .iter()
                 .find(|o| o.category == cat)
@@ -38,9 +38,9 @@ fn bottom_sites_and_texture() {
         assert_eq!(o(&rc), 0.0, "{cat} in RoboCerebra's tree");
         assert!((o(&lib) + 0.06).abs() < 1e-12, "{cat} in LIBERO's tree");
     }
-    let milk = |s: &Scene| s.object("milk_1").unwrap().bottom_offset;
+    let milk = |s: &ComposedScene| s.object("milk_1").unwrap().bottom_offset;
     assert_eq!(milk(&rc), milk(&lib), "milk is not edited");
-    let tex = |s: &Scene| {
+    let tex = |s: &ComposedScene| {
         s.mjcf
             .find_named("texture", "tex-short_coffee_table")
             .and_then(|t| t.get("file"))

@@ -1,7 +1,7 @@
 //! Runs the GT plan of one LIBERO task under the scripted controller and prints what happens.
 //! `cargo run --release -p cerebra-skills --example run_task -- SUITE/TASK ROW [verbose]`
 
-use cerebra_env::{Env, EnvConfig, Task};
+use cerebra_env::{CompiledTask, Env, EnvConfig};
 use cerebra_skills::{Command, Settings, SkillRunner};
 
 fn main() {
@@ -20,7 +20,7 @@ fn main() {
         .join("libero/init_files")
         .join(suite)
         .join(format!("{name}.pruned_init"));
-    let task = Task::load(&bddl, &cerebra_scene::AssetPaths::under(&home)).unwrap();
+    let task = CompiledTask::load(&bddl, &cerebra_scene::AssetPaths::under(&home)).unwrap();
     let text = std::fs::read_to_string(&bddl).unwrap();
     let scene = cerebra_world::Scene::parse(&text).unwrap();
     let plan = cerebra_planners::full_plan(&scene).unwrap();

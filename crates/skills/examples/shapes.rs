@@ -1,5 +1,5 @@
 //! Prints the grasp-relevant shape of every movable object in every LIBERO scene.
-use cerebra_env::Task;
+use cerebra_env::CompiledTask;
 use std::collections::BTreeMap;
 fn main() {
     let home = cerebra_assets::Install::discover()
@@ -22,7 +22,7 @@ fn main() {
             .collect();
         files.sort();
         for f in files {
-            let task = Task::load(&f, &cerebra_scene::AssetPaths::under(&home)).unwrap();
+            let task = CompiledTask::load(&f, &cerebra_scene::AssetPaths::under(&home)).unwrap();
             let sim = task.reset(0, None).unwrap();
             for o in task.scene.movables() {
                 if seen.contains_key(&o.category) {

@@ -1,6 +1,6 @@
 //! What the skills read from the simulator: object bounds, surfaces, grippers, joints.
 
-use cerebra_env::Task;
+use cerebra_env::CompiledTask;
 use cerebra_scene::ObjectInfo;
 use cerebra_sim::{ObjKind, Sim};
 
@@ -237,7 +237,7 @@ pub fn joint(sim: &Sim, name: &str) -> Option<usize> {
 }
 
 /// Every colliding geom of every instance except `skip`.
-pub fn obstacle_geoms(task: &Task, sim: &Sim, skip: &[&str]) -> Vec<usize> {
+pub fn obstacle_geoms(task: &CompiledTask, sim: &Sim, skip: &[&str]) -> Vec<usize> {
     task.scene
         .objects
         .iter()

@@ -9,7 +9,7 @@
 use std::collections::VecDeque;
 
 use cerebra_assets::{Articulation, ClassInfo, Cmp, JointTest};
-use cerebra_env::Task;
+use cerebra_env::CompiledTask;
 use cerebra_scene::ObjectInfo;
 use cerebra_sim::{ObjKind, Sim};
 use cerebra_world::{ActionType, Skill};
@@ -213,7 +213,12 @@ pub fn down(yaw: f64) -> Mat3 {
 
 impl SkillRunner {
     /// A runner for `skill` in `task`'s scene, as `sim` stands now.
-    pub fn new(task: &Task, sim: &Sim, skill: &Skill, settings: Settings) -> Result<Self, Failure> {
+    pub fn new(
+        task: &CompiledTask,
+        sim: &Sim,
+        skill: &Skill,
+        settings: Settings,
+    ) -> Result<Self, Failure> {
         let gripper = Gripper::resolve(sim)
             .ok_or_else(|| Failure::Unsupported("the scene has no Panda gripper".into()))?;
         for a in &skill.args {
@@ -249,7 +254,7 @@ impl SkillRunner {
     }
 
     /// The next command.
-    pub fn next(&mut self, task: &Task, sim: &Sim) -> Command {
+    pub fn next(&mut self, task: &CompiledTask, sim: &Sim) -> Command {
         loop {
             if self.steps >= self.settings.max_steps {
                 return Command::Failed(Failure::TimedOut);
@@ -341,7 +346,7 @@ impl SkillRunner {
         }
     }
 
-    fn object<'a>(&self, task: &'a Task, name: &str) -> Result<&'a ObjectInfo, Failure> {
+    fn object<'a>(&self, task: &'a CompiledTask, name: &str) -> Result<&'a ObjectInfo, Failure> {
         task.scene
             .object(name)
             .ok_or_else(|| Failure::Unsupported(format!("'{name}' is not an object")))
@@ -416,7 +421,7 @@ impl SkillRunner {
     fn travel(
         &mut self,
         sim: &Sim,
-        task: &Task,
+        task: &CompiledTask,
         to: [f64; 3],
         rot: Mat3,
         grip: f64,
@@ -493,7 +498,7 @@ impl SkillRunner {
             .unwrap_or(base)
     }
 
-    fn decide(&mut self, task: &Task, sim: &Sim, stage: Stage) -> Option<Command> {
+    fn decide(&mut self, task: &CompiledTask, sim: &Sim, stage: Stage) -> Option<Command> {
         let r = match self.skill.action {
             ActionType::Pick => self.pick(task, sim, stage, 0.15),
             ActionType::Lift => self.pick(task, sim, stage, 0.30),
@@ -512,7 +517,7 @@ impl SkillRunner {
         }
     }
 
-    fn holding(&self, task: &Task, sim: &Sim, name: &str) -> bool {
+    fn holding(&self, task: &CompiledTask, sim: &Sim, name: &str) -> bool {
         let Some(o) = task.scene.object(name) else {
             return false;
         };
@@ -520,7 +525,12 @@ impl SkillRunner {
         self.gripper.opening(sim) > 0.003 && self.gripper.touches(sim, &g)
     }
 
-    fn grasp_candidates(&self, task: &Task, sim: &Sim, name: &str) -> Result<Vec<Grasp>, Failure> {
+    fn grasp_candidates(
+        &self,
+        task: &CompiledTask,
+        sim: &Sim,
+        name: &str,
+    ) -> Result<Vec<Grasp>, Failure> {
         let o = self.object(task, name)?;
         let (dir, half_long, half_short, centre) = planar_shape(sim, o)
             .ok_or_else(|| Failure::Unsupported(format!("'{name}' has no geometry")))?;
@@ -607,7 +617,7 @@ impl SkillRunner {
 
     fn pick(
         &mut self,
-        task: &Task,
+        task: &CompiledTask,
         sim: &Sim,
         stage: Stage,
         lift: f64,
@@ -747,7 +757,7 @@ impl SkillRunner {
     /// Where a held object goes: `(origin xy target, surface z)`.
     fn place_target(
         &self,
-        task: &Task,
+        task: &CompiledTask,
         sim: &Sim,
         target: &str,
     ) -> Result<([f64; 2], f64), Failure> {
@@ -787,7 +797,7 @@ impl SkillRunner {
 
     /// The point of a region to aim at: its centre, or, when another object already stands
     /// there, the spot inside the region furthest from every other movable object.
-    fn free_spot(&self, task: &Task, sim: &Sim, site: usize) -> [f64; 3] {
+    fn free_spot(&self, task: &CompiledTask, sim: &Sim, site: usize) -> [f64; 3] {
         let c = sim.site_xpos(site).unwrap_or_default();
         let h = sim.model().site_size(site).unwrap_or_default();
         let r = sim.site_xmat(site).unwrap_or(crate::math::IDENTITY);
@@ -845,7 +855,12 @@ impl SkillRunner {
         best.1
     }
 
-    fn place(&mut self, task: &Task, sim: &Sim, stage: Stage) -> Result<Option<Command>, Failure> {
+    fn place(
+        &mut self,
+        task: &CompiledTask,
+        sim: &Sim,
+        stage: Stage,
+    ) -> Result<Option<Command>, Failure> {
         let name = self.skill.object().to_string();
         let target = self.skill.target().unwrap_or_default().to_string();
         match stage {
@@ -909,7 +924,7 @@ impl SkillRunner {
         Ok(None)
     }
 
-    fn verify(&self, task: &Task, sim: &Sim) -> Result<Option<Command>, Failure> {
+    fn verify(&self, task: &CompiledTask, sim: &Sim) -> Result<Option<Command>, Failure> {
         if let Some(b) = cerebra_env::body_of(sim, self.skill.object())
             && std::env::var_os("CEREBRA_SKILL_DEBUG").is_some()
         {
@@ -924,7 +939,12 @@ impl SkillRunner {
     }
 
     /// The joint that moves a part (the region's joint, or the object's first).
-    fn part_joint(&self, task: &Task, sim: &Sim, part: &str) -> Result<(usize, String), Failure> {
+    fn part_joint(
+        &self,
+        task: &CompiledTask,
+        sim: &Sim,
+        part: &str,
+    ) -> Result<(usize, String), Failure> {
         for o in &task.scene.objects {
             if let Some(j) = o
                 .sites
@@ -950,7 +970,7 @@ impl SkillRunner {
 
     fn articulate(
         &mut self,
-        task: &Task,
+        task: &CompiledTask,
         sim: &Sim,
         stage: Stage,
     ) -> Result<Option<Command>, Failure> {
@@ -1105,7 +1125,7 @@ impl SkillRunner {
     #[allow(clippy::too_many_arguments)]
     fn door(
         &mut self,
-        task: &Task,
+        task: &CompiledTask,
         sim: &Sim,
         stage: Stage,
         j: usize,
@@ -1258,7 +1278,12 @@ impl SkillRunner {
         Ok(None)
     }
 
-    fn knob(&mut self, task: &Task, sim: &Sim, stage: Stage) -> Result<Option<Command>, Failure> {
+    fn knob(
+        &mut self,
+        task: &CompiledTask,
+        sim: &Sim,
+        stage: Stage,
+    ) -> Result<Option<Command>, Failure> {
         let part = self.skill.object().to_string();
         let (j, category) = self.part_joint(task, sim, &part)?;
         let on = self.skill.action == ActionType::TurnOn;
@@ -1355,7 +1380,7 @@ impl SkillRunner {
 
     fn slide(
         &mut self,
-        _task: &Task,
+        _task: &CompiledTask,
         _sim: &Sim,
         _stage: Stage,
     ) -> Result<Option<Command>, Failure> {
@@ -1366,7 +1391,7 @@ impl SkillRunner {
 
     fn pour(
         &mut self,
-        _task: &Task,
+        _task: &CompiledTask,
         _sim: &Sim,
         _stage: Stage,
     ) -> Result<Option<Command>, Failure> {

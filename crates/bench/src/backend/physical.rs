@@ -28,7 +28,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use cerebra_env::monitors::{Monitors, POUR_QUAT_THRESHOLD, POUR_QUAT_THRESHOLD_COFFEE};
-use cerebra_env::{Env, EnvConfig, Observation};
+use cerebra_env::{Env, EnvConfig, GymObservation};
 use cerebra_policies::{Policy, PolicyInput, PolicyStatus, ScriptedPolicy, StepCommand};
 use cerebra_scene::ProblemClass;
 use cerebra_sim::{ObjKind, RenderSettings, Renderer};
@@ -108,10 +108,14 @@ fn err(message: String) -> BackendError {
 ///
 /// # Errors
 /// [`BackendError`] naming the task's BDDL file.
-pub fn compose(task: &Task, home: &Path) -> Result<cerebra_env::Task, BackendError> {
+pub fn compose(task: &Task, home: &Path) -> Result<cerebra_env::CompiledTask, BackendError> {
     let name = task.dir.join(&task.spec.scene).display().to_string();
-    cerebra_env::Task::from_bddl_text(&task.bddl, &name, &cerebra_scene::AssetPaths::under(home))
-        .map_err(|e| err(format!("{name}: {e}")))
+    cerebra_env::CompiledTask::from_bddl_text(
+        &task.bddl,
+        &name,
+        &cerebra_scene::AssetPaths::under(home),
+    )
+    .map_err(|e| err(format!("{name}: {e}")))
 }
 
 fn env_config() -> EnvConfig {
@@ -142,7 +146,7 @@ pub struct PhysicalBackend<'a> {
     /// Coffee table and study clear the skip-orientation flag after every check.
     clear_skip_each_check: bool,
     base_y: BTreeMap<String, f64>,
-    obs: Observation,
+    obs: GymObservation,
     gripper: Option<Gripper>,
     /// The table's `table_top` site and collision geom.
     table: Option<(usize, usize)>,
@@ -167,7 +171,7 @@ impl<'a> PhysicalBackend<'a> {
     /// A backend over `task` (world spec) with its composed scene, anchor states and System 1.
     pub fn new(
         task: &'a Task,
-        scene: cerebra_env::Task,
+        scene: cerebra_env::CompiledTask,
         anchors: Arc<PhysicalAnchors>,
         policy: Box<dyn Policy>,
         opts: PhysicalOptions,
@@ -197,7 +201,7 @@ impl<'a> PhysicalBackend<'a> {
             },
             clear_skip_each_check: matches!(class, ProblemClass::CoffeeTable | ProblemClass::Study),
             base_y: BTreeMap::new(),
-            obs: Observation::default(),
+            obs: GymObservation::default(),
             gripper: None,
             table: None,
             poured: BTreeSet::new(),
@@ -251,7 +255,7 @@ impl<'a> PhysicalBackend<'a> {
         self.env.sim()
     }
 
-    fn scene(&self) -> &cerebra_scene::Scene {
+    fn scene(&self) -> &cerebra_scene::ComposedScene {
         &self.env.task().scene
     }
 
@@ -847,7 +851,7 @@ impl Backend for PhysicalBackend<'_> {
 /// [`RECORD_BUDGET`] control steps (or whose goals, other than `pick`/`pour`, do not then hold).
 pub fn record_anchors(
     task: &Task,
-    scene: cerebra_env::Task,
+    scene: cerebra_env::CompiledTask,
     policy: Box<dyn Policy>,
 ) -> PhysicalAnchors {
     let empty = Arc::new(PhysicalAnchors {

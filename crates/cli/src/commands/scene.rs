@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, bail};
 use cerebra_assets::Install;
-use cerebra_env::{Task, init_row};
+use cerebra_env::{CompiledTask, init_row};
 use cerebra_scene::AssetPaths;
 use cerebra_sim::{ObjKind, RenderSettings, Renderer, Sim};
 
@@ -70,7 +70,7 @@ pub enum Cmd {
     },
 }
 
-fn load(bddl: &Path) -> anyhow::Result<Task> {
+fn load(bddl: &Path) -> anyhow::Result<CompiledTask> {
     let install = Install::discover()?;
     let libero = install.libero_assets_dir();
     if !libero.is_dir() {
@@ -79,7 +79,7 @@ fn load(bddl: &Path) -> anyhow::Result<Task> {
             libero.display()
         );
     }
-    Task::load(bddl, &AssetPaths::of(&install))
+    CompiledTask::load(bddl, &AssetPaths::of(&install))
         .with_context(|| format!("could not build the scene of {}", bddl.display()))
 }
 
@@ -109,7 +109,7 @@ fn state_row(bddl: &Path, s: &StateArgs) -> anyhow::Result<Option<Vec<f64>>> {
     })
 }
 
-fn state(task: &Task, bddl: &Path, s: &StateArgs) -> anyhow::Result<Sim> {
+fn state(task: &CompiledTask, bddl: &Path, s: &StateArgs) -> anyhow::Result<Sim> {
     let row = state_row(bddl, s)?;
     Ok(task.reset(s.seed, row.as_deref())?)
 }
