@@ -17,6 +17,8 @@
 
 use std::collections::BTreeMap;
 
+use cerebra_assets::robocerebra::COMMON_CHECK_INSIDE_REGIONS;
+
 use cerebra_scene::{ComposedScene, ProblemClass};
 use cerebra_sim::Sim;
 
@@ -35,41 +37,6 @@ pub const POUR_QUAT_THRESHOLD_COFFEE: f64 = 0.2;
 pub const POUR_QUAT_THRESHOLD: f64 = 0.1;
 /// The table-region name the fork's leave-the-table rule compares with, in all three classes.
 pub const TABLE_RULE_REGION: &str = "coffee_table_table_region";
-
-/// The fork's `COMMON_CHECK_INSIDE_REGIONS`, in its order; the scene's table region follows.
-pub const COMMON_CHECK_INSIDE_REGIONS: [&str; 31] = [
-    "basket_1_contain_region",
-    "microwave_1_top_side",
-    "microwave_1_heating_region",
-    "short_cabinet_1_middle_region",
-    "short_cabinet_1_top_region",
-    "short_cabinet_1_bottom_region",
-    "short_fridge_1_upper_region",
-    "short_fridge_1_middle_region",
-    "short_fridge_1_lower_region",
-    "wooden_cabinet_1_top_side",
-    "wooden_cabinet_1_top_region",
-    "wooden_cabinet_1_middle_region",
-    "wooden_cabinet_1_bottom_region",
-    "white_cabinet_1_top_side",
-    "white_cabinet_1_top_region",
-    "white_cabinet_1_middle_region",
-    "white_cabinet_1_bottom_region",
-    "white_storage_box_1_top_side",
-    "white_storage_box_1_bottom_side",
-    "white_storage_box_1_right_side",
-    "white_storage_box_1_left_side",
-    "wooden_shelf_1_top_side",
-    "wooden_shelf_1_top_region",
-    "wooden_shelf_1_middle_region",
-    "wooden_shelf_1_bottom_region",
-    "wooden_two_layer_shelf_1_top_side",
-    "wooden_two_layer_shelf_1_top_region",
-    "wooden_two_layer_shelf_1_bottom_region",
-    "wine_rack_1_top_region",
-    "bowl_drainer_1_left_region",
-    "bowl_drainer_1_right_region",
-];
 
 /// Targets of the fork's `MULTI_REGION_OBJECT_REGIONS`: a 3-item goal naming one of these as its
 /// target is always false there (it looks for region attributes an object state never has).
@@ -99,6 +66,14 @@ pub struct MonitorRules {
 }
 
 impl MonitorRules {
+    /// The kitchen class's rules.
+    pub const KITCHEN: MonitorRules = MonitorRules {
+        table_region: "kitchen_table_table_region",
+        table_rule_region: TABLE_RULE_REGION,
+        pour_quat_threshold: POUR_QUAT_THRESHOLD,
+        clear_skip_every_check: false,
+    };
+
     /// The rules of the fork's coffee-table, kitchen and study classes; `None` for the others,
     /// which have no goal.json monitor (the fork's living-room version is overwritten by a second
     /// definition in the same file).
@@ -110,12 +85,7 @@ impl MonitorRules {
                 pour_quat_threshold: POUR_QUAT_THRESHOLD_COFFEE,
                 clear_skip_every_check: true,
             },
-            ProblemClass::Kitchen => MonitorRules {
-                table_region: "kitchen_table_table_region",
-                table_rule_region: TABLE_RULE_REGION,
-                pour_quat_threshold: POUR_QUAT_THRESHOLD,
-                clear_skip_every_check: false,
-            },
+            ProblemClass::Kitchen => MonitorRules::KITCHEN,
             ProblemClass::Study => MonitorRules {
                 table_region: "study_table_table_region",
                 table_rule_region: TABLE_RULE_REGION,
@@ -124,6 +94,12 @@ impl MonitorRules {
             },
             _ => return None,
         })
+    }
+
+    /// The rules of `class`, or, for a class the fork gives no goal.json monitor (LIBERO's stock
+    /// classes, which Cerebra's own tasks also use), the kitchen class's.
+    pub fn for_class(class: ProblemClass) -> MonitorRules {
+        MonitorRules::of(class).unwrap_or(MonitorRules::KITCHEN)
     }
 }
 
@@ -161,6 +137,15 @@ pub struct Monitors {
 }
 
 impl Monitors {
+    /// Empty logs under `rules`: where the class does not clear the skip flag after every check,
+    /// the pick that uses it consumes it.
+    pub fn new(rules: &MonitorRules) -> Monitors {
+        Monitors {
+            pick_consumes_skip: !rules.clear_skip_every_check,
+            ..Monitors::default()
+        }
+    }
+
     /// Clears every log and the flag.
     pub fn reset(&mut self) {
         self.picks.clear();
@@ -275,10 +260,9 @@ impl GoalMonitor {
         let keys: Vec<String> = scene.spec.regions.iter().map(|r| r.key()).collect();
         let tracked = COMMON_CHECK_INSIDE_REGIONS
             .iter()
-            .copied()
-            .chain([rules.table_region])
+            .map(|(c, s)| format!("{c}_1_{s}"))
+            .chain([rules.table_region.to_string()])
             .filter(|r| keys.iter().any(|k| k == r))
-            .map(str::to_string)
             .collect();
         let goal: GoalLists = goal
             .into_iter()
@@ -302,10 +286,7 @@ impl GoalMonitor {
             goal,
             progress,
             has_left_table: BTreeMap::new(),
-            monitors: Monitors {
-                pick_consumes_skip: !rules.clear_skip_every_check,
-                ..Monitors::default()
-            },
+            monitors: Monitors::new(&rules),
         })
     }
 

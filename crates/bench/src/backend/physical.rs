@@ -27,10 +27,10 @@ use std::collections::{BTreeMap, BTreeSet, VecDeque};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use cerebra_env::monitors::{Monitors, POUR_QUAT_THRESHOLD, POUR_QUAT_THRESHOLD_COFFEE};
+use cerebra_env::monitors::{MonitorRules, Monitors};
 use cerebra_env::{Env, EnvConfig, GymObservation};
 use cerebra_policies::{Policy, PolicyInput, PolicyStatus, ScriptedPolicy, StepCommand};
-use cerebra_scene::ProblemClass;
+
 use cerebra_sim::{ObjKind, RenderSettings, Renderer};
 use cerebra_skills::Settings;
 use cerebra_skills::geometry::{Gripper, collision_geoms};
@@ -141,10 +141,8 @@ pub struct PhysicalBackend<'a> {
     monitors: Monitors,
     /// RC's tracked regions (the common inside regions and the table region, as the BDDL has them).
     pick_regions: Vec<String>,
-    /// Pour threshold of the problem class.
-    pour_threshold: f64,
-    /// Coffee table and study clear the skip-orientation flag after every check.
-    clear_skip_each_check: bool,
+    /// The fork's per-class monitor rules (pour threshold, when the skip flag clears).
+    rules: MonitorRules,
     base_y: BTreeMap<String, f64>,
     obs: GymObservation,
     gripper: Option<Gripper>,
@@ -176,7 +174,7 @@ impl<'a> PhysicalBackend<'a> {
         policy: Box<dyn Policy>,
         opts: PhysicalOptions,
     ) -> Self {
-        let class = scene.scene.class;
+        let rules = MonitorRules::for_class(scene.scene.class);
         let mut pick_regions: Vec<String> =
             cerebra_assets::robocerebra::COMMON_CHECK_INSIDE_REGIONS
                 .iter()
@@ -192,14 +190,9 @@ impl<'a> PhysicalBackend<'a> {
             policy,
             anchors,
             opts,
-            monitors: Monitors::default(),
+            monitors: Monitors::new(&rules),
             pick_regions,
-            pour_threshold: if class == ProblemClass::CoffeeTable {
-                POUR_QUAT_THRESHOLD_COFFEE
-            } else {
-                POUR_QUAT_THRESHOLD
-            },
-            clear_skip_each_check: matches!(class, ProblemClass::CoffeeTable | ProblemClass::Study),
+            rules,
             base_y: BTreeMap::new(),
             obs: GymObservation::default(),
             gripper: None,
@@ -346,7 +339,7 @@ impl<'a> PhysicalBackend<'a> {
                 let (Some((pa, qa)), Some((pb, _))) = (self.body_pose(a), self.body_pose(b)) else {
                     return false;
                 };
-                monitors.pour(a, b, pa, qa, pb, self.pour_threshold)
+                monitors.pour(a, b, pa, qa, pb, self.rules.pour_quat_threshold)
             }
             Predicate::True => true,
             Predicate::False => false,
@@ -361,7 +354,7 @@ impl<'a> PhysicalBackend<'a> {
                 let mut copy = self.monitors.clone();
                 self.eval(&mut copy, p)
             }
-            other => self.eval(&mut Monitors::default(), other),
+            other => self.eval(&mut Monitors::new(&self.rules), other),
         }
     }
 
@@ -797,7 +790,7 @@ impl Backend for PhysicalBackend<'_> {
                     settle: false,
                 },
             );
-            if self.clear_skip_each_check {
+            if self.rules.clear_skip_every_check {
                 self.monitors.skip_pick_quat_once = false;
             }
             if flow == Flow::Stop {
