@@ -19,6 +19,7 @@ pub mod backend;
 pub mod episode;
 pub mod journal;
 pub mod metrics;
+pub mod physical_speed;
 pub mod progress;
 pub mod report;
 pub mod rollout;

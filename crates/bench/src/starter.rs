@@ -188,6 +188,10 @@ fn fmt_f(x: f64) -> String {
     if s.contains('.') { s } else { format!("{s}.0") }
 }
 
+/// Regions whose fixture is turned half a turn: the cabinets stand at −y, where LIBERO turns its
+/// wooden cabinet by π so that the drawers face the table's centre and the robot.
+const TURNED: [&str; 2] = ["wooden_cabinet_init_region", "white_cabinet_init_region"];
+
 /// BDDL text for a scene with placement overrides, extra init atoms and a goal.
 fn bddl(
     def: &SceneDef,
@@ -201,8 +205,13 @@ fn bddl(
         def.problem, language
     );
     for (name, r) in def.table {
+        let yaw = if TURNED.contains(name) {
+            fmt_f(std::f64::consts::PI)
+        } else {
+            "0.0".to_string()
+        };
         s.push_str(&format!(
-            "      ({name}\n          (:target {})\n          (:ranges (\n              ({} {} {} {})\n            )\n          )\n          (:yaw_rotation (\n              (0.0 0.0)\n            )\n          )\n      )\n",
+            "      ({name}\n          (:target {})\n          (:ranges (\n              ({} {} {} {})\n            )\n          )\n          (:yaw_rotation (\n              ({yaw} {yaw})\n            )\n          )\n      )\n",
             def.workspace,
             fmt_f(r[0]),
             fmt_f(r[1]),

@@ -47,6 +47,78 @@ fn fixed_actions() -> Vec<[f64; 7]> {
     v
 }
 
+/// The raw physics limit of `task` in control steps per second: the controls the control loop
+/// produces for a fixed action pattern (arm moves, gripper opens and closes) from the state (`seed`'s reset, then `state` if given) are
+/// recorded, then replayed substep by substep with plain `mj_step` (the same trajectory and
+/// contacts, without the controller). Best of three replays.
+///
+/// # Errors
+/// [`EnvError`] when the reset fails.
+pub fn raw_control_rate(
+    task: &CompiledTask,
+    seed: u32,
+    state: Option<&[f64]>,
+    steps: usize,
+) -> Result<f64, EnvError> {
+    let actions = fixed_actions();
+    let (mut sim, mut ctl) = task.reset_with_controller(seed, state)?;
+    let mut recorded: Vec<Vec<f64>> = Vec::with_capacity(steps * SUBSTEPS);
+    for k in 0..steps {
+        ctl.step_observed(&mut sim, &actions[k % actions.len()], &mut |c| {
+            recorded.push(c.to_vec())
+        });
+    }
+    let mut best = f64::INFINITY;
+    for _ in 0..3 {
+        let (mut sim, _) = task.reset_with_controller(seed, state)?;
+        let t = Instant::now();
+        for c in &recorded {
+            sim.ctrl_mut().copy_from_slice(c);
+            sim.step();
+        }
+        best = best.min(t.elapsed().as_secs_f64());
+    }
+    Ok(steps as f64 / best.max(1e-12))
+}
+
+/// One stretch of a recorded run: the reset seed, the flat state it starts from and the 7-D
+/// actions applied from there.
+pub type Segment = (u32, Vec<f64>, Vec<[f64; 7]>);
+
+/// Seconds plain `mj_step` needs for the physics of `segments`: each segment's actions are turned
+/// into controls by the controller from its start state (untimed), then the controls are replayed
+/// substep by substep from the same state with plain `mj_step` (timed): the same trajectory and
+/// contacts as the recorded run, without the controller or anything around it. Best of two.
+///
+/// # Errors
+/// [`EnvError`] when a reset fails.
+pub fn raw_replay_seconds(task: &CompiledTask, segments: &[Segment]) -> Result<f64, EnvError> {
+    let mut controls = Vec::with_capacity(segments.len());
+    for (seed, flat, actions) in segments {
+        let (mut sim, mut ctl) = task.reset_with_controller(*seed, Some(flat))?;
+        let mut recorded: Vec<Vec<f64>> = Vec::with_capacity(actions.len() * SUBSTEPS);
+        for a in actions {
+            ctl.step_observed(&mut sim, a, &mut |c| recorded.push(c.to_vec()));
+        }
+        controls.push(recorded);
+    }
+    let mut best = f64::INFINITY;
+    for _ in 0..2 {
+        let mut total = 0.0;
+        for ((seed, flat, _), recorded) in segments.iter().zip(&controls) {
+            let (mut sim, _) = task.reset_with_controller(*seed, Some(flat))?;
+            let t = Instant::now();
+            for c in recorded {
+                sim.ctrl_mut().copy_from_slice(c);
+                sim.step();
+            }
+            total += t.elapsed().as_secs_f64();
+        }
+        best = best.min(total);
+    }
+    Ok(best)
+}
+
 /// Runs the benchmark on `bddl` with its `.pruned_init` row 0, `steps` control steps each.
 /// With `control_only`, only the raw physics and control-loop figures (no cameras, no resets).
 pub fn run(
@@ -68,34 +140,15 @@ pub fn run(
         });
     };
 
-    // Raw physics: replay the controls the control loop produced, substep by substep, with
-    // plain mj_step: the same trajectory and contacts, without the controller. Expressed per
-    // control step (25 substeps).
+    // Raw physics, expressed per control step (25 substeps).
     {
-        let (mut sim, mut ctl) = task.reset_with_controller(0, Some(&row))?;
-        let mut recorded: Vec<Vec<f64>> = Vec::with_capacity(steps * SUBSTEPS);
-        for k in 0..steps {
-            ctl.step_observed(&mut sim, &actions[k % actions.len()], &mut |c| {
-                recorded.push(c.to_vec())
-            });
-        }
-        let n = steps * SUBSTEPS;
-        let mut s = f64::INFINITY;
-        for _ in 0..3 {
-            let (mut sim, _) = task.reset_with_controller(0, Some(&row))?;
-            let t = Instant::now();
-            for c in &recorded {
-                sim.ctrl_mut().copy_from_slice(c);
-                sim.step();
-            }
-            s = s.min(t.elapsed().as_secs_f64());
-        }
+        let s = steps as f64 / raw_control_rate(&task, 0, Some(&row), steps)?;
         push(
             "raw mj_step (physics limit)",
             steps as f64 / s,
             "control steps/s",
         );
-        push("raw mj_step", n as f64 / s, "mj_step/s");
+        push("raw mj_step", (steps * SUBSTEPS) as f64 / s, "mj_step/s");
     }
     // Control loop, no rendering. Resets stay outside every timed window: a fresh reset
     // (fixture placement, model copy, new data) costs about half as much as 400 control steps.

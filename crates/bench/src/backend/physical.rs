@@ -154,6 +154,8 @@ pub struct PhysicalBackend<'a> {
     broken: Option<String>,
     rollout: Option<Rollout>,
     ticks: usize,
+    /// When tracing: every stretch of control steps since the last state load (for benchmarks).
+    trace: Option<Vec<cerebra_env::bench::Segment>>,
 }
 
 impl std::fmt::Debug for PhysicalBackend<'_> {
@@ -202,6 +204,7 @@ impl<'a> PhysicalBackend<'a> {
             broken: None,
             rollout: None,
             ticks: 0,
+            trace: None,
         }
     }
 
@@ -236,6 +239,28 @@ impl<'a> PhysicalBackend<'a> {
         match self.rollout.take() {
             Some(r) => r.finish(),
             None => Ok(Vec::new()),
+        }
+    }
+
+    /// Starts (or stops) keeping a trace of the states loaded and the actions stepped, which
+    /// [`cerebra_env::bench::raw_replay_seconds`] replays with plain `mj_step`.
+    pub fn set_trace(&mut self, on: bool) {
+        self.trace = on.then(Vec::new);
+    }
+
+    /// The trace kept since [`set_trace`](Self::set_trace) or the last call (emptied).
+    pub fn take_trace(&mut self) -> Vec<cerebra_env::bench::Segment> {
+        self.trace.as_mut().map(std::mem::take).unwrap_or_default()
+    }
+
+    /// Opens a new stretch of the trace at the current state.
+    fn trace_state(&mut self) {
+        if self.trace.is_none() {
+            return;
+        }
+        let seed = self.env.reset_seed().unwrap_or(ANCHOR_SEED);
+        if let (Ok(flat), Some(t)) = (self.env.flat_state(), self.trace.as_mut()) {
+            t.push((seed, flat, Vec::new()));
         }
     }
 
@@ -506,6 +531,9 @@ impl<'a> PhysicalBackend<'a> {
 
     /// One control step of `action`; a simulator error or instability breaks the episode.
     fn step(&mut self, action: [f64; 7]) -> Result<(), String> {
+        if let Some(seg) = self.trace.as_mut().and_then(|t| t.last_mut()) {
+            seg.2.push(action);
+        }
         match self.env.step(action) {
             Ok(r) => self.obs = r.obs,
             Err(e) => return Err(format!("simulator error: {e}")),
@@ -622,6 +650,7 @@ impl World for PhysicalBackend<'_> {
                     .env
                     .set_flat_state(&flat)
                     .map_err(|e| err(format!("moving '{object}': {e}")))?;
+                self.trace_state();
                 self.note("move", &format!("{object} y={y:.3}"));
                 Ok(true)
             }
@@ -662,6 +691,7 @@ impl Backend for PhysicalBackend<'_> {
                 }
             }
         }
+        self.trace_state();
         self.note("start", &format!("seed {seed}"));
         Ok(())
     }
@@ -690,6 +720,7 @@ impl Backend for PhysicalBackend<'_> {
         self.broken = None;
         // RC sets `skip_pick_quat_once` after every teleport.
         self.monitors.skip_pick_quat_once = true;
+        self.trace_state();
         self.note("restore", "");
         Ok(())
     }

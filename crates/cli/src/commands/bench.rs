@@ -1,6 +1,7 @@
 //! `cerebra bench symbolic`: throughput of the symbolic backend.
 //! `cerebra bench sim`: control steps/s of the physical backend (see `sim_bench.rs`).
 //! `cerebra bench skills`: GT plans of LIBERO under the scripted System 1 (`skills_bench.rs`).
+//! `cerebra bench physical`: the whole physical loop and suite wall times (`physical_bench.rs`).
 
 use std::path::PathBuf;
 
@@ -32,13 +33,17 @@ pub enum Cmd {
     /// GT plans of the LIBERO suites under the scripted System 1: success per suite and per
     /// skill, failure reasons, videos of failures.
     Skills(super::skills_bench::Args),
+    /// The whole physical loop beside raw mj_step, render cost per planner query, and the
+    /// suite's wall time in paper and closed-loop mode.
+    Physical(super::physical_bench::Args),
 }
 
 /// Runs a benchmark.
-pub fn run(_global: &Global, cmd: Cmd) -> anyhow::Result<Status> {
+pub fn run(global: &Global, cmd: Cmd) -> anyhow::Result<Status> {
     let (tasks, seconds, out, output_format) = match cmd {
         Cmd::Sim(args) => return super::sim_bench::run(args),
         Cmd::Skills(args) => return super::skills_bench::run(args),
+        Cmd::Physical(args) => return super::physical_bench::run(global, args),
         Cmd::Symbolic {
             tasks,
             seconds,

@@ -6,6 +6,7 @@ pub mod bench;
 pub mod doctor;
 pub mod eval;
 pub mod merge;
+pub mod physical_bench;
 pub mod scene;
 pub mod sim_bench;
 pub mod skills_bench;

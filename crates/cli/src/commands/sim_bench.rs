@@ -159,7 +159,7 @@ pub fn run(args: Args) -> anyhow::Result<Status> {
 }
 
 /// The 1-minute load average (other work on the machine bounds the 2-thread figure).
-fn loadavg() -> Option<f64> {
+pub(crate) fn loadavg() -> Option<f64> {
     std::fs::read_to_string("/proc/loadavg")
         .ok()?
         .split_whitespace()
@@ -169,7 +169,7 @@ fn loadavg() -> Option<f64> {
 }
 
 /// Host name, CPU model and logical CPU count.
-fn machine() -> String {
+pub(crate) fn machine() -> String {
     let host = std::fs::read_to_string("/etc/hostname").unwrap_or_default();
     let cpu = std::fs::read_to_string("/proc/cpuinfo")
         .ok()
@@ -185,7 +185,7 @@ fn machine() -> String {
 }
 
 /// The checked-out commit, when run inside the repository.
-fn commit() -> Option<String> {
+pub(crate) fn commit() -> Option<String> {
     let out = std::process::Command::new("git")
         .args(["rev-parse", "--short", "HEAD"])
         .output()
