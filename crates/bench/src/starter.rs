@@ -25,19 +25,16 @@ const KITCHEN_CABINET: SceneDef = SceneDef {
     workspace: "kitchen_table",
     table: &[
         ("wooden_cabinet_init_region", [-0.01, -0.31, 0.01, -0.29]),
-        ("flat_stove_init_region", [0.19, 0.19, 0.21, 0.21]),
-        (
-            "akita_black_bowl_init_region",
-            [-0.125, -0.025, -0.075, 0.025],
-        ),
-        ("plate_init_region", [-0.075, 0.075, -0.025, 0.125]),
-        ("butter_init_region", [-0.025, 0.175, 0.025, 0.225]),
+        ("flat_stove_init_region", [-0.21, 0.29, -0.19, 0.31]),
+        ("akita_black_bowl_init_region", [0.195, 0.225, 0.245, 0.275]),
+        ("plate_init_region", [-0.025, 0.145, 0.025, 0.195]),
+        ("butter_init_region", [-0.175, 0.075, -0.125, 0.125]),
         (
             "chocolate_pudding_init_region",
-            [-0.025, 0.025, 0.025, 0.075],
+            [0.225, -0.145, 0.275, -0.095],
         ),
-        ("ketchup_init_region", [0.025, -0.125, 0.075, -0.075]),
-        ("moka_pot_init_region", [0.075, 0.025, 0.125, 0.075]),
+        ("ketchup_init_region", [0.075, 0.325, 0.125, 0.375]),
+        ("moka_pot_init_region", [0.115, 0.045, 0.165, 0.095]),
         ("front_region", [0.125, -0.05, 0.175, 0.0]),
     ],
     sites: &[
@@ -85,13 +82,16 @@ const KITCHEN_MICROWAVE: SceneDef = SceneDef {
     problem: "LIBERO_Kitchen_Tabletop_Manipulation",
     workspace: "kitchen_table",
     table: &[
-        ("microwave_init_region", [-0.01, 0.24, 0.01, 0.26]),
+        ("microwave_init_region", [-0.01, 0.34, 0.01, 0.36]),
         ("white_cabinet_init_region", [-0.01, -0.31, 0.01, -0.29]),
-        ("white_bowl_init_region", [-0.125, -0.025, -0.075, 0.025]),
-        ("plate_init_region", [-0.075, 0.075, -0.025, 0.125]),
-        ("porcelain_mug_init_region", [0.025, -0.125, 0.075, -0.075]),
-        ("red_coffee_mug_init_region", [0.075, 0.025, 0.125, 0.075]),
-        ("cream_cheese_init_region", [-0.025, -0.175, 0.025, -0.125]),
+        ("white_bowl_init_region", [0.175, 0.075, 0.225, 0.125]),
+        ("plate_init_region", [0.195, -0.125, 0.245, -0.075]),
+        ("porcelain_mug_init_region", [-0.225, 0.095, -0.175, 0.145]),
+        (
+            "red_coffee_mug_init_region",
+            [-0.245, -0.075, -0.195, -0.025],
+        ),
+        ("cream_cheese_init_region", [0.195, 0.245, 0.245, 0.295]),
         ("front_region", [0.125, -0.05, 0.175, 0.0]),
     ],
     sites: &[
@@ -136,9 +136,9 @@ const LIVING_BASKET: SceneDef = SceneDef {
         ("white_cabinet_init_region", [-0.01, -0.31, 0.01, -0.29]),
         ("alphabet_soup_init_region", [-0.125, -0.025, -0.075, 0.025]),
         ("tomato_sauce_init_region", [-0.075, 0.075, -0.025, 0.125]),
-        ("milk_init_region", [0.025, -0.125, 0.075, -0.075]),
+        ("milk_init_region", [0.175, -0.145, 0.225, -0.095]),
         ("orange_juice_init_region", [0.075, 0.025, 0.125, 0.075]),
-        ("butter_init_region", [-0.025, -0.175, 0.025, -0.125]),
+        ("butter_init_region", [-0.225, 0.095, -0.175, 0.145]),
         ("front_region", [0.125, -0.05, 0.175, 0.0]),
     ],
     sites: &[
@@ -418,21 +418,21 @@ struct MixHidden {
 
 const MIX_HIDDEN: [MixHidden; 3] = [
     MixHidden {
-        place: ("ketchup_1", "wooden_cabinet_1_bottom_region"),
+        place: ("chocolate_pudding_1", "wooden_cabinet_1_bottom_region"),
         steps: &[
             (
-                "open the bottom drawer of the wooden cabinet to look for the ketchup",
+                "open the bottom drawer of the wooden cabinet to look for the chocolate pudding",
                 "open(wooden_cabinet_1_bottom_region)",
                 true,
             ),
             (
-                "pick up the ketchup from the bottom drawer",
-                "pick(ketchup_1)",
+                "pick up the chocolate pudding from the bottom drawer",
+                "pick(chocolate_pudding_1)",
                 false,
             ),
             (
-                "stack the ketchup on the plate",
-                "stack(ketchup_1, plate_1)",
+                "stack the chocolate pudding on the plate",
+                "stack(chocolate_pudding_1, plate_1)",
                 false,
             ),
             (
@@ -442,25 +442,25 @@ const MIX_HIDDEN: [MixHidden; 3] = [
             ),
         ],
         goal: &[
-            "(On ketchup_1 plate_1)",
+            "(On chocolate_pudding_1 plate_1)",
             "(Close wooden_cabinet_1_bottom_region)",
         ],
         targets: &[
             "wooden_cabinet_1_bottom_region",
             "wooden_cabinet_1_middle_region",
         ],
-        text: ", and find the ketchup in the cabinet and put it on the plate",
+        text: ", and find the chocolate pudding in the cabinet and put it on the plate",
     },
     MixHidden {
-        place: ("cream_cheese_1", "white_cabinet_1_middle_region"),
+        place: ("cream_cheese_1", "white_cabinet_1_top_region"),
         steps: &[
             (
-                "open the middle drawer of the white cabinet to look for the cream cheese",
-                "open(white_cabinet_1_middle_region)",
+                "open the top drawer of the white cabinet to look for the cream cheese",
+                "open(white_cabinet_1_top_region)",
                 true,
             ),
             (
-                "pick up the cream cheese from the middle drawer",
+                "pick up the cream cheese from the top drawer",
                 "pick(cream_cheese_1)",
                 false,
             ),
@@ -470,14 +470,14 @@ const MIX_HIDDEN: [MixHidden; 3] = [
                 false,
             ),
             (
-                "close the middle drawer of the white cabinet",
-                "close(white_cabinet_1_middle_region)",
+                "close the top drawer of the white cabinet",
+                "close(white_cabinet_1_top_region)",
                 false,
             ),
         ],
         goal: &[
             "(On cream_cheese_1 kitchen_table_front_region)",
-            "(Close white_cabinet_1_middle_region)",
+            "(Close white_cabinet_1_top_region)",
         ],
         targets: &[
             "white_cabinet_1_bottom_region",
@@ -487,15 +487,15 @@ const MIX_HIDDEN: [MixHidden; 3] = [
         text: ", and find the cream cheese in the white cabinet and put it at the front of the table",
     },
     MixHidden {
-        place: ("butter_1", "white_cabinet_1_middle_region"),
+        place: ("butter_1", "white_cabinet_1_top_region"),
         steps: &[
             (
-                "open the middle drawer of the white cabinet to look for the butter",
-                "open(white_cabinet_1_middle_region)",
+                "open the top drawer of the white cabinet to look for the butter",
+                "open(white_cabinet_1_top_region)",
                 true,
             ),
             (
-                "pick up the butter from the middle drawer",
+                "pick up the butter from the top drawer",
                 "pick(butter_1)",
                 false,
             ),
@@ -505,14 +505,14 @@ const MIX_HIDDEN: [MixHidden; 3] = [
                 false,
             ),
             (
-                "close the middle drawer of the white cabinet",
-                "close(white_cabinet_1_middle_region)",
+                "close the top drawer of the white cabinet",
+                "close(white_cabinet_1_top_region)",
                 false,
             ),
         ],
         goal: &[
             "(In butter_1 basket_1_contain_region)",
-            "(Close white_cabinet_1_middle_region)",
+            "(Close white_cabinet_1_top_region)",
         ],
         targets: &[
             "white_cabinet_1_bottom_region",
@@ -602,22 +602,22 @@ fn defs() -> Vec<Def> {
     }
     // Memory Exploration: the target is in one of several closed containers.
     v.push(Def {
-        id: "exp_find_ketchup_cabinet",
+        id: "exp_find_pudding_cabinet",
         task_type: TaskType::MemoryExploration,
         scene: &KITCHEN_CABINET,
-        instruction: "find the ketchup in the wooden cabinet and put it on the plate, leaving the cabinet closed",
-        place: &[("ketchup_1", "wooden_cabinet_1_top_region")],
+        instruction: "find the chocolate pudding in the wooden cabinet and put it on the plate, leaving the cabinet closed",
+        place: &[("chocolate_pudding_1", "wooden_cabinet_1_top_region")],
         extra: &[],
-        goal: &["(On ketchup_1 plate_1)", "(Close wooden_cabinet_1)"],
+        goal: &["(On chocolate_pudding_1 plate_1)", "(Close wooden_cabinet_1)"],
         steps: &[
-            ("open the top drawer of the wooden cabinet to look for the ketchup", "open(wooden_cabinet_1_top_region)", true),
-            ("pick up the ketchup from the top drawer", "pick(ketchup_1)", false),
-            ("stack the ketchup on the plate", "stack(ketchup_1, plate_1)", false),
+            ("open the top drawer of the wooden cabinet to look for the chocolate pudding", "open(wooden_cabinet_1_top_region)", true),
+            ("pick up the chocolate pudding from the top drawer", "pick(chocolate_pudding_1)", false),
+            ("stack the chocolate pudding on the plate", "stack(chocolate_pudding_1, plate_1)", false),
             ("close the top drawer of the wooden cabinet", "close(wooden_cabinet_1_top_region)", false),
         ],
         disturbances: vec![],
         memory: memory(
-            &["ketchup_1"],
+            &["chocolate_pudding_1"],
             &["wooden_cabinet_1_bottom_region", "wooden_cabinet_1_middle_region", "wooden_cabinet_1_top_region"],
             &[],
         ),
@@ -628,14 +628,14 @@ fn defs() -> Vec<Def> {
         task_type: TaskType::MemoryExploration,
         scene: &KITCHEN_MICROWAVE,
         instruction: "the cream cheese is in the microwave or the white cabinet: find it, put it in the white bowl and close everything",
-        place: &[("cream_cheese_1", "white_cabinet_1_middle_region")],
+        place: &[("cream_cheese_1", "white_cabinet_1_top_region")],
         extra: &[],
         goal: &["(In cream_cheese_1 white_bowl_1)", "(Close white_cabinet_1)", "(Close microwave_1)"],
         steps: &[
-            ("open the middle drawer of the white cabinet to look for the cream cheese", "open(white_cabinet_1_middle_region)", true),
-            ("pick up the cream cheese from the middle drawer", "pick(cream_cheese_1)", false),
+            ("open the top drawer of the white cabinet to look for the cream cheese", "open(white_cabinet_1_top_region)", true),
+            ("pick up the cream cheese from the top drawer", "pick(cream_cheese_1)", false),
             ("place the cream cheese into the white bowl", "place_in(cream_cheese_1, white_bowl_1)", false),
-            ("close the middle drawer of the white cabinet", "close(white_cabinet_1_middle_region)", false),
+            ("close the top drawer of the white cabinet", "close(white_cabinet_1_top_region)", false),
         ],
         disturbances: vec![],
         memory: memory(
@@ -650,14 +650,14 @@ fn defs() -> Vec<Def> {
         task_type: TaskType::MemoryExploration,
         scene: &LIVING_BASKET,
         instruction: "find the butter in the white cabinet and pack it with the milk into the basket, leaving the cabinet closed",
-        place: &[("butter_1", "white_cabinet_1_middle_region")],
+        place: &[("butter_1", "white_cabinet_1_top_region")],
         extra: &[],
         goal: &["(In butter_1 basket_1_contain_region)", "(Close white_cabinet_1)", "(In milk_1 basket_1_contain_region)"],
         steps: &[
-            ("open the middle drawer of the white cabinet to look for the butter", "open(white_cabinet_1_middle_region)", true),
-            ("pick up the butter from the middle drawer", "pick(butter_1)", false),
+            ("open the top drawer of the white cabinet to look for the butter", "open(white_cabinet_1_top_region)", true),
+            ("pick up the butter from the top drawer", "pick(butter_1)", false),
             ("place the butter into the basket", "place_in(butter_1, basket_1_contain_region)", false),
-            ("close the middle drawer of the white cabinet", "close(white_cabinet_1_middle_region)", false),
+            ("close the top drawer of the white cabinet", "close(white_cabinet_1_top_region)", false),
             ("pick up the milk from the living room table", "pick(milk_1)", false),
             ("place the milk into the basket", "place_in(milk_1, basket_1_contain_region)", false),
         ],
@@ -693,7 +693,7 @@ fn defs() -> Vec<Def> {
             ("pick up the black bowl from the kitchen table", "pick(akita_black_bowl_1)", false),
             ("stack the black bowl on the plate", "stack(akita_black_bowl_1, plate_1)", false),
             ("open the middle drawer again, where the chocolate pudding is", "open(wooden_cabinet_1_middle_region)", false),
-            ("pick up the chocolate pudding from the middle drawer", "pick(chocolate_pudding_1)", false),
+            ("pick up the chocolate pudding from the top drawer", "pick(chocolate_pudding_1)", false),
             ("place the chocolate pudding on top of the wooden cabinet", "place_on(chocolate_pudding_1, wooden_cabinet_1_top_side)", false),
             ("close the middle drawer of the wooden cabinet", "close(wooden_cabinet_1_middle_region)", false),
         ],
