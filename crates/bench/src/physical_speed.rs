@@ -22,7 +22,7 @@ use cerebra_planners::ObservationMode;
 use cerebra_world::Task;
 use serde::{Deserialize, Serialize};
 
-use crate::backend::{PhysicalBackend, PhysicalOptions, World, compose};
+use crate::backend::{Backend, PhysicalBackend, PhysicalOptions, World, compose};
 use crate::episode::{EpisodeConfig, EpisodeKey, Switching, run_episode_on};
 use crate::report::Results;
 use crate::run::{
@@ -68,6 +68,10 @@ pub struct TaskLoop {
     pub control_steps: usize,
     /// Seconds in the episodes.
     pub loop_s: f64,
+    /// Thread CPU seconds in the episodes.
+    pub loop_cpu_s: f64,
+    /// Thread CPU seconds plain `mj_step` needs for the same physics.
+    pub raw_cpu_s: f64,
     /// Seconds composing and compiling the scene.
     pub setup_s: f64,
     /// Plain `mj_step` replaying the same physics, in control steps per second.
@@ -104,9 +108,12 @@ pub struct PhysicalSpeed {
     pub tasks: Vec<TaskLoop>,
     /// Whole loop, control steps per second on one thread (setup excluded).
     pub loop_steps_per_s: f64,
-    /// Raw `mj_step` time for the same control steps over the loop's time.
+    /// Raw `mj_step` CPU time for the same physics over the loop's CPU time (one thread; CPU
+    /// time does not grow while other work holds the cores).
     pub fraction_of_raw: f64,
-    /// The same with scene setup counted in the loop's time.
+    /// The same in wall time.
+    pub fraction_of_raw_wall: f64,
+    /// The CPU fraction with scene setup counted in the loop's time.
     pub fraction_of_raw_with_setup: f64,
     /// Mean render + PNG cost of one planner query's frame, milliseconds.
     pub render_ms_per_query: f64,
@@ -146,7 +153,6 @@ pub fn bench_physical(
         let Ok(scene) = compose(task, home) else {
             continue;
         };
-        let setup_s = t.elapsed().as_secs_f64();
         let model = scene.clone();
         let mut b = PhysicalBackend::new(
             task,
@@ -158,8 +164,14 @@ pub fn bench_physical(
                 ..PhysicalOptions::default()
             },
         );
+        // The backend's first start builds the simulator (data, reset draws, fixture poses): setup,
+        // once per task and worker, like composing the scene.
+        if b.start(cfg.seed).is_err() {
+            continue;
+        }
+        let setup_s = t.elapsed().as_secs_f64();
         b.set_trace(true);
-        let mut loop_s = 0.0;
+        let (mut loop_s, mut loop_cpu_s) = (0.0, 0.0);
         for trial in 0..cfg.loop_trials {
             let seed = episode_seed(cfg.seed, &task.spec.id, trial);
             let Ok(mut planner) = PlannerChoice::Symbolic { memory: true }.make(task, seed) else {
@@ -171,13 +183,15 @@ pub fn bench_physical(
                 trial,
                 seed,
             };
-            let t = Instant::now();
+            let (t, c) = (Instant::now(), cerebra_env::bench::thread_cpu_s());
             let _ = run_episode_on(&mut b, task, planner.as_mut(), &paper, key);
+            loop_cpu_s += cerebra_env::bench::thread_cpu_s() - c;
             loop_s += t.elapsed().as_secs_f64();
         }
         let trace = b.take_trace();
         b.set_trace(false);
-        let raw_s = cerebra_env::bench::raw_replay_seconds(&model, &trace).unwrap_or(f64::NAN);
+        let (raw_s, raw_cpu_s) =
+            cerebra_env::bench::raw_replay_seconds(&model, &trace).unwrap_or((f64::NAN, f64::NAN));
         let traced: usize = trace.iter().map(|(_, _, a)| a.len()).sum();
         // The first frame creates the renderer (GL context, model upload): not a query's cost.
         let warm = cfg.renders > 0 && b.image().is_some();
@@ -195,6 +209,8 @@ pub fn bench_physical(
             episodes: cfg.loop_trials,
             control_steps: traced,
             loop_s,
+            loop_cpu_s,
+            raw_cpu_s,
             setup_s,
             raw_steps_per_s: traced as f64 / raw_s,
             render_ms,
@@ -208,6 +224,9 @@ pub fn bench_physical(
         .map(|t| t.control_steps as f64 / t.raw_steps_per_s)
         .filter(|s| s.is_finite())
         .sum();
+    let finite = |x: f64| if x.is_finite() { x } else { 0.0 };
+    let raw_cpu: f64 = out.iter().map(|t| finite(t.raw_cpu_s)).sum();
+    let loop_cpu: f64 = out.iter().map(|t| t.loop_cpu_s).sum();
     let renders: Vec<f64> = out
         .iter()
         .map(|t| t.render_ms)
@@ -232,8 +251,9 @@ pub fn bench_physical(
         anchors_s,
         tasks: out,
         loop_steps_per_s: steps as f64 / loop_s.max(1e-9),
-        fraction_of_raw: raw_s / loop_s.max(1e-9),
-        fraction_of_raw_with_setup: raw_s / (loop_s + setup_s).max(1e-9),
+        fraction_of_raw: raw_cpu / loop_cpu.max(1e-9),
+        fraction_of_raw_wall: raw_s / loop_s.max(1e-9),
+        fraction_of_raw_with_setup: raw_cpu / (loop_cpu + setup_s).max(1e-9),
         render_ms_per_query: renders.iter().sum::<f64>() / renders.len().max(1) as f64,
         walls,
     }
@@ -297,27 +317,30 @@ impl PhysicalSpeed {
     /// The results as a markdown report.
     pub fn markdown(&self) -> String {
         let mut s = String::from(
-            "| task | episodes | control steps | loop s | setup s | loop steps/s | raw mj_step steps/s | fraction | render ms |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+            "| task | episodes | control steps | loop s | loop CPU s | raw mj_step CPU s | setup s | loop steps/s | raw mj_step steps/s | fraction (CPU) | render ms |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
         );
         for t in &self.tasks {
             let rate = t.control_steps as f64 / t.loop_s.max(1e-9);
             s.push_str(&format!(
-                "| {} | {} | {} | {:.2} | {:.2} | {:.0} | {:.0} | {:.2} | {:.0} |\n",
+                "| {} | {} | {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.0} | {:.0} | {:.2} | {:.0} |\n",
                 t.task,
                 t.episodes,
                 t.control_steps,
                 t.loop_s,
+                t.loop_cpu_s,
+                t.raw_cpu_s,
                 t.setup_s,
                 rate,
                 t.raw_steps_per_s,
-                rate / t.raw_steps_per_s,
+                t.raw_cpu_s / t.loop_cpu_s.max(1e-9),
                 t.render_ms
             ));
         }
         s.push_str(&format!(
-            "\nWhole loop on one thread: {:.0} control steps/s, {:.2} of raw mj_step on the same models ({:.2} with scene setup counted). Render + PNG per planner query: {:.0} ms. Anchors prepared in {:.1} s.\n\n",
+            "\nWhole loop on one thread: {:.0} control steps/s; raw mj_step replaying the same physics takes {:.2} of the loop's CPU time ({:.2} of its wall time; {:.2} of its CPU time with scene setup counted). Render + PNG per planner query: {:.0} ms. Anchors prepared in {:.1} s.\n\n",
             self.loop_steps_per_s,
             self.fraction_of_raw,
+            self.fraction_of_raw_wall,
             self.fraction_of_raw_with_setup,
             self.render_ms_per_query,
             self.anchors_s

@@ -85,14 +85,24 @@ pub fn raw_control_rate(
 /// actions applied from there.
 pub type Segment = (u32, Vec<f64>, Vec<[f64; 7]>);
 
-/// Seconds plain `mj_step` needs for the physics of `segments`: each segment's actions are turned
+/// CPU seconds the calling thread has run (Linux `/proc/thread-self/schedstat`; 0 if unavailable).
+/// Unlike wall time, it does not grow while other work holds the cores.
+pub fn thread_cpu_s() -> f64 {
+    thread_sched_ns().0 as f64 * 1e-9
+}
+
+/// Wall and thread-CPU seconds plain `mj_step` needs for the physics of `segments`: each segment's actions are turned
 /// into controls by the controller from its start state (untimed), then the controls are replayed
 /// substep by substep from the same state with plain `mj_step` (timed): the same trajectory and
-/// contacts as the recorded run, without the controller or anything around it. Best of two.
+/// contacts as the recorded run, without the controller or anything around it. Best of two (by
+/// CPU time).
 ///
 /// # Errors
 /// [`EnvError`] when a reset fails.
-pub fn raw_replay_seconds(task: &CompiledTask, segments: &[Segment]) -> Result<f64, EnvError> {
+pub fn raw_replay_seconds(
+    task: &CompiledTask,
+    segments: &[Segment],
+) -> Result<(f64, f64), EnvError> {
     let mut controls = Vec::with_capacity(segments.len());
     for (seed, flat, actions) in segments {
         let (mut sim, mut ctl) = task.reset_with_controller(*seed, Some(flat))?;
@@ -102,19 +112,22 @@ pub fn raw_replay_seconds(task: &CompiledTask, segments: &[Segment]) -> Result<f
         }
         controls.push(recorded);
     }
-    let mut best = f64::INFINITY;
+    let mut best = (f64::INFINITY, f64::INFINITY);
     for _ in 0..2 {
-        let mut total = 0.0;
+        let (mut wall, mut cpu) = (0.0, 0.0);
         for ((seed, flat, _), recorded) in segments.iter().zip(&controls) {
             let (mut sim, _) = task.reset_with_controller(*seed, Some(flat))?;
-            let t = Instant::now();
+            let (t, c) = (Instant::now(), thread_cpu_s());
             for c in recorded {
                 sim.ctrl_mut().copy_from_slice(c);
                 sim.step();
             }
-            total += t.elapsed().as_secs_f64();
+            cpu += thread_cpu_s() - c;
+            wall += t.elapsed().as_secs_f64();
         }
-        best = best.min(total);
+        if cpu < best.1 {
+            best = (wall, cpu);
+        }
     }
     Ok(best)
 }
