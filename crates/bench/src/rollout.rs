@@ -16,7 +16,8 @@
 //! what the goal monitor sees.
 //!
 //! # Video
-//! One frame every [`FRAME_EVERY`] control steps (2 Hz of simulated time), written at
+//! In paper mode the episode's video is also cut at every anchor teleport into one
+//! `<stem>.segNN.mp4` per segment. One frame every [`FRAME_EVERY`] control steps (2 Hz of simulated time), written at
 //! [`VIDEO_FPS`] frames/s (5× real time), the frame size the backend renders
 //! ([`crate::backend::PhysicalOptions::image_size`], 256² by default): rendering stays a small
 //! share of the episode's time. The subgoal and the step count are drawn on a band at the top in
@@ -48,6 +49,8 @@ pub struct Rollout {
     video: Option<(PathBuf, Frames)>,
     error: Option<String>,
     t: usize,
+    /// Frame indices where an anchor teleport began a new segment (paper mode).
+    segments: Vec<usize>,
 }
 
 /// The predicates a rollout record watches.
@@ -96,6 +99,7 @@ impl Rollout {
             video: video.then(|| (dir.join(format!("{stem}.mp4")), Vec::new())),
             error: None,
             t: 0,
+            segments: Vec::new(),
         };
         let header = json!({
             "type": "header",
@@ -160,6 +164,11 @@ impl Rollout {
 
     /// Records an event (a teleport, a disturbance, a simulator error).
     pub fn event(&mut self, t: usize, event: &str, detail: &str) {
+        if event == "restore"
+            && let Some((_, frames)) = &self.video
+        {
+            self.segments.push(frames.len());
+        }
         let line = json!({"type": "event", "t": t, "event": event, "detail": detail});
         self.line(&line);
     }
@@ -178,7 +187,8 @@ impl Rollout {
         }
     }
 
-    /// Flushes the JSONL and writes the video; returns the files written.
+    /// Flushes the JSONL and writes the video (and, when anchor teleports split the episode into
+    /// segments, one `<stem>.segNN.mp4` per segment beside it); returns the files written.
     ///
     /// # Errors
     /// A message naming the file that could not be written.
@@ -195,7 +205,20 @@ impl Rollout {
         {
             crate::video::write_mp4(&path, &frames, VIDEO_FPS)
                 .map_err(|e| format!("{}: {e}", path.display()))?;
-            files.push(path);
+            files.push(path.clone());
+            let mut cuts: Vec<usize> = self.segments.clone();
+            cuts.retain(|&c| c > 0 && c < frames.len());
+            if !cuts.is_empty() {
+                cuts.insert(0, 0);
+                cuts.push(frames.len());
+                cuts.dedup();
+                for (k, w) in cuts.windows(2).enumerate() {
+                    let seg = path.with_extension(format!("seg{:02}.mp4", k + 1));
+                    crate::video::write_mp4(&seg, &frames[w[0]..w[1]], VIDEO_FPS)
+                        .map_err(|e| format!("{}: {e}", seg.display()))?;
+                    files.push(seg);
+                }
+            }
         }
         Ok(files)
     }
@@ -311,6 +334,42 @@ pub fn caption(rgb: &mut [u8], w: usize, h: usize, text: &str) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn paper_mode_videos_are_cut_into_segments_at_each_teleport() {
+        let task = crate::starter::starter_tasks().expect("starter")[0].clone();
+        let dir = std::env::temp_dir().join(format!("cerebra-rollout-seg-{}", std::process::id()));
+        let mut r = Rollout::create(&dir, "trial0", &task, 0, 1, true).expect("create");
+        let frame = || (16, 16, vec![90u8; 16 * 16 * 3]);
+        r.event(0, "start", "");
+        for _ in 0..3 {
+            r.frame(frame(), "pick(a)");
+        }
+        r.event(30, "restore", "");
+        for _ in 0..2 {
+            r.frame(frame(), "place(a)");
+        }
+        match r.finish() {
+            Ok(files) => {
+                let names: Vec<String> = files
+                    .iter()
+                    .filter_map(|f| f.file_name().map(|n| n.to_string_lossy().into_owned()))
+                    .collect();
+                assert_eq!(
+                    names,
+                    [
+                        "trial0.jsonl",
+                        "trial0.mp4",
+                        "trial0.seg01.mp4",
+                        "trial0.seg02.mp4"
+                    ]
+                );
+            }
+            // Machines without the ffmpeg program write no videos and say so.
+            Err(e) => assert!(e.contains("ffmpeg"), "{e}"),
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 
     #[test]
     fn captions_draw_inside_the_frame() {
