@@ -4,11 +4,12 @@
 //! It speaks real HTTP/1.1 chat completions ([`cerebra_planners::mock_server`]) and answers from
 //! the suite's canonical steps, statelessly, from what each request says:
 //! - `ROLE: planning`: the canonical plan of the task named on the `Task:` line;
-//! - `ROLE: update`: the `Current plan:` without its head when the `Last subgoal:` was that head
-//!   and is `done` (else unchanged);
-//! - `ROLE: goal`: the head of the `Current plan:` (or `done` when it is empty);
+//! - `ROLE: update`: the `Current plan:` without its head when the `Last subgoal:` was that head,
+//!   done or failed (it moves on instead of retrying);
+//! - `ROLE: goal`: the head of the `Current plan:` (before the model has a plan, of the canonical
+//!   steps), skipping a head the `Last subgoal:` just reported on, or `done` when nothing is left;
 //! - with a `Current step:` line (paper mode asks for one step at a time), that step's call, then
-//!   `done` once the `Last subgoal:` says it is done;
+//!   `done` once the `Last subgoal:` reports on it;
 //! - `ROLE: qa`: `true`.
 //!
 //! Each request is logged to stderr with its role and how many images it carried.
@@ -94,9 +95,13 @@ fn main() {
             .map_or((String::new(), 0), |m| text_of(&m["content"]));
         eprintln!("request {}: role {role}, {images} image(s)", r.index);
         let task = line(&user, "Task:").and_then(|t| plans.get(t));
-        let current: Vec<String> = line(&user, "Current plan:")
-            .map(|p| p.split("; ").map(str::to_string).collect())
-            .unwrap_or_default();
+        // The model's own plan, or, before it has one, the canonical steps.
+        let current: Vec<String> = match line(&user, "Current plan:") {
+            Some(p) => p.split("; ").map(str::to_string).collect(),
+            None => task
+                .map(|steps| steps.iter().map(|(_, skill, _)| skill.clone()).collect())
+                .unwrap_or_default(),
+        };
         let last = line(&user, "Last subgoal:").unwrap_or("");
         // Paper mode asks for one step at a time and names it.
         let step = line(&user, "Current step:").and_then(|c| {
@@ -110,8 +115,9 @@ fn main() {
             }
             "update" => {
                 let mut plan = current.clone();
-                if let Some((skill, outcome)) = last.split_once(" -> ")
-                    && outcome == "done"
+                // A head that is done, or that failed, is dropped: this oracle moves on rather
+                // than retrying (a failing step would otherwise be retried until time runs out).
+                if let Some((skill, _)) = last.split_once(" -> ")
                     && plan.first().is_some_and(|h| h == skill)
                 {
                     plan.remove(0);
@@ -119,9 +125,14 @@ fn main() {
                 json!({"memory": [], "plan": plan})
             }
             "goal" => match step.as_ref().or(current.first()) {
-                Some(h) if step.is_some() && last == format!("{h} -> done") => {
-                    json!({"mode": "execute", "skill": null, "done": true, "step": ""})
-                }
+                // The head just done and not yet dropped by an update: the step (paper mode)
+                // or the plan's head is finished.
+                Some(h) if last.starts_with(&format!("{h} -> ")) => match current.get(1) {
+                    Some(next) if step.is_none() => {
+                        json!({"mode": "execute", "skill": next, "done": false, "step": next})
+                    }
+                    _ => json!({"mode": "execute", "skill": null, "done": true, "step": ""}),
+                },
                 Some(h) => json!({"mode": "execute", "skill": h, "done": false, "step": h}),
                 None => json!({"mode": "execute", "skill": null, "done": true, "step": ""}),
             },
