@@ -5,7 +5,16 @@
 //! or a chunk of 7-D OSC_POSE actions, with a status: still acting, done, or failed with a
 //! reason. [`Policy::reset`] is called at every subgoal switch. The episode engine never knows
 //! which policy runs: the scripted controller ([`ScriptedPolicy`]) is the first
-//! implementation; network clients for learned policies implement the same trait.
+//! implementation; a learned policy served over the network ([`LearnedPolicy`]) is the other,
+//! through openpi's websocket protocol ([`OpenpiClient`]) or OpenVLA's REST deploy
+//! ([`RestClient`]), with the observation mapping of [`ObsMapping`] and the chunk handling of
+//! [`ChunkConfig`].
+//!
+//! # Modules
+//! - [`wire`]: numpy arrays in msgpack (openpi) and in JSON (json-numpy), byte-compatible with
+//!   the Python modules.
+//! - [`mapping`]: LIBERO observation → the request a trained policy expects.
+//! - [`learned`]: chunks, settle steps, latency, retries, the episode fault.
 
 use std::sync::Arc;
 
@@ -14,6 +23,21 @@ use cerebra_sim::Sim;
 use cerebra_skills::{Command, Failure, Settings, SkillRunner};
 use cerebra_world::{SceneInfo, Skill};
 use serde::{Deserialize, Serialize};
+
+pub mod learned;
+pub mod mapping;
+mod openpi;
+mod openvla;
+pub mod transport;
+pub mod wire;
+
+pub use learned::{
+    ChunkConfig, Connection, GripperMode, LatencySummary, LearnedConfig, LearnedPolicy,
+};
+pub use mapping::ObsMapping;
+pub use openpi::OpenpiClient;
+pub use openvla::RestClient;
+pub use transport::{Transport, TransportError};
 
 /// The step System 1 is asked to execute.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -88,6 +112,28 @@ pub trait Policy {
     fn reset(&mut self, step: &StepCommand) -> Result<(), PolicyError>;
     /// One query: the next action or chunk.
     fn act(&mut self, input: &PolicyInput<'_>) -> Result<PolicyOutput, PolicyError>;
+
+    /// A new episode begins (before its first step): forget the previous one (queued actions,
+    /// settle steps, a fault, latencies). Default: nothing to forget.
+    fn begin_episode(&mut self) {}
+
+    /// A failure outside the benchmark that spoiled this episode (the policy server could not be
+    /// reached or went away): the run records the episode as interrupted, with this reason, and a
+    /// rerun runs it again. Default: none.
+    fn fault(&self) -> Option<String> {
+        None
+    }
+
+    /// Milliseconds of every server query of this episode, from the observation to the decoded
+    /// chunk. Default: none (a local policy).
+    fn latencies_ms(&self) -> Vec<f64> {
+        Vec::new()
+    }
+
+    /// The cameras the policy reads (LIBERO camera names) and their rendered side. Default: none.
+    fn cameras(&self) -> (Vec<String>, usize) {
+        (Vec::new(), 0)
+    }
 }
 
 /// The scripted controller as a policy: the step's skill (or its text, grounded against the
