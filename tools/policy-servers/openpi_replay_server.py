@@ -6,7 +6,7 @@ msgpack_numpy, the metadata frame first, one reply per query with "actions" and 
 a text frame with the traceback and close code 1011 on an error, GET /healthz on the same port.
 
     python openpi_replay_server.py --demo demo.json --port 8000 [--horizon 10] [--replan-steps 5]
-        [--ignore-prompt] [--dump DIR] [--exit-after N]
+        [--ignore-prompt] [--dump DIR] [--exit-after N] [--error-prompt P]
 
 --exit-after N makes the process die (exit code 9, no reply) on receiving its N-th query over all
 connections: a server crash in the middle of an episode. --dump DIR writes the first query's
@@ -39,6 +39,7 @@ def main():
     ap.add_argument("--ignore-prompt", action="store_true")
     ap.add_argument("--dump")
     ap.add_argument("--exit-after", type=int, default=0)
+    ap.add_argument("--error-prompt", help="raise an exception on a query with this prompt")
     ap.add_argument("--dtype", default="float64", help="dtype of the served actions")
     args = ap.parse_args()
     steps = replay_common.load(args.demo, args.ignore_prompt)
@@ -61,6 +62,8 @@ def main():
                 if args.dump and total["queries"] == 1:
                     replay_common.dump(obs, args.dump, 0)
                 t_infer = time.monotonic()
+                if args.error_prompt is not None and obs.get("prompt") == args.error_prompt:
+                    raise ValueError(f"asked to fail on prompt {args.error_prompt!r}")
                 actions = cursor.next(obs.get("prompt", "")).astype(args.dtype)
                 reply = {"actions": actions,
                          "server_timing": {"infer_ms": (time.monotonic() - t_infer) * 1000}}

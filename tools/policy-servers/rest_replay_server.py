@@ -6,7 +6,7 @@ deploy does, an exception is logged and answered with the JSON string "error" an
 The demonstration cursor (replay_common.py) lives per connection (HTTP/1.1 keep-alive).
 
     python rest_replay_server.py --demo demo.json --port 8777 [--horizon 1] [--replan-steps 1]
-        [--ignore-prompt] [--dump DIR] [--exit-after N]
+        [--ignore-prompt] [--dump DIR] [--exit-after N] [--error-prompt P]
 """
 
 import argparse
@@ -33,6 +33,7 @@ def main():
     ap.add_argument("--ignore-prompt", action="store_true")
     ap.add_argument("--dump")
     ap.add_argument("--exit-after", type=int, default=0)
+    ap.add_argument("--error-prompt", help="raise an exception on a query with this prompt")
     args = ap.parse_args()
     steps = replay_common.load(args.demo, args.ignore_prompt)
     lock = threading.Lock()
@@ -74,6 +75,8 @@ def main():
                     payload = json_numpy.loads(payload["encoded"])
                 if args.dump and q == 1:
                     replay_common.dump(payload, args.dump, 0)
+                if args.error_prompt is not None and payload.get("instruction") == args.error_prompt:
+                    raise ValueError(f"asked to fail on prompt {args.error_prompt!r}")
                 chunk = self.cursor.next(payload.get("instruction", ""))
                 action = chunk[0] if args.horizon == 1 else chunk
                 self.reply(json_numpy.dumps(np.asarray(action, dtype=np.float64)))

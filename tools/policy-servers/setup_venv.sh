@@ -15,7 +15,16 @@ VENV=$CEREBRA_HOME/venvs/$KIND-replay
 PY=${PYTHON:-python3.11}
 STAMP=$VENV/.cerebra-requirements.sha256
 WANT=$(sha256sum "$REQ" | cut -d' ' -f1)
-if [ -x "$VENV/bin/python" ] && [ "$(cat "$STAMP" 2>/dev/null)" = "$WANT" ]; then
+ready() { [ -x "$VENV/bin/python" ] && [ "$(cat "$STAMP" 2>/dev/null)" = "$WANT" ]; }
+if ready; then
+  echo "$VENV/bin/python"
+  exit 0
+fi
+# One builder at a time (tests start servers in parallel); the others wait and reuse its venv.
+mkdir -p "$CEREBRA_HOME/venvs"
+exec 9>"$VENV.lock"
+if command -v flock >/dev/null 2>&1; then flock 9; fi
+if ready; then
   echo "$VENV/bin/python"
   exit 0
 fi

@@ -28,6 +28,7 @@ pub mod learned;
 pub mod mapping;
 mod openpi;
 mod openvla;
+pub mod replay;
 pub mod transport;
 pub mod wire;
 

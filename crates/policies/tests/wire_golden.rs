@@ -23,9 +23,14 @@ fn request() -> Request {
             ),
             (
                 "observation/state".into(),
-                Field::Array(NdArray::f64(&[0.1, -0.2, 1.25, 3.0, -0.5, 0.001, 0.04, -0.04])),
+                Field::Array(NdArray::f64(&[
+                    0.1, -0.2, 1.25, 3.0, -0.5, 0.001, 0.04, -0.04,
+                ])),
             ),
-            ("prompt".into(), Field::Text("put the bowl on the plate".into())),
+            (
+                "prompt".into(),
+                Field::Text("put the bowl on the plate".into()),
+            ),
         ],
     }
 }
@@ -44,7 +49,10 @@ fn expected_chunk() -> Vec<[f64; 7]> {
 
 #[test]
 fn openpi_requests_are_byte_identical_to_msgpack_numpy() {
-    assert_eq!(msgpack_numpy::pack(&request()), golden("openpi_request.msgpack"));
+    assert_eq!(
+        msgpack_numpy::pack(&request()),
+        golden("openpi_request.msgpack")
+    );
 }
 
 #[test]
@@ -81,5 +89,8 @@ fn rest_requests_are_byte_identical_to_json_numpy() {
 #[test]
 fn rest_replies_from_json_numpy_decode() {
     let v: serde_json::Value = serde_json::from_slice(&golden("rest_reply.json")).unwrap();
-    assert_eq!(json_numpy::reply_actions(&v).unwrap(), vec![expected_chunk()[0]]);
+    assert_eq!(
+        json_numpy::reply_actions(&v).unwrap(),
+        vec![expected_chunk()[0]]
+    );
 }
