@@ -7,7 +7,8 @@
 //! [`crate::episode::EpisodeRecord`]. A torn last line (a kill during a write) is
 //! dropped when the journal is reopened. Reopening with another configuration is refused, so results
 //! of different settings never mix; episodes are keyed by (task, type, trial, seed) and a rerun skips
-//! keys already present.
+//! keys already present, except interrupted ones ([`crate::episode::Culprit::Infrastructure`]),
+//! which it runs again (the later line of a key replaces the earlier one).
 
 use std::collections::BTreeMap;
 use std::fs::{File, OpenOptions};
@@ -189,7 +190,9 @@ impl Journal {
                 f.set_len(keep as u64).map_err(io)?;
                 f.sync_all().map_err(io)?;
             }
+            // Interrupted episodes (a policy server went away) measured nothing: run them again.
             done = c.episodes;
+            done.retain(|_, r| r.culprit != Some(crate::episode::Culprit::Infrastructure));
         } else if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
             std::fs::create_dir_all(dir).map_err(io)?;
         }

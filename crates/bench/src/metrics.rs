@@ -76,6 +76,9 @@ pub struct Failures {
     /// Disturbances not recovered where the protocol cannot replan.
     #[serde(default)]
     pub disturbance: usize,
+    /// Interrupted by a policy server outside the benchmark (left out of every rate).
+    #[serde(default)]
+    pub infrastructure: usize,
 }
 
 /// The metrics of a group of episodes.
@@ -180,6 +183,7 @@ pub fn rates(records: &[&EpisodeRecord]) -> Rates {
             Some(Culprit::Executor) => failures.executor += 1,
             Some(Culprit::Input) => failures.input += 1,
             Some(Culprit::Disturbance) => failures.disturbance += 1,
+            Some(Culprit::Infrastructure) => failures.infrastructure += 1,
             None => {}
         }
     }

@@ -54,6 +54,14 @@ pub struct Results {
     pub missing: usize,
     /// Failed episodes by culprit and reason (tick numbers removed), most frequent first.
     pub failure_reasons: Vec<FailureReason>,
+    /// Episodes interrupted by a policy server (culprit `infrastructure`): left out of every rate
+    /// and counted in `missing`; a rerun of the journal runs them again.
+    #[serde(default)]
+    pub interrupted: usize,
+    /// Latency of a learned System 1's server queries over every episode (absent for local
+    /// policies).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub policy_latency: Option<cerebra_policies::LatencySummary>,
 }
 
 /// What a results table's numbers are, in words (every table prints them).
@@ -185,7 +193,21 @@ fn reasons(records: &[EpisodeRecord]) -> Vec<FailureReason> {
 
 impl Results {
     /// Computes the results of `records`.
-    pub fn new(config: Value, records: &[EpisodeRecord], missing: usize) -> Results {
+    pub fn new(config: Value, all_records: &[EpisodeRecord], missing: usize) -> Results {
+        let interrupted = all_records
+            .iter()
+            .filter(|r| r.culprit == Some(crate::episode::Culprit::Infrastructure))
+            .count();
+        let samples: Vec<f64> = all_records
+            .iter()
+            .flat_map(|r| r.policy_latency_ms.iter().map(|&x| f64::from(x)))
+            .collect();
+        let kept: Vec<EpisodeRecord> = all_records
+            .iter()
+            .filter(|r| r.culprit != Some(crate::episode::Culprit::Infrastructure))
+            .cloned()
+            .collect();
+        let records = kept.as_slice();
         let all: Vec<&EpisodeRecord> = records.iter().collect();
         let mut usage = Usage::default();
         for r in records {
@@ -204,8 +226,11 @@ impl Results {
             overall: rates(&all),
             memory: memory_rates(&all),
             usage,
-            missing,
-            failure_reasons: reasons(records),
+            missing: missing + interrupted,
+            failure_reasons: reasons(all_records),
+            interrupted,
+            policy_latency: (!samples.is_empty())
+                .then(|| cerebra_policies::LatencySummary::of(&samples)),
         }
     }
 
@@ -274,6 +299,19 @@ impl Results {
                     f.reason.replace('|', "\\|")
                 ));
             }
+        }
+        if let Some(l) = &self.policy_latency {
+            s.push_str(&format!(
+                "\nSystem 1 server queries: {} · latency mean {:.2} ms · p50 {:.2} ms · p95 {:.2} ms · max {:.2} ms\n",
+                l.queries, l.mean_ms, l.p50_ms, l.p95_ms, l.max_ms
+            ));
+        }
+        if self.interrupted > 0 {
+            s.push_str(&format!(
+                "\n{} episode(s) interrupted by the policy server are left out of the rates; rerun \
+                 the same command to complete them.\n",
+                self.interrupted
+            ));
         }
         s
     }

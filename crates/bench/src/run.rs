@@ -10,9 +10,12 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 
-use cerebra_planners::llm::{LlmConfig, LlmPlanner, fnv128_hex};
+use cerebra_planners::llm::{LlmConfig, LlmPlanner, Secret, fnv128_hex};
 use cerebra_planners::{
     GtPlanner, Planner, PlannerError, RandomPlanner, SymbolicPlanner, TruncatedPlanner,
+};
+use cerebra_policies::{
+    Connection, LearnedConfig, LearnedPolicy, OpenpiClient, Policy, RestClient,
 };
 use cerebra_world::{Task, TaskType, WorldState};
 use serde::{Deserialize, Serialize};
@@ -116,10 +119,14 @@ pub struct RunConfig {
     pub tasks: Vec<TaskRef>,
     /// The harness version.
     pub version: String,
-    /// System 1 on the physical backend (`scripted`); absent on the symbolic backend, whose
-    /// executor is the skill operator.
+    /// System 1 on the physical backend (`scripted`, `openpi`, `openvla-rest`); absent on the
+    /// symbolic backend, whose executor is the skill operator.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub policy: Option<String>,
+    /// A learned System 1's observation mapping, chunk handling and gripper convention (the
+    /// server URLs are not part of the configuration: a rerun may use other servers).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub policy_config: Option<LearnedConfig>,
 }
 
 impl RunConfig {
@@ -256,6 +263,56 @@ pub struct PhysicalRun {
     pub rollouts: Option<PathBuf>,
     /// Also write an mp4 per episode beside its JSONL (needs `rollouts`).
     pub video: bool,
+    /// Servers of a learned System 1: worker `w` queries `servers[w % len]` (one openpi server
+    /// answers one query at a time, so parallel workers want one server each).
+    pub servers: Vec<String>,
+    /// Timeouts, retries and backoff of the policy clients.
+    pub connection: Connection,
+    /// The policy server's API key (openpi's `Authorization: Api-Key`), never printed.
+    pub api_key: Secret,
+}
+
+/// The System 1 of a physical episode on worker `worker`: the scripted controller, or a client of
+/// the worker's policy server.
+///
+/// # Errors
+/// A message for an unknown policy, a missing or malformed server URL.
+pub fn make_policy(
+    task: &Task,
+    cfg: &RunConfig,
+    run: &PhysicalRun,
+    worker: usize,
+) -> Result<Box<dyn Policy>, String> {
+    let kind = cfg.policy.as_deref().unwrap_or("scripted");
+    if kind == "scripted" {
+        return Ok(PhysicalBackend::scripted(task));
+    }
+    let url = run
+        .servers
+        .get(worker % run.servers.len().max(1))
+        .ok_or_else(|| format!("policy '{kind}' needs a server URL (--policy-url)"))?;
+    let t = run.connection.timeout;
+    let (transport, preset): (Box<dyn cerebra_policies::Transport>, LearnedConfig) = match kind {
+        "openpi" => (
+            Box::new(OpenpiClient::new(url, t, run.api_key.0.clone()).map_err(|e| e.to_string())?),
+            LearnedConfig::openpi(),
+        ),
+        "openvla-rest" => (
+            Box::new(RestClient::new(url, t).map_err(|e| e.to_string())?),
+            LearnedConfig::openvla(),
+        ),
+        other => {
+            return Err(format!(
+                "unknown policy '{other}' (scripted, openpi, openvla-rest)"
+            ));
+        }
+    };
+    let learned = cfg.policy_config.clone().unwrap_or(preset);
+    Ok(Box::new(LearnedPolicy::new(
+        transport,
+        learned,
+        run.connection.clone(),
+    )))
 }
 
 /// The anchor states of every task for the physical backend ([`anchors_for`]: demonstration
@@ -334,8 +391,10 @@ pub fn execute(
     let results: Mutex<BTreeMap<EpisodeKey, EpisodeRecord>> = Mutex::new(BTreeMap::new());
     let failure: Mutex<Option<JournalError>> = Mutex::new(None);
     std::thread::scope(|s| {
-        for _ in 0..threads {
-            s.spawn(|| {
+        for worker in 0..threads {
+            let (results, failure, next, finished) = (&results, &failure, &next, &finished);
+            let (pending, by_id, anchors) = (&pending, &by_id, &anchors);
+            s.spawn(move || {
                 // The physical backend of the last task this worker ran (scenes are composed
                 // once per task and worker; renderers live on their thread).
                 let mut cache: Option<PhysicalBackend> = None;
@@ -354,13 +413,14 @@ pub fn execute(
                     let r = match opts.load_errors.get(&key.task) {
                         Some(e) => EpisodeRecord::input_error((*key).clone(), None, e.clone()),
                         None if cfg.backend == "physical" => run_one_physical(
-                            &by_id,
+                            by_id,
                             cfg,
                             (*key).clone(),
                             &mut cache,
                             opts.physical.as_ref(),
+                            worker,
                         ),
-                        None => run_one(&by_id, &anchors, cfg, (*key).clone()),
+                        None => run_one(by_id, anchors, cfg, (*key).clone()),
                     };
                     if let Some(j) = journal
                         && let Err(e) = j.append(&r)
@@ -443,6 +503,7 @@ fn run_one_physical<'t>(
     key: EpisodeKey,
     cache: &mut Option<PhysicalBackend<'t>>,
     run: Option<&PhysicalRun>,
+    worker: usize,
 ) -> EpisodeRecord {
     let Some(task) = by_id.get(key.task.as_str()).copied() else {
         let why = format!("task '{}' is not loaded", key.task);
@@ -465,11 +526,15 @@ fn run_one_physical<'t>(
             Ok(s) => s,
             Err(e) => return EpisodeRecord::input_error(key, Some(task), e.to_string()),
         };
+        let policy = match make_policy(task, cfg, run, worker) {
+            Ok(p) => p,
+            Err(e) => return EpisodeRecord::input_error(key, Some(task), format!("System 1: {e}")),
+        };
         *cache = Some(PhysicalBackend::new(
             task,
             scene,
             anchors,
-            PhysicalBackend::scripted(task),
+            policy,
             PhysicalOptions {
                 start_at_anchor: cfg.episode.switching == Switching::Anchor,
                 ..PhysicalOptions::default()
@@ -502,9 +567,18 @@ fn run_one_physical<'t>(
         run_episode_on(backend, task, planner.as_mut(), &cfg.episode, k2)
     }));
     match rec {
-        Ok(r) => {
+        Ok(mut r) => {
             if let Err(e) = backend.finish_rollout() {
                 eprintln!("warning: rollout record: {e}");
+            }
+            let policy = backend.policy();
+            r.policy_latency_ms = policy.latencies_ms().iter().map(|&x| x as f32).collect();
+            if let Some(why) = policy.fault() {
+                // The server, not the benchmark, ended this episode: it is journalled as
+                // interrupted, left out of the rates, and run again by a rerun.
+                r.success = false;
+                r.culprit = Some(crate::episode::Culprit::Infrastructure);
+                r.reason = Some(format!("interrupted: {why}"));
             }
             r
         }

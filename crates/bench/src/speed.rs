@@ -93,6 +93,7 @@ pub fn bench_symbolic(tasks: &[Task], seconds: f64) -> SpeedReport {
         tasks: tasks.iter().map(TaskRef::of).collect(),
         version: env!("CARGO_PKG_VERSION").into(),
         policy: None,
+        policy_config: None,
     };
     let jobs = rc.jobs();
     let start = Instant::now();

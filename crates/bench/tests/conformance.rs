@@ -62,6 +62,7 @@ fn run(
         tasks: tasks.iter().map(TaskRef::of).collect(),
         version: "test".into(),
         policy: None,
+        policy_config: None,
     };
     execute(
         tasks,

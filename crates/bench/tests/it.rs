@@ -35,6 +35,7 @@ fn config(
         tasks: tasks.iter().map(TaskRef::of).collect(),
         version: "test".into(),
         policy: None,
+        policy_config: None,
     }
 }
 

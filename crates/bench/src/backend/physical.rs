@@ -118,10 +118,18 @@ pub fn compose(task: &Task, home: &Path) -> Result<cerebra_env::CompiledTask, Ba
     .map_err(|e| err(format!("{name}: {e}")))
 }
 
-fn env_config() -> EnvConfig {
+/// The env's settings: no cameras, unless System 1 reads some ([`Policy::cameras`]); those are
+/// rendered into every observation at the policy's size, bottom row first as LIBERO returns them.
+fn env_config(policy: &dyn Policy) -> EnvConfig {
+    let (cameras, size) = policy.cameras();
     EnvConfig {
-        cameras: Vec::new(),
-        opengl_rows: false,
+        opengl_rows: !cameras.is_empty(),
+        image_size: if cameras.is_empty() {
+            EnvConfig::default().image_size
+        } else {
+            size
+        },
+        cameras,
         horizon: usize::MAX,
         ..EnvConfig::default()
     }
@@ -188,7 +196,7 @@ impl<'a> PhysicalBackend<'a> {
         }
         PhysicalBackend {
             task,
-            env: Env::new(scene, env_config()),
+            env: Env::new(scene, env_config(policy.as_ref())),
             policy,
             anchors,
             opts,
@@ -228,6 +236,11 @@ impl<'a> PhysicalBackend<'a> {
     /// The System 1 label for results.
     pub fn policy_name(&self) -> String {
         self.policy.name()
+    }
+
+    /// System 1 (its episode fault and query latencies are read after an episode).
+    pub fn policy(&self) -> &dyn Policy {
+        self.policy.as_ref()
     }
 
     /// Starts writing a rollout record for the next episode (replacing any unfinished one).
@@ -644,6 +657,7 @@ impl Backend for PhysicalBackend<'_> {
     }
 
     fn start(&mut self, seed: u64) -> Result<(), BackendError> {
+        self.policy.begin_episode();
         self.monitors.reset();
         self.poured.clear();
         self.broken = None;
@@ -776,7 +790,14 @@ impl Backend for PhysicalBackend<'_> {
                     }
                     PolicyStatus::Acting => {}
                     PolicyStatus::Done => verdict = Some(Ok(())),
-                    PolicyStatus::Failed(r) => verdict = Some(Err(r)),
+                    PolicyStatus::Failed(r) => {
+                        // A policy server that went away freezes the episode (like a simulator
+                        // error): the budget is spent at once instead of asking again per tick.
+                        if self.policy.fault().is_some() {
+                            self.broken = Some(r.clone());
+                        }
+                        verdict = Some(Err(r));
+                    }
                 }
                 continue;
             }

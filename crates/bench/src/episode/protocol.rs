@@ -736,6 +736,7 @@ pub fn run_episode_on<B: Backend>(
         usage: planner.usage(),
         culprit,
         reason,
+        policy_latency_ms: Vec::new(),
     }
 }
 

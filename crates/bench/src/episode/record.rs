@@ -17,6 +17,10 @@ pub enum Culprit {
     /// A Random Disturbance that was not recovered from, where the protocol gives nobody the chance
     /// to replan (GT-plan, plan-once).
     Disturbance,
+    /// The episode was interrupted by something outside the benchmark (a policy server that
+    /// could not be reached or went away): it measured nothing, results leave it out, and a
+    /// rerun of the same journal runs it again.
+    Infrastructure,
 }
 
 /// The identity of an episode: the journal key.
@@ -98,6 +102,9 @@ pub struct EpisodeRecord {
     pub culprit: Option<Culprit>,
     /// The first fault met (why the episode failed), if any.
     pub reason: Option<String>,
+    /// Milliseconds of every query a learned System 1 made to its server (empty otherwise).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub policy_latency_ms: Vec<f32>,
 }
 
 impl EpisodeRecord {
@@ -142,6 +149,7 @@ impl EpisodeRecord {
             usage: Usage::default(),
             culprit: Some(Culprit::Input),
             reason: Some(reason),
+            policy_latency_ms: Vec::new(),
         }
     }
 }

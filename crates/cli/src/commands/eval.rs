@@ -37,8 +37,131 @@ pub enum PlannerArg {
 pub enum BackendArg {
     /// The discrete symbolic world.
     Symbolic,
-    /// MuJoCo with LIBERO's scenes; System 1 is the scripted controller.
+    /// MuJoCo with LIBERO's scenes; System 1 is `--policy` (the scripted controller by default).
     Physical,
+}
+
+/// System 1 on the physical backend.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum PolicyArg {
+    /// The scripted controller (privileged: it reads the simulator).
+    Scripted,
+    /// A learned policy behind openpi's websocket policy server (π0, π0-FAST, OpenVLA-OFT ports).
+    Openpi,
+    /// A learned policy behind OpenVLA's REST deploy (`POST /act`, json-numpy bodies).
+    OpenvlaRest,
+}
+
+impl PolicyArg {
+    fn label(self) -> &'static str {
+        match self {
+            PolicyArg::Scripted => "scripted",
+            PolicyArg::Openpi => "openpi",
+            PolicyArg::OpenvlaRest => "openvla-rest",
+        }
+    }
+}
+
+/// System 1 options of `cerebra eval` (learned policies over the wire).
+#[derive(Debug, clap::Args)]
+pub struct PolicyArgs {
+    /// System 1 on the physical backend.
+    #[arg(long, value_enum, default_value = "scripted")]
+    pub policy: PolicyArg,
+    /// The policy server (`ws://HOST:PORT` for openpi, `http://HOST:PORT` for OpenVLA REST).
+    /// Repeat it to serve parallel workers: worker w uses the (w mod n)-th; the default worker
+    /// count is then the number of servers.
+    #[arg(long = "policy-url")]
+    pub policy_url: Vec<String>,
+    /// A JSON file with the policy's settings (`mapping`, `chunk`, `gripper`, `camera_size`),
+    /// merged over the protocol's preset; unknown keys are refused.
+    #[arg(long)]
+    pub policy_config: Option<PathBuf>,
+    /// Actions of each chunk run open-loop per query (default: openpi's 5).
+    #[arg(long)]
+    pub replan_steps: Option<usize>,
+    /// No-op steps at the start of every episode before the first query (default: openpi's 10).
+    #[arg(long)]
+    pub settle_steps: Option<usize>,
+    /// Drop queued actions at a subgoal switch (RoboCerebra's evaluator keeps them).
+    #[arg(long)]
+    pub clear_queue_on_switch: bool,
+    /// Report a step done after this many actions (lets a free-running planner decide again).
+    #[arg(long)]
+    pub subgoal_steps: Option<usize>,
+    /// The `unnorm_key` sent with every request (OpenVLA REST; e.g. `libero_spatial`).
+    #[arg(long)]
+    pub unnorm_key: Option<String>,
+    /// Per-query deadline in milliseconds.
+    #[arg(long, default_value_t = 30_000)]
+    pub policy_timeout_ms: u64,
+    /// Retries of a query after a connect failure, timeout or lost connection.
+    #[arg(long, default_value_t = 3)]
+    pub policy_retries: u32,
+    /// First backoff in milliseconds (doubles per retry).
+    #[arg(long, default_value_t = 500)]
+    pub policy_backoff_ms: u64,
+    /// openpi's `Authorization: Api-Key` (prefer the environment variable; never printed).
+    #[arg(long, env = "CEREBRA_POLICY_API_KEY", hide_env_values = true)]
+    pub policy_api_key: Option<String>,
+}
+
+fn merge_json(base: &mut serde_json::Value, over: &serde_json::Value) {
+    match (base, over) {
+        (serde_json::Value::Object(b), serde_json::Value::Object(o)) => {
+            for (k, v) in o {
+                match b.get_mut(k) {
+                    Some(slot) if v.is_object() => merge_json(slot, v),
+                    _ => {
+                        b.insert(k.clone(), v.clone());
+                    }
+                }
+            }
+        }
+        (b, o) => *b = o.clone(),
+    }
+}
+
+impl PolicyArgs {
+    /// The learned policy's resolved settings (`None` for the scripted controller).
+    ///
+    /// # Errors
+    /// An unreadable or invalid `--policy-config`.
+    pub fn learned(&self) -> anyhow::Result<Option<cerebra_policies::LearnedConfig>> {
+        let mut cfg = match self.policy {
+            PolicyArg::Scripted => return Ok(None),
+            PolicyArg::Openpi => cerebra_policies::LearnedConfig::openpi(),
+            PolicyArg::OpenvlaRest => cerebra_policies::LearnedConfig::openvla(),
+        };
+        if let Some(path) = &self.policy_config {
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+            let over: serde_json::Value = serde_json::from_str(&text)
+                .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+            let mut v = serde_json::to_value(&cfg)?;
+            merge_json(&mut v, &over);
+            cfg = serde_json::from_value(v)
+                .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+        }
+        if let Some(n) = self.replan_steps {
+            cfg.chunk.replan_steps = n.max(1);
+        }
+        if let Some(n) = self.settle_steps {
+            cfg.chunk.settle_steps = n;
+        }
+        if self.clear_queue_on_switch {
+            cfg.chunk.clear_queue_on_switch = true;
+        }
+        if self.subgoal_steps.is_some() {
+            cfg.chunk.subgoal_steps = self.subgoal_steps;
+        }
+        if let Some(k) = &self.unnorm_key {
+            cfg.mapping
+                .extra
+                .insert("unnorm_key".into(), serde_json::Value::String(k.clone()));
+        }
+        Ok(Some(cfg))
+    }
 }
 
 /// Protocols.
@@ -166,6 +289,9 @@ pub struct Args {
     /// How results are printed and saved.
     #[command(flatten)]
     pub results: ResultsArgs,
+    /// System 1.
+    #[command(flatten)]
+    pub system1: PolicyArgs,
     /// LLM: base URL of the OpenAI-compatible server.
     #[arg(
         long,
@@ -311,6 +437,20 @@ pub fn run(global: &Global, a: Args) -> anyhow::Result<Status> {
             observation.label()
         );
     }
+    let learned = a.system1.learned()?;
+    if learned.is_some() && !physical {
+        anyhow::bail!(
+            "--policy {}: a learned System 1 acts in physics; add --backend physical",
+            a.system1.policy.label()
+        );
+    }
+    if learned.is_some() && a.system1.policy_url.is_empty() {
+        anyhow::bail!(
+            "--policy {} needs --policy-url (e.g. ws://127.0.0.1:8000 for openpi, \
+             http://127.0.0.1:8777 for OpenVLA REST)",
+            a.system1.policy.label()
+        );
+    }
     let (tasks, errors) = load_tasks(&a.tasks, &a.types)?;
     if tasks.is_empty() && errors.is_empty() {
         anyhow::bail!("no tasks to evaluate");
@@ -355,7 +495,8 @@ pub fn run(global: &Global, a: Args) -> anyhow::Result<Status> {
     }
     let cfg = RunConfig {
         backend: if physical { "physical" } else { "symbolic" }.into(),
-        policy: physical.then(|| "scripted".to_string()),
+        policy: physical.then(|| a.system1.policy.label().to_string()),
+        policy_config: learned.clone(),
         planner,
         episode: EpisodeConfig {
             protocol: match a.protocol {
@@ -425,11 +566,21 @@ pub fn run(global: &Global, a: Args) -> anyhow::Result<Status> {
             jobs.len()
         );
     }
-    let threads = if a.threads == 0 {
+    let servers = a.system1.policy_url.len();
+    let threads = if a.threads == 0 && learned.is_some() {
+        // One openpi server answers one query at a time: one worker per server.
+        servers
+    } else if a.threads == 0 {
         std::thread::available_parallelism().map_or(1, |n| n.get())
     } else {
         a.threads
     };
+    if learned.is_some() && threads > servers {
+        eprintln!(
+            "note: {threads} workers share {servers} policy server(s); a server answers one query \
+             at a time, so workers will wait on each other"
+        );
+    }
     let physical_run = if physical {
         let home = cerebra_assets::Install::discover()?.root().to_path_buf();
         let t0 = std::time::Instant::now();
@@ -458,6 +609,14 @@ pub fn run(global: &Global, a: Args) -> anyhow::Result<Status> {
                 .clone()
                 .or_else(|| a.results.report.as_ref().map(|r| r.join("rollouts"))),
             video: a.video,
+            servers: a.system1.policy_url.clone(),
+            connection: cerebra_policies::Connection {
+                timeout: std::time::Duration::from_millis(a.system1.policy_timeout_ms.max(1)),
+                retries: a.system1.policy_retries,
+                backoff_ms: a.system1.policy_backoff_ms,
+                ..cerebra_policies::Connection::default()
+            },
+            api_key: Secret(a.system1.policy_api_key.clone().filter(|k| !k.is_empty())),
         })
     } else {
         None
@@ -483,6 +642,31 @@ pub fn run(global: &Global, a: Args) -> anyhow::Result<Status> {
         t0.elapsed().as_secs_f64()
     );
     let results = Results::new(cfg.to_json(), &records, all_jobs.len() - records.len());
+    if results.interrupted > 0 {
+        eprintln!(
+            "warning: {} episode(s) interrupted by the policy server (left out of the rates; \
+             rerun the same command to complete them):",
+            results.interrupted
+        );
+        for r in records
+            .iter()
+            .filter(|r| r.culprit == Some(cerebra_bench::episode::Culprit::Infrastructure))
+            .take(10)
+        {
+            eprintln!(
+                "  {} trial {}: {}",
+                r.key.task,
+                r.key.trial,
+                r.reason.as_deref().unwrap_or("")
+            );
+        }
+    }
+    if let Some(l) = &results.policy_latency {
+        eprintln!(
+            "System 1 queries: {} · latency mean {:.2} ms, p50 {:.2} ms, p95 {:.2} ms",
+            l.queries, l.mean_ms, l.p50_ms, l.p95_ms
+        );
+    }
     a.results.emit(&results, &cfg.planner.label())?;
     Ok(Status::Success)
 }
