@@ -35,7 +35,7 @@ enum Command {
     #[command(subcommand)]
     Task(commands::task::Cmd),
     /// Evaluate a System 2 planner (parallel, resumable, shardable); prints results tables or JSON.
-    Eval(commands::eval::Args),
+    Eval(Box<commands::eval::Args>),
     /// Merge shard journals of one evaluation into one result.
     Merge(commands::merge::Args),
     /// Throughput benchmarks.
@@ -54,7 +54,7 @@ fn main() -> ExitCode {
         Command::Assets(cmd) => commands::assets::run(&global, cmd),
         Command::Scene(cmd) => commands::scene::run(&global, cmd),
         Command::Task(cmd) => commands::task::run(&global, cmd),
-        Command::Eval(args) => commands::eval::run(&global, args),
+        Command::Eval(args) => commands::eval::run(&global, *args),
         Command::Merge(args) => commands::merge::run(&global, args),
         Command::Bench(cmd) => commands::bench::run(&global, cmd),
     };

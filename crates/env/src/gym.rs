@@ -108,6 +108,8 @@ pub struct Env {
     last_draws: Option<(u32, cerebra_scene::placement::ResetDraws)>,
     /// The 1-based substep whose end [`ObsTiming::Libero`] samples at (robosuite's timer phase).
     sample_substep: usize,
+    /// The next `step` renders no camera (its observation carries vectors only).
+    skip_images: bool,
 }
 
 impl std::fmt::Debug for Env {
@@ -130,6 +132,7 @@ impl Env {
             steps: 0,
             last_draws: None,
             sample_substep: SUBSTEPS,
+            skip_images: false,
         }
     }
 
@@ -191,8 +194,15 @@ impl Env {
         self.observe()
     }
 
+    /// Renders no camera in the observation of the next [`Env::step`] only (a policy that will
+    /// not read it: the actions of a chunk run open loop). Resets and state loads always render.
+    pub fn skip_images_once(&mut self) {
+        self.skip_images = true;
+    }
+
     /// One 20 Hz step of a 7-D action in [−1, 1].
     pub fn step(&mut self, action: [f64; 7]) -> Result<StepResult, EnvError> {
+        let skip = std::mem::take(&mut self.skip_images);
         if self.steps >= self.config.horizon {
             return Err(EnvError::Finished(self.config.horizon));
         }
@@ -203,7 +213,9 @@ impl Env {
         match self.config.observation {
             ObsTiming::Libero => {
                 let at = self.sample_substep - 1;
-                let (task, config, renderers) = (&self.task, &self.config, &mut self.renderers);
+                let (task, config) = (&self.task, &self.config);
+                let renderers: &mut [(usize, Renderer)] =
+                    if skip { &mut [] } else { &mut self.renderers };
                 ctl.step_sampled(sim, &action, &mut |k, sim| {
                     if k == at {
                         sampled = Some(observe(task, config, renderers, sim));
@@ -221,7 +233,9 @@ impl Env {
             Some(obs) => obs?,
             None => {
                 sim.forward();
-                self.observe()?
+                let renderers: &mut [(usize, Renderer)] =
+                    if skip { &mut [] } else { &mut self.renderers };
+                observe(&self.task, &self.config, renderers, sim)?
             }
         };
         Ok(StepResult {

@@ -261,6 +261,7 @@ impl LearnedPolicy {
                 format!("building the observation for {}: {e}", self.transport.url())
             })?;
         let mut attempt = 0u32;
+        let mut first: Option<TransportError> = None;
         loop {
             match self.transport.infer(&request) {
                 Ok(chunk) => {
@@ -268,23 +269,29 @@ impl LearnedPolicy {
                     return Ok(chunk);
                 }
                 Err(e) if e.retryable() && attempt < self.conn.retries => {
+                    first.get_or_insert(e);
                     let wait = self.conn.backoff_ms.saturating_mul(1 << attempt.min(16));
                     (self.sleep)(Duration::from_millis(wait));
                     attempt += 1;
                 }
-                Err(e) => return Err(self.reason(&e, attempt)),
+                Err(e) => return Err(self.reason(first.as_ref(), &e, attempt)),
             }
         }
     }
 
-    fn reason(&self, e: &TransportError, retries: u32) -> String {
-        let tries = if retries > 0 {
-            format!(" (after {retries} retries)")
-        } else {
-            String::new()
+    fn reason(
+        &self,
+        first: Option<&TransportError>,
+        last: &TransportError,
+        retries: u32,
+    ) -> String {
+        let what = match first {
+            Some(f) if f != last => format!("{f}; after {retries} retries: {last}"),
+            Some(_) => format!("{last} (after {retries} retries)"),
+            None => last.to_string(),
         };
         format!(
-            "policy server {} ({}): {e}{tries}",
+            "policy server {} ({}): {what}",
             self.transport.url(),
             self.transport.protocol()
         )
@@ -330,6 +337,12 @@ impl Policy for LearnedPolicy {
 
     fn cameras(&self) -> (Vec<String>, usize) {
         (self.config.mapping.cameras(), self.config.camera_size)
+    }
+
+    /// True when the next call queries the server: the settle steps are over and the queue is
+    /// empty (or may be emptied by a subgoal switch, when switches clear it).
+    fn wants_images(&self) -> bool {
+        self.config.chunk.clear_queue_on_switch || (self.settle_left == 0 && self.queue.is_empty())
     }
 }
 

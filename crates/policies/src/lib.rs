@@ -135,6 +135,13 @@ pub trait Policy {
     fn cameras(&self) -> (Vec<String>, usize) {
         (Vec::new(), 0)
     }
+
+    /// Whether the policy may read the camera images of the observation after the next control
+    /// step (a chunked policy reads them only before a query, so the other steps need not
+    /// render). Default: true.
+    fn wants_images(&self) -> bool {
+        true
+    }
 }
 
 /// The scripted controller as a policy: the step's skill (or its text, grounded against the

@@ -526,6 +526,9 @@ impl<'a> PhysicalBackend<'a> {
 
     /// One control step of `action`; a simulator error or instability breaks the episode.
     fn step(&mut self, action: [f64; 7]) -> Result<(), String> {
+        if !self.policy.wants_images() {
+            self.env.skip_images_once();
+        }
         match self.env.step(action) {
             Ok(r) => self.obs = r.obs,
             Err(e) => return Err(format!("simulator error: {e}")),
