@@ -68,9 +68,67 @@ pub fn request_value(r: &Request) -> Value {
     )
 }
 
-/// Encodes a request.
+/// Encodes a request, writing array bytes straight into the output (no intermediate value),
+/// byte for byte as [`request_value`] would encode.
 pub fn pack(r: &Request) -> Vec<u8> {
-    pack_value(&request_value(r))
+    use rmpv::encode::write_value;
+    let mut out = Vec::with_capacity(r.payload_bytes() + 64 * r.fields.len() + 16);
+    // Writes into a Vec cannot fail.
+    write_map_len(&mut out, r.fields.len());
+    for (k, f) in &r.fields {
+        let _ = write_value(&mut out, &Value::from(k.as_str()));
+        match f {
+            Field::Array(a) => {
+                write_map_len(&mut out, 4);
+                let _ = write_value(&mut out, &bin("__ndarray__"));
+                let _ = write_value(&mut out, &Value::Boolean(true));
+                let _ = write_value(&mut out, &bin("data"));
+                write_bin_header(&mut out, a.data.len());
+                out.extend_from_slice(&a.data);
+                let _ = write_value(&mut out, &bin("dtype"));
+                let _ = write_value(&mut out, &Value::from(a.dtype.descr()));
+                let _ = write_value(&mut out, &bin("shape"));
+                let _ = write_value(
+                    &mut out,
+                    &Value::Array(a.shape.iter().map(|&d| Value::from(d as u64)).collect()),
+                );
+            }
+            Field::Text(t) => {
+                let _ = write_value(&mut out, &Value::from(t.as_str()));
+            }
+            Field::Json(j) => {
+                let _ = write_value(&mut out, &json_value(j));
+            }
+        }
+    }
+    out
+}
+
+/// A map header (fixmap, map 16 or map 32).
+fn write_map_len(out: &mut Vec<u8>, n: usize) {
+    if n < 16 {
+        out.push(0x80 | n as u8);
+    } else if n <= 0xffff {
+        out.push(0xde);
+        out.extend_from_slice(&(n as u16).to_be_bytes());
+    } else {
+        out.push(0xdf);
+        out.extend_from_slice(&(n as u32).to_be_bytes());
+    }
+}
+
+/// A bin header (bin 8, bin 16 or bin 32).
+fn write_bin_header(out: &mut Vec<u8>, n: usize) {
+    if n <= 0xff {
+        out.push(0xc4);
+        out.push(n as u8);
+    } else if n <= 0xffff {
+        out.push(0xc5);
+        out.extend_from_slice(&(n as u16).to_be_bytes());
+    } else {
+        out.push(0xc6);
+        out.extend_from_slice(&(n as u32).to_be_bytes());
+    }
 }
 
 /// Encodes any msgpack value.
@@ -203,6 +261,20 @@ pub fn reply_actions(v: &Value) -> Result<Vec<[f64; 7]>, WireError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_direct_encoder_equals_the_value_encoder() {
+        for n in [3usize, 300, 70_000] {
+            let r = Request {
+                fields: vec![
+                    ("a".into(), Field::Array(NdArray::u8(vec![n], vec![9; n]))),
+                    ("p".into(), Field::Text("x".repeat(n % 40))),
+                    ("k".into(), Field::Json(serde_json::json!({"unnorm_key": "libero", "n": 3}))),
+                ],
+            };
+            assert_eq!(pack(&r), pack_value(&request_value(&r)), "{n}");
+        }
+    }
 
     #[test]
     fn arrays_round_trip() {
