@@ -62,6 +62,17 @@ impl PolicyArg {
     }
 }
 
+/// Gripper post-processing.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum GripperArg {
+    /// As sent (the env's −1 open / +1 close).
+    Raw,
+    /// `sign(2g − 1)`, negated (OpenVLA's [0, 1] convention).
+    BinarizeInvert,
+    /// `sign(2g − 1)`.
+    Binarize,
+}
+
 /// System 1 options of `cerebra eval` (learned policies over the wire).
 #[derive(Debug, clap::Args)]
 pub struct PolicyArgs {
@@ -92,6 +103,10 @@ pub struct PolicyArgs {
     /// The `unnorm_key` sent with every request (OpenVLA REST; e.g. `libero_spatial`).
     #[arg(long)]
     pub unnorm_key: Option<String>,
+    /// Gripper post-processing of the server's actions (default: raw for openpi,
+    /// binarize-invert for OpenVLA REST, as RoboCerebra's evaluator treats OpenVLA).
+    #[arg(long, value_enum)]
+    pub gripper: Option<GripperArg>,
     /// Per-query deadline in milliseconds.
     #[arg(long, default_value_t = 30_000)]
     pub policy_timeout_ms: u64,
@@ -154,6 +169,13 @@ impl PolicyArgs {
         }
         if self.subgoal_steps.is_some() {
             cfg.chunk.subgoal_steps = self.subgoal_steps;
+        }
+        if let Some(g) = self.gripper {
+            cfg.gripper = match g {
+                GripperArg::Raw => cerebra_policies::GripperMode::Raw,
+                GripperArg::BinarizeInvert => cerebra_policies::GripperMode::BinarizeInvert,
+                GripperArg::Binarize => cerebra_policies::GripperMode::Binarize,
+            };
         }
         if let Some(k) = &self.unnorm_key {
             cfg.mapping

@@ -269,7 +269,10 @@ mod tests {
                 fields: vec![
                     ("a".into(), Field::Array(NdArray::u8(vec![n], vec![9; n]))),
                     ("p".into(), Field::Text("x".repeat(n % 40))),
-                    ("k".into(), Field::Json(serde_json::json!({"unnorm_key": "libero", "n": 3}))),
+                    (
+                        "k".into(),
+                        Field::Json(serde_json::json!({"unnorm_key": "libero", "n": 3})),
+                    ),
                 ],
             };
             assert_eq!(pack(&r), pack_value(&request_value(&r)), "{n}");

@@ -1,0 +1,163 @@
+//! `cerebra eval --policy openpi|openvla-rest --policy-url …`: a learned System 1 over the wire
+//! under each protocol of the paper's rows, against the replay servers of
+//! `tools/policy-servers/` (skipped, with the reason printed, where their venvs cannot be built),
+//! and an unreachable server that marks the episode interrupted while the run finishes.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use cerebra_policies::replay::{ReplayServer, ServerKind};
+use serde_json::Value;
+
+fn bin() -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_cerebra"));
+    c.current_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("../.."));
+    c.env_remove("SLURM_ARRAY_TASK_ID")
+        .env_remove("JOB_COMPLETION_INDEX");
+    c
+}
+
+const TASK: &str = "suite/starter/Ideal/ideal_living_pack_basket";
+
+fn eval(policy: &str, url: &str, extra: &[&str]) -> Output {
+    bin()
+        .args([
+            "eval",
+            "--no-progress",
+            "--output-format",
+            "json",
+            "--no-journal",
+        ])
+        .args(["--backend", "physical", "--tasks", TASK, "--trials", "1"])
+        .args([
+            "--policy",
+            policy,
+            "--policy-url",
+            url,
+            "--segment-ticks",
+            "10",
+        ])
+        .args(["--policy-retries", "1", "--policy-backoff-ms", "10"])
+        .args(extra)
+        .output()
+        .expect("cerebra")
+}
+
+fn json(o: &Output) -> Value {
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    serde_json::from_slice(&o.stdout).expect("results json")
+}
+
+fn demo() -> PathBuf {
+    let p = std::env::temp_dir().join(format!(
+        "cerebra-cli-policy-demo-{}.json",
+        std::process::id()
+    ));
+    let a = vec![[0.0, 0.0, 0.05, 0.0, 0.0, 0.0, -1.0]; 200];
+    std::fs::write(
+        &p,
+        serde_json::json!({"steps": [{"instruction": "", "actions": a}]}).to_string(),
+    )
+    .expect("demo");
+    p
+}
+
+#[test]
+fn a_learned_policy_needs_physics_and_a_url() {
+    let o = bin()
+        .args([
+            "eval",
+            "--policy",
+            "openpi",
+            "--policy-url",
+            "ws://127.0.0.1:1",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--backend physical"));
+    let o = bin()
+        .args(["eval", "--backend", "physical", "--policy", "openvla-rest"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--policy-url"));
+}
+
+#[test]
+fn the_papers_rows_run_with_a_learned_system1_over_both_protocols() {
+    let demo = demo();
+    let servers: Vec<(ServerKind, &str, Vec<&str>)> = vec![
+        (ServerKind::Openpi, "openpi", vec!["--ignore-prompt"]),
+        (ServerKind::Rest, "openvla-rest", vec!["--ignore-prompt"]),
+    ];
+    for (kind, policy, args) in servers {
+        let server = match ReplayServer::start(kind, &demo, &args) {
+            Ok(s) => s,
+            Err(e) => {
+                eprintln!("skipping: {e}");
+                return;
+            }
+        };
+        let url = server.url();
+        let rows: [&[&str]; 4] = [
+            // GT-plan in paper mode: anchored segments, the step instruction as the prompt.
+            &["--protocol", "gt-plan", "--planner", "gt"],
+            // VLA-only: the whole task as the prompt.
+            &["--protocol", "vla-only", "--planner", "gt"],
+            // Planner and HPE, closed loop: the policy hands back after 10 actions.
+            &[
+                "--protocol",
+                "planner",
+                "--planner",
+                "symbolic",
+                "--switching",
+                "free",
+                "--subgoal-steps",
+                "10",
+            ],
+            &[
+                "--protocol",
+                "hpe",
+                "--planner",
+                "symbolic",
+                "--switching",
+                "free",
+                "--subgoal-steps",
+                "10",
+            ],
+        ];
+        for row in rows {
+            let r = json(&eval(policy, &url, row));
+            assert_eq!(r["config"]["policy"], policy, "{row:?}");
+            assert_eq!(r["interrupted"], 0, "{row:?}: {}", r["failure_reasons"]);
+            assert_eq!(r["overall"]["episodes"], 1, "{row:?}");
+            let l = &r["policy_latency"];
+            assert!(l["queries"].as_u64().unwrap_or(0) > 0, "{row:?}: {r}");
+            assert!(l["p95_ms"].as_f64().unwrap_or(-1.0) >= l["p50_ms"].as_f64().unwrap_or(0.0));
+            eprintln!(
+                "{policy} {}: {} queries, p50 {:.2} ms, p95 {:.2} ms",
+                row[1], l["queries"], l["p50_ms"], l["p95_ms"]
+            );
+        }
+    }
+}
+
+#[test]
+fn an_unreachable_server_interrupts_the_episode_and_the_run_finishes() {
+    let port = cerebra_policies::replay::free_port().unwrap();
+    let o = eval(
+        "openpi",
+        &format!("ws://127.0.0.1:{port}"),
+        &["--protocol", "gt-plan", "--planner", "gt"],
+    );
+    let r = json(&o);
+    assert_eq!(r["interrupted"], 1, "{r}");
+    assert_eq!(r["missing"], 1);
+    let reasons = r["failure_reasons"].to_string();
+    assert!(
+        reasons.contains("infrastructure") && reasons.contains(&format!("ws://127.0.0.1:{port}")),
+        "{reasons}"
+    );
+    assert!(String::from_utf8_lossy(&o.stderr).contains("rerun the same command"));
+}
