@@ -161,3 +161,41 @@ fn an_unreachable_server_interrupts_the_episode_and_the_run_finishes() {
     );
     assert!(String::from_utf8_lossy(&o.stderr).contains("rerun the same command"));
 }
+
+#[test]
+fn repeated_policy_urls_serve_parallel_workers() {
+    let demo = demo();
+    let base = std::env::temp_dir().join(format!("cerebra-cli-policy-dumps-{}", std::process::id()));
+    let dumps = [base.join("a"), base.join("b")];
+    let mut servers = Vec::new();
+    for d in &dumps {
+        let arg = d.display().to_string();
+        match ReplayServer::start(ServerKind::Rest, &demo, &["--ignore-prompt", "--dump", &arg]) {
+            Ok(s) => servers.push(s),
+            Err(e) => {
+                eprintln!("skipping: {e}");
+                return;
+            }
+        }
+    }
+    let o = bin()
+        .args(["eval", "--no-progress", "--output-format", "json", "--no-journal"])
+        .args(["--backend", "physical", "--tasks", TASK, "--trials", "2"])
+        .args(["--protocol", "vla-only", "--planner", "gt", "--segment-ticks", "5"])
+        .args(["--policy", "openvla-rest", "--policy-url", &servers[0].url()])
+        .args(["--policy-url", &servers[1].url()])
+        .output()
+        .expect("cerebra");
+    let r = json(&o);
+    assert_eq!(r["overall"]["episodes"], 2);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("on 2 worker(s)"));
+    // Each server was queried (by its own worker), with OpenVLA's request keys.
+    for d in &dumps {
+        let text = std::fs::read_to_string(d.join("obs-0.json")).expect("the server was queried");
+        let v: Value = serde_json::from_str(&text).unwrap();
+        assert_eq!(v["image"]["shape"], serde_json::json!([224, 224, 3]), "{v}");
+        assert_eq!(v["image"]["dtype"], "|u1");
+        assert_eq!(v["instruction"]["type"], "str");
+    }
+    let _ = std::fs::remove_dir_all(&base);
+}
