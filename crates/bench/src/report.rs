@@ -11,8 +11,10 @@
 //!  "overall": {...same fields...},
 //!  "memory": {"SR_Exp", "SR_Exp_only", "eta_Exp", "SR_Exe", "Acc_Dec", "Acc_Dec_mode", "explore_actions"},
 //!  "usage": {...planner requests, tokens, latency...},
-//!  "missing": <jobs without a record>,
-//!  "failure_reasons": [{"culprit", "reason", "episodes"}, ...]}
+//!  "missing": <jobs without a record, interrupted ones included>,
+//!  "failure_reasons": [{"culprit", "reason", "episodes"}, ...],
+//!  "interrupted": <episodes a policy server interrupted, left out of the rates>,
+//!  "policy_latency"?: {"queries", "mean_ms", "p50_ms", "p95_ms", "max_ms"}}
 //! ```
 //! Rates are percentages rounded to two decimals, as the paper prints them; `Len` is in subgoals
 //! and `eta` in percent per subgoal. Metric definitions are in [`crate::metrics`]. This list may grow.
