@@ -229,7 +229,7 @@ fn scripted_demonstrations_replayed_over_both_protocols_end_in_the_same_predicat
     let tasks = [
         "Ideal/ideal_kitchen_bowl_microwave",
         "Ideal/ideal_living_pack_basket",
-        "Memory_Execution/exe_juice_in_drawer",
+        "Memory_Exploration/exp_find_cream_cheese",
     ];
     let dir = std::env::temp_dir().join(format!("cerebra-wire-replay-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("dir");
