@@ -165,12 +165,17 @@ fn an_unreachable_server_interrupts_the_episode_and_the_run_finishes() {
 #[test]
 fn repeated_policy_urls_serve_parallel_workers() {
     let demo = demo();
-    let base = std::env::temp_dir().join(format!("cerebra-cli-policy-dumps-{}", std::process::id()));
+    let base =
+        std::env::temp_dir().join(format!("cerebra-cli-policy-dumps-{}", std::process::id()));
     let dumps = [base.join("a"), base.join("b")];
     let mut servers = Vec::new();
     for d in &dumps {
         let arg = d.display().to_string();
-        match ReplayServer::start(ServerKind::Rest, &demo, &["--ignore-prompt", "--dump", &arg]) {
+        match ReplayServer::start(
+            ServerKind::Rest,
+            &demo,
+            &["--ignore-prompt", "--dump", &arg],
+        ) {
             Ok(s) => servers.push(s),
             Err(e) => {
                 eprintln!("skipping: {e}");
@@ -179,10 +184,28 @@ fn repeated_policy_urls_serve_parallel_workers() {
         }
     }
     let o = bin()
-        .args(["eval", "--no-progress", "--output-format", "json", "--no-journal"])
+        .args([
+            "eval",
+            "--no-progress",
+            "--output-format",
+            "json",
+            "--no-journal",
+        ])
         .args(["--backend", "physical", "--tasks", TASK, "--trials", "2"])
-        .args(["--protocol", "vla-only", "--planner", "gt", "--segment-ticks", "5"])
-        .args(["--policy", "openvla-rest", "--policy-url", &servers[0].url()])
+        .args([
+            "--protocol",
+            "vla-only",
+            "--planner",
+            "gt",
+            "--segment-ticks",
+            "5",
+        ])
+        .args([
+            "--policy",
+            "openvla-rest",
+            "--policy-url",
+            &servers[0].url(),
+        ])
         .args(["--policy-url", &servers[1].url()])
         .output()
         .expect("cerebra");
@@ -198,4 +221,52 @@ fn repeated_policy_urls_serve_parallel_workers() {
         assert_eq!(v["instruction"]["type"], "str");
     }
     let _ = std::fs::remove_dir_all(&base);
+}
+
+#[test]
+fn policy_settings_come_from_a_config_file_and_flags_and_are_recorded() {
+    let dir = std::env::temp_dir().join(format!("cerebra-cli-policy-cfg-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("bad.json");
+    std::fs::write(&bad, r#"{"chunk": {"replan_step": 8}}"#).unwrap();
+    let port = cerebra_policies::replay::free_port().unwrap();
+    let url = format!("ws://127.0.0.1:{port}");
+    let o = eval("openpi", &url, &["--policy-config", bad.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("replan_step"),
+        "unknown keys are refused"
+    );
+    let good = dir.join("good.json");
+    std::fs::write(
+        &good,
+        r#"{"chunk": {"replan_steps": 8}, "mapping": {"prompt_lowercase": true, "image_size": 256}}"#,
+    )
+    .unwrap();
+    let o = eval(
+        "openpi",
+        &url,
+        &[
+            "--policy-config",
+            good.to_str().unwrap(),
+            "--settle-steps",
+            "15",
+            "--clear-queue-on-switch",
+            "--protocol",
+            "gt-plan",
+            "--planner",
+            "gt",
+        ],
+    );
+    let r = json(&o);
+    let c = &r["config"]["policy_config"];
+    assert_eq!(c["chunk"]["replan_steps"], 8);
+    assert_eq!(c["chunk"]["settle_steps"], 15);
+    assert_eq!(c["chunk"]["clear_queue_on_switch"], true);
+    assert_eq!(c["mapping"]["prompt_lowercase"], true);
+    assert_eq!(c["mapping"]["image_size"], 256);
+    // Untouched settings keep the preset's values.
+    assert_eq!(c["mapping"]["state_key"], "observation/state");
+    assert_eq!(c["gripper"], "raw");
+    let _ = std::fs::remove_dir_all(&dir);
 }
