@@ -103,7 +103,10 @@ impl NdArray {
     /// # Errors
     /// [`ArrayError::Size`] when `data` does not fit.
     pub fn new(dtype: Dtype, shape: Vec<usize>, data: Vec<u8>) -> Result<NdArray, ArrayError> {
-        let needed = shape.iter().product::<usize>() * dtype.size();
+        let needed = shape
+            .iter()
+            .try_fold(dtype.size(), |n, &d| n.checked_mul(d))
+            .unwrap_or(usize::MAX);
         if data.len() != needed {
             return Err(ArrayError::Size {
                 got: data.len(),
@@ -237,5 +240,6 @@ mod tests {
         .unwrap();
         assert_eq!(f.to_f64(), vec![1.0, 2.0, 3.0]);
         assert!(NdArray::new(Dtype::F32, vec![2], vec![0; 4]).is_err());
+        assert!(NdArray::new(Dtype::F64, vec![1 << 40, 1 << 40], vec![0; 8]).is_err());
     }
 }
