@@ -100,6 +100,12 @@ fn the_papers_rows_run_with_a_learned_system1_over_both_protocols() {
             }
         };
         let url = server.url();
+        let first = eval(policy, &url, &["--protocol", "gt-plan", "--planner", "gt"]);
+        let err = String::from_utf8_lossy(&first.stderr);
+        assert!(
+            err.contains(&format!("policy server {url}: reachable")),
+            "{err}"
+        );
         let rows: [&[&str]; 4] = [
             // GT-plan in paper mode: anchored segments, the step instruction as the prompt.
             &["--protocol", "gt-plan", "--planner", "gt"],
@@ -159,7 +165,13 @@ fn an_unreachable_server_interrupts_the_episode_and_the_run_finishes() {
         reasons.contains("infrastructure") && reasons.contains(&format!("ws://127.0.0.1:{port}")),
         "{reasons}"
     );
-    assert!(String::from_utf8_lossy(&o.stderr).contains("rerun the same command"));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("rerun the same command"), "{err}");
+    assert!(
+        err.contains("cannot connect (its episodes will be interrupted)")
+            || err.contains("will be interrupted"),
+        "{err}"
+    );
 }
 
 #[test]

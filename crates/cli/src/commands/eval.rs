@@ -121,6 +121,37 @@ pub struct PolicyArgs {
     pub policy_api_key: Option<String>,
 }
 
+/// One line on whether a policy server answers (openpi: the handshake and its metadata frame;
+/// REST: a TCP connection). Only informative: an unreachable server interrupts episodes, it does
+/// not stop the run.
+fn probe(policy: PolicyArg, url: &str) -> String {
+    let t = std::time::Duration::from_secs(3);
+    match policy {
+        PolicyArg::Openpi => match cerebra_policies::OpenpiClient::new(url, t, None) {
+            Ok(mut c) => match c.connect() {
+                Ok(()) => {
+                    let meta = c.metadata().map(ToString::to_string).unwrap_or_default();
+                    let meta: String = meta.chars().take(160).collect();
+                    cerebra_policies::Transport::close(&mut c);
+                    format!("reachable, metadata {meta}")
+                }
+                Err(e) => format!("warning: {e} (its episodes will be interrupted)"),
+            },
+            Err(e) => format!("warning: {e}"),
+        },
+        PolicyArg::OpenvlaRest => {
+            match cerebra_policies::transport::split_url(url, &["http"], 80) {
+                Ok((host, port, _)) => match cerebra_policies::transport::connect(&host, port, t) {
+                    Ok(_) => "reachable".into(),
+                    Err(e) => format!("warning: {e} (its episodes will be interrupted)"),
+                },
+                Err(e) => format!("warning: {e}"),
+            }
+        }
+        PolicyArg::Scripted => String::new(),
+    }
+}
+
 fn merge_json(base: &mut serde_json::Value, over: &serde_json::Value) {
     match (base, over) {
         (serde_json::Value::Object(b), serde_json::Value::Object(o)) => {
@@ -472,6 +503,11 @@ pub fn run(global: &Global, a: Args) -> anyhow::Result<Status> {
              http://127.0.0.1:8777 for OpenVLA REST)",
             a.system1.policy.label()
         );
+    }
+    if learned.is_some() {
+        for url in &a.system1.policy_url {
+            eprintln!("policy server {url}: {}", probe(a.system1.policy, url));
+        }
     }
     let (tasks, errors) = load_tasks(&a.tasks, &a.types)?;
     if tasks.is_empty() && errors.is_empty() {
