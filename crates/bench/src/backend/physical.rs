@@ -27,10 +27,10 @@ use std::collections::{BTreeMap, BTreeSet, VecDeque};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use cerebra_env::monitors::{Monitors, POUR_QUAT_THRESHOLD, POUR_QUAT_THRESHOLD_COFFEE};
+use cerebra_env::monitors::{MonitorRules, Monitors};
 use cerebra_env::{Env, EnvConfig, GymObservation};
 use cerebra_policies::{Policy, PolicyInput, PolicyStatus, ScriptedPolicy, StepCommand};
-use cerebra_scene::ProblemClass;
+
 use cerebra_sim::{ObjKind, RenderSettings, Renderer};
 use cerebra_skills::Settings;
 use cerebra_skills::geometry::{Gripper, collision_geoms};
@@ -149,10 +149,8 @@ pub struct PhysicalBackend<'a> {
     monitors: Monitors,
     /// RC's tracked regions (the common inside regions and the table region, as the BDDL has them).
     pick_regions: Vec<String>,
-    /// Pour threshold of the problem class.
-    pour_threshold: f64,
-    /// Coffee table and study clear the skip-orientation flag after every check.
-    clear_skip_each_check: bool,
+    /// The fork's per-class monitor rules (pour threshold, when the skip flag clears).
+    rules: MonitorRules,
     base_y: BTreeMap<String, f64>,
     obs: GymObservation,
     gripper: Option<Gripper>,
@@ -164,6 +162,8 @@ pub struct PhysicalBackend<'a> {
     broken: Option<String>,
     rollout: Option<Rollout>,
     ticks: usize,
+    /// When tracing: every stretch of control steps since the last state load (for benchmarks).
+    trace: Option<Vec<cerebra_env::bench::Segment>>,
 }
 
 impl std::fmt::Debug for PhysicalBackend<'_> {
@@ -184,7 +184,7 @@ impl<'a> PhysicalBackend<'a> {
         policy: Box<dyn Policy>,
         opts: PhysicalOptions,
     ) -> Self {
-        let class = scene.scene.class;
+        let rules = MonitorRules::for_class(scene.scene.class);
         let mut pick_regions: Vec<String> =
             cerebra_assets::robocerebra::COMMON_CHECK_INSIDE_REGIONS
                 .iter()
@@ -200,14 +200,9 @@ impl<'a> PhysicalBackend<'a> {
             policy,
             anchors,
             opts,
-            monitors: Monitors::default(),
+            monitors: Monitors::new(&rules),
             pick_regions,
-            pour_threshold: if class == ProblemClass::CoffeeTable {
-                POUR_QUAT_THRESHOLD_COFFEE
-            } else {
-                POUR_QUAT_THRESHOLD
-            },
-            clear_skip_each_check: matches!(class, ProblemClass::CoffeeTable | ProblemClass::Study),
+            rules,
             base_y: BTreeMap::new(),
             obs: GymObservation::default(),
             gripper: None,
@@ -217,6 +212,7 @@ impl<'a> PhysicalBackend<'a> {
             broken: None,
             rollout: None,
             ticks: 0,
+            trace: None,
         }
     }
 
@@ -256,6 +252,28 @@ impl<'a> PhysicalBackend<'a> {
         match self.rollout.take() {
             Some(r) => r.finish(),
             None => Ok(Vec::new()),
+        }
+    }
+
+    /// Starts (or stops) keeping a trace of the states loaded and the actions stepped, which
+    /// [`cerebra_env::bench::raw_replay_seconds`] replays with plain `mj_step`.
+    pub fn set_trace(&mut self, on: bool) {
+        self.trace = on.then(Vec::new);
+    }
+
+    /// The trace kept since [`set_trace`](Self::set_trace) or the last call (emptied).
+    pub fn take_trace(&mut self) -> Vec<cerebra_env::bench::Segment> {
+        self.trace.as_mut().map(std::mem::take).unwrap_or_default()
+    }
+
+    /// Opens a new stretch of the trace at the current state.
+    fn trace_state(&mut self) {
+        if self.trace.is_none() {
+            return;
+        }
+        let seed = self.env.reset_seed().unwrap_or(ANCHOR_SEED);
+        if let (Ok(flat), Some(t)) = (self.env.flat_state(), self.trace.as_mut()) {
+            t.push((seed, flat, Vec::new()));
         }
     }
 
@@ -359,7 +377,7 @@ impl<'a> PhysicalBackend<'a> {
                 let (Some((pa, qa)), Some((pb, _))) = (self.body_pose(a), self.body_pose(b)) else {
                     return false;
                 };
-                monitors.pour(a, b, pa, qa, pb, self.pour_threshold)
+                monitors.pour(a, b, pa, qa, pb, self.rules.pour_quat_threshold)
             }
             Predicate::True => true,
             Predicate::False => false,
@@ -374,7 +392,7 @@ impl<'a> PhysicalBackend<'a> {
                 let mut copy = self.monitors.clone();
                 self.eval(&mut copy, p)
             }
-            other => self.eval(&mut Monitors::default(), other),
+            other => self.eval(&mut Monitors::new(&self.rules), other),
         }
     }
 
@@ -526,6 +544,9 @@ impl<'a> PhysicalBackend<'a> {
 
     /// One control step of `action`; a simulator error or instability breaks the episode.
     fn step(&mut self, action: [f64; 7]) -> Result<(), String> {
+        if let Some(seg) = self.trace.as_mut().and_then(|t| t.last_mut()) {
+            seg.2.push(action);
+        }
         if !self.policy.wants_images() {
             self.env.skip_images_once();
         }
@@ -645,6 +666,7 @@ impl World for PhysicalBackend<'_> {
                     .env
                     .set_flat_state(&flat)
                     .map_err(|e| err(format!("moving '{object}': {e}")))?;
+                self.trace_state();
                 self.note("move", &format!("{object} y={y:.3}"));
                 Ok(true)
             }
@@ -686,6 +708,7 @@ impl Backend for PhysicalBackend<'_> {
                 }
             }
         }
+        self.trace_state();
         self.note("start", &format!("seed {seed}"));
         Ok(())
     }
@@ -714,6 +737,7 @@ impl Backend for PhysicalBackend<'_> {
         self.broken = None;
         // RC sets `skip_pick_quat_once` after every teleport.
         self.monitors.skip_pick_quat_once = true;
+        self.trace_state();
         self.note("restore", "");
         Ok(())
     }
@@ -821,7 +845,7 @@ impl Backend for PhysicalBackend<'_> {
                     settle: false,
                 },
             );
-            if self.clear_skip_each_check {
+            if self.rules.clear_skip_every_check {
                 self.monitors.skip_pick_quat_once = false;
             }
             if flow == Flow::Stop {
