@@ -277,6 +277,7 @@ fn wall_run(
         seed: cfg.seed,
         tasks: tasks.iter().map(TaskRef::of).collect(),
         version: env!("CARGO_PKG_VERSION").into(),
+        policy_config: None,
     };
     let jobs = rc.jobs();
     let opts = ExecOptions {
@@ -286,6 +287,7 @@ fn wall_run(
             anchors: anchors.clone(),
             rollouts: None,
             video: false,
+            ..PhysicalRun::default()
         }),
         ..ExecOptions::default()
     };
