@@ -104,6 +104,40 @@ fn main() {
                             env.sim().unwrap().qpos()[7] - env.sim().unwrap().qpos()[8],
                             a.map(|x| (x * 100.0).round() / 100.0)
                         );
+                        let sim = env.sim().unwrap();
+                        let m = sim.model();
+                        if let Some(b) = skill
+                            .args
+                            .first()
+                            .and_then(|a| cerebra_env::body_of(sim, a))
+                        {
+                            println!(
+                                "      {} at {:?} zrow {:?}",
+                                skill.args[0],
+                                sim.xpos(b).unwrap().map(|x| (x * 1000.0).round() / 1000.0),
+                                &sim.xmat(b).unwrap().map(|x| (x * 1000.0).round() / 1000.0)[6..]
+                            );
+                        }
+                        for c in sim.contacts() {
+                            let n1 = m.name(cerebra_sim::ObjKind::Geom, c.geom1).unwrap_or("?");
+                            let n2 = m.name(cerebra_sim::ObjKind::Geom, c.geom2).unwrap_or("?");
+                            if n1.starts_with("gripper0") || n2.starts_with("gripper0") {
+                                let r = |g: usize| {
+                                    let b = cerebra_skills::geometry::world_bounds(sim, &[g]);
+                                    format!(
+                                        "[{:?}..{:?}]",
+                                        b.min.map(|x| (x * 1000.0).round() / 1000.0),
+                                        b.max.map(|x| (x * 1000.0).round() / 1000.0)
+                                    )
+                                };
+                                println!(
+                                    "      touch {n1} {} {n2} {} {:.4}",
+                                    r(c.geom1),
+                                    r(c.geom2),
+                                    c.dist
+                                );
+                            }
+                        }
                     }
                 }
                 c => break c,

@@ -134,6 +134,15 @@ enum Op {
         at: Option<Target>,
         last: f64,
     },
+    /// Hold the hand still until `body` comes to rest (its pose changes by under 0.5 mm or
+    /// 0.005 rad a step for 3 steps running), at most `max` steps.
+    Settle {
+        body: usize,
+        max: usize,
+        last: Option<([f64; 3], Mat3)>,
+        still: usize,
+        at: Option<Target>,
+    },
     Decide(Stage),
 }
 
@@ -167,6 +176,8 @@ pub struct SkillRunner {
     work_rot: Option<Mat3>,
     /// The handle of the part being worked.
     handle: Option<Aabb>,
+    /// The object to pick was seen at rest (or waited for) before the grasps were planned.
+    settled: bool,
 }
 
 /// LIBERO's `(open, close)` or `(on, off)` joint tests of a category, from the assets class table.
@@ -240,6 +251,7 @@ impl SkillRunner {
             start_z: 0.0,
             work_rot: None,
             handle: None,
+            settled: false,
         })
     }
 
@@ -330,6 +342,42 @@ impl SkillRunner {
                         let d = crate::math::dot(sub(pos, t.pos), c);
                         t.pos = add(t.pos, scale(c, d));
                     }
+                    self.op_steps += 1;
+                    self.steps += 1;
+                    return Command::Act(a);
+                }
+                Op::Settle {
+                    body,
+                    max,
+                    last,
+                    still,
+                    at,
+                } => {
+                    let now = (
+                        sim.xpos(*body).unwrap_or_default(),
+                        sim.xmat(*body).unwrap_or(crate::math::IDENTITY),
+                    );
+                    if let Some((p0, r0)) = last {
+                        let dp = norm(sub(now.0, *p0));
+                        let dr = (0..9).map(|i| (now.1[i] - r0[i]).abs()).fold(0.0, f64::max);
+                        if dp < 0.0005 && dr < 0.005 {
+                            *still += 1;
+                        } else {
+                            *still = 0;
+                        }
+                    }
+                    *last = Some(now);
+                    if *still >= 3 || self.op_steps >= *max {
+                        self.ops.pop_front();
+                        self.op_steps = 0;
+                        continue;
+                    }
+                    let t = *at.get_or_insert(Target {
+                        pos,
+                        rot,
+                        grip: OPEN,
+                    });
+                    let a = servo::action(pos, &rot, &t, self.settings.contact_speed, 2.0);
                     self.op_steps += 1;
                     self.steps += 1;
                     return Command::Act(a);
@@ -567,7 +615,7 @@ impl SkillRunner {
             if half_long > 1.5 * half_short {
                 out.extend(handle_grasps(sim, o));
             }
-            out.extend(rim_grasps(sim, o, height));
+            out.extend(rim_grasps(sim, o));
         }
         // Dry run: candidates whose hand would hit another object go last; among the clear
         // ones the original order (preference) holds. At most three are tried.
@@ -640,6 +688,20 @@ impl SkillRunner {
                     );
                     self.start_z = z_now;
                     self.then(Stage::Lifted);
+                    return Ok(None);
+                }
+                if !self.settled {
+                    // Objects dropped at reset may still be falling or rocking: plan the
+                    // grasps on the pose they come to rest in.
+                    self.settled = true;
+                    self.ops.push_back(Op::Settle {
+                        body,
+                        max: 40,
+                        last: None,
+                        still: 0,
+                        at: None,
+                    });
+                    self.then(Stage::Start);
                     return Ok(None);
                 }
                 if self.attempt == 0 {
@@ -1401,20 +1463,52 @@ impl SkillRunner {
 
 /// Grasps straddling the rim of a round, wide object (a bowl, a mug): eight points round the
 /// rim at its top, the one facing the robot first, fingers closing radially across the wall.
-fn rim_grasps(sim: &Sim, o: &ObjectInfo, height: f64) -> Vec<Grasp> {
-    let Some((_, half_long, half_short, centre)) = planar_shape(sim, o) else {
+/// The rim is found in the object's own frame, so a bowl resting tilted (on a ramekin) gets
+/// each point at its own height.
+fn rim_grasps(sim: &Sim, o: &ObjectInfo) -> Vec<Grasp> {
+    let Some((_, half_long, half_short, _)) = planar_shape(sim, o) else {
         return Vec::new();
     };
-    let b = world_bounds(sim, &collision_geoms(sim, o));
+    let Some(body) = cerebra_env::body_of(sim, &o.name) else {
+        return Vec::new();
+    };
+    let (Some(origin), Some(rot)) = (sim.xpos(body), sim.xmat(body)) else {
+        return Vec::new();
+    };
+    let local = crate::geometry::frame_bounds(sim, &collision_geoms(sim, o), origin, &rot);
+    if local.is_empty() {
+        return Vec::new();
+    }
+    // The body axis closest to vertical, pointing up, and the local top along it.
+    let up = (0..3)
+        .max_by(|&a, &b| {
+            column(&rot, a)[2]
+                .abs()
+                .total_cmp(&column(&rot, b)[2].abs())
+        })
+        .unwrap_or(2);
+    let sign = column(&rot, up)[2].signum();
+    let n = scale(column(&rot, up), sign);
+    let mut top_local = local.center();
+    top_local[up] = if sign > 0.0 {
+        local.max[up]
+    } else {
+        local.min[up]
+    };
+    let top = add(origin, crate::math::mat_vec(&rot, top_local));
     let base = robot_base(sim);
-    let toward = unit([base[0] - centre[0], base[1] - centre[1], 0.0]);
+    let toward = unit([base[0] - top[0], base[1] - top[1], 0.0]);
     let rim = half_short.min(half_long) - 0.005;
-    let z = b.max[2] - if height < 0.035 { 0.006 } else { 0.012 };
+    let height = local.max[up] - local.min[up];
+    let depth = if height < 0.035 { 0.006 } else { 0.012 };
     (0..8)
         .map(|k| {
             let r = crate::math::mat_vec(&rot_z(k as f64 * std::f64::consts::FRAC_PI_4), toward);
+            // The radial direction in the rim's plane.
+            let r_in = unit(sub(r, scale(n, crate::math::dot(r, n))));
+            let point = add(add(top, scale(r_in, rim)), scale(n, -depth));
             Grasp {
-                point: add([centre[0], centre[1], z], scale(r, rim)),
+                point,
                 yaw: yaw_of(r),
                 tilt: false,
             }
