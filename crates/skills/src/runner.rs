@@ -158,6 +158,9 @@ struct Grasp {
     yaw: f64,
     /// Lean the approach away from the robot (a fallback near the edge of the reach).
     tilt: bool,
+    /// Roll of the hand about its closing axis (rad): a lean that keeps the wrist clear of
+    /// something overhead (an open drawer) while the fingers still straddle the same point.
+    lean: f64,
 }
 
 /// Runs one skill.
@@ -499,6 +502,11 @@ impl SkillRunner {
     /// the edge of its reach (up to 0.5 rad), which buys reach without changing the grasp.
     fn grasp_rot(&self, sim: &Sim, g: &Grasp) -> Mat3 {
         let r = down(self.yaw_near_current(sim, g.yaw));
+        let r = if g.lean != 0.0 {
+            mat_mul(&crate::math::rot_axis(column(&r, 0), g.lean), &r)
+        } else {
+            r
+        };
         let base = robot_base(sim);
         let radial = [g.point[0] - base[0], g.point[1] - base[1], 0.0];
         let reach = norm(radial);
@@ -596,18 +604,21 @@ impl SkillRunner {
                 point: p,
                 yaw: across,
                 tilt: false,
+                lean: 0.0,
             });
             if 2.0 * half_long < 0.075 {
                 out.push(Grasp {
                     point: p,
                     yaw: yaw_of(dir),
                     tilt: false,
+                    lean: 0.0,
                 });
             }
             out.push(Grasp {
                 point: [p[0], p[1], (z - 0.015).max(b.min[2] + 0.01)],
                 yaw: across,
                 tilt: false,
+                lean: 0.0,
             });
         } else {
             // Too wide to span. An elongated object (a pan, a moka pot) is taken by its
@@ -621,13 +632,46 @@ impl SkillRunner {
         // ones the original order (preference) holds. At most three are tried.
         let obstacles = obstacle_geoms(task, sim, &[name]);
         let mut scored: Vec<(usize, f64, Grasp)> = out
-            .into_iter()
+            .iter()
             .enumerate()
             .map(|(i, g)| {
-                let rot = self.grasp_rot(sim, &g);
-                (i, hand_overlap(sim, &obstacles, g.point, &rot), g)
+                let rot = self.grasp_rot(sim, g);
+                (i, hand_overlap(sim, &obstacles, g.point, &rot), *g)
             })
             .collect();
+        // Every hand would hit something (an open drawer overhead): try each grasp again
+        // lower on the object (the hand then passes under), then with the hand rolled about its
+        // closing axis, the wrist leaning aside.
+        if scored.iter().all(|s| s.1 > 1e-4) {
+            let n = out.len();
+            let floor = b.min[2] + 0.02;
+            let variants = [
+                (0.008, 0.0),
+                (0.016, 0.0),
+                (0.0, 0.35),
+                (0.0, -0.35),
+                (0.016, 0.35),
+                (0.016, -0.35),
+            ];
+            for (k, (deeper, lean)) in variants.into_iter().enumerate() {
+                for (i, g) in out.iter().enumerate() {
+                    if g.point[2] - deeper < floor {
+                        continue;
+                    }
+                    let g = Grasp {
+                        lean,
+                        point: [g.point[0], g.point[1], g.point[2] - deeper],
+                        ..*g
+                    };
+                    let rot = self.grasp_rot(sim, &g);
+                    scored.push((
+                        n * (k + 1) + i,
+                        hand_overlap(sim, &obstacles, g.point, &rot),
+                        g,
+                    ));
+                }
+            }
+        }
         scored.sort_by(|a, b| {
             (a.1 > 1e-4)
                 .cmp(&(b.1 > 1e-4))
@@ -640,6 +684,19 @@ impl SkillRunner {
                     "candidate {i}: overlap {o:.4} point {:?} yaw {:.2}",
                     g.point, g.yaw
                 );
+                let rot = self.grasp_rot(sim, g);
+                for &ob in &obstacles {
+                    let d = hand_overlap(sim, &[ob], g.point, &rot);
+                    if d > 1e-4 {
+                        let b = world_bounds(sim, &[ob]);
+                        eprintln!(
+                            "    hits {:?} by {d:.4}: {:?}..{:?}",
+                            sim.model().name(ObjKind::Geom, ob),
+                            b.min,
+                            b.max
+                        );
+                    }
+                }
             }
         }
         let mut out: Vec<Grasp> = scored.into_iter().map(|(_, _, g)| g).collect();
@@ -756,7 +813,21 @@ impl SkillRunner {
                     return self.pick(task, sim, Stage::Start, lift);
                 }
                 let (p, rot) = self.gripper.pose(sim);
-                self.mv([p[0], p[1], p[2] + lift], rot, CLOSE, 0.02, 0.6);
+                // Part of the object under something (an open drawer): slide it out from
+                // under first, then lift.
+                let others = obstacle_geoms(task, sim, &[name.as_str()]);
+                let ob = world_bounds(sim, &collision_geoms(sim, o));
+                let mut at = p;
+                if let Some(shift) = overhead_escape(sim, &others, &ob) {
+                    if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() {
+                        eprintln!("{name}: under something, sliding out by {shift:?}");
+                    }
+                    let up = [p[0], p[1], p[2] + 0.008];
+                    self.mv(up, rot, CLOSE, 0.004, self.settings.contact_speed);
+                    at = add(up, shift);
+                    self.mv(at, rot, CLOSE, 0.006, self.settings.contact_speed);
+                }
+                self.mv([at[0], at[1], p[2] + lift], rot, CLOSE, 0.02, 0.6);
                 self.then(Stage::Lifted);
             }
             Stage::Lifted => {
@@ -1511,6 +1582,7 @@ fn rim_grasps(sim: &Sim, o: &ObjectInfo) -> Vec<Grasp> {
                 point,
                 yaw: yaw_of(r),
                 tilt: false,
+                lean: 0.0,
             }
         })
         .collect()
@@ -1585,6 +1657,7 @@ fn handle_grasps(sim: &Sim, o: &ObjectInfo) -> Vec<Grasp> {
                         point: w,
                         yaw: yaw_of(across),
                         tilt: false,
+                        lean: 0.0,
                     });
                     break;
                 }
@@ -1593,6 +1666,52 @@ fn handle_grasps(sim: &Sim, o: &ObjectInfo) -> Vec<Grasp> {
         }
     }
     out
+}
+
+/// The horizontal move that takes an object with bounds `ob` out from under every obstacle
+/// overhanging it (bottom above the object's top, footprint overlapping), with 2 cm to spare:
+/// the shortest of the moves along ±x and ±y that clears them all. `None` when nothing
+/// overhangs it, or no such move under 15 cm exists.
+fn overhead_escape(sim: &Sim, obstacles: &[usize], ob: &Aabb) -> Option<[f64; 3]> {
+    let over: Vec<Aabb> = obstacles
+        .iter()
+        .map(|&g| world_bounds(sim, &[g]))
+        .filter(|b| {
+            !b.is_empty()
+                && b.min[2] > ob.max[2] - 0.005
+                && b.min[2] < ob.max[2] + 0.20
+                && b.min[0] < ob.max[0]
+                && b.max[0] > ob.min[0]
+                && b.min[1] < ob.max[1]
+                && b.max[1] > ob.min[1]
+        })
+        .collect();
+    if over.is_empty() {
+        return None;
+    }
+    let margin = 0.02;
+    let mut best: Option<(f64, [f64; 3])> = None;
+    for axis in 0..2 {
+        for sign in [1.0, -1.0] {
+            // The shortest move along this direction that clears every overhanging box.
+            let d = over
+                .iter()
+                .map(|b| {
+                    if sign > 0.0 {
+                        b.max[axis] - ob.min[axis] + margin
+                    } else {
+                        ob.max[axis] - b.min[axis] + margin
+                    }
+                })
+                .fold(0.0, f64::max);
+            if d < 0.15 && best.is_none_or(|(bd, _)| d < bd) {
+                let mut v = [0.0; 3];
+                v[axis] = sign * d;
+                best = Some((d, v));
+            }
+        }
+    }
+    best.map(|(_, v)| v)
 }
 
 /// The hand's collision box in the grip-site frame (fingers open): `(min, max)`.
@@ -1634,8 +1753,10 @@ fn hand_overlap(sim: &Sim, obstacles: &[usize], pos: [f64; 3], rot: &Mat3) -> f6
         .map(|&g| world_bounds(sim, &[g]))
         .collect::<Vec<_>>();
     let mut total = 0.0;
+    // Back along the approach (the grip site's z axis points into the grasp).
+    let back = scale(column(rot, 2), -1.0);
     for lift in [0.0, 0.05, 0.10] {
-        let p = add(pos, [0.0, 0.0, lift]);
+        let p = add(pos, scale(back, lift));
         for part in [HAND_BOX, FINGER_BOX] {
             total += box_overlap(&boxes, p, rot, part);
         }
