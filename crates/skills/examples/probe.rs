@@ -29,6 +29,27 @@ fn main() {
     let mut env = Env::new(task.clone(), cfg);
     env.reset(0, Some(&state)).unwrap();
     let o = task.scene.object(obj).unwrap().clone();
+    {
+        let sim = env.sim().unwrap();
+        let m = sim.model();
+        let root = cerebra_env::body_of(sim, obj).unwrap();
+        let mass: f64 = (0..m.nbody())
+            .filter(|&b| {
+                let mut x = b;
+                loop {
+                    if x == root {
+                        return true;
+                    }
+                    match m.body_parent(x) {
+                        Some(p) if p != x => x = p,
+                        _ => return false,
+                    }
+                }
+            })
+            .filter_map(|b| m.body_mass(b))
+            .sum();
+        println!("{obj}: mass {mass:.3} kg");
+    }
     for k in 0..steps {
         let sim = env.sim().unwrap();
         let b = cerebra_env::body_of(sim, obj).unwrap();

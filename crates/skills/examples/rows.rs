@@ -41,6 +41,8 @@ fn main() {
             env.step([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -1.0]).unwrap();
         }
         let mut total = 10;
+        // The first step the goal held (the benchmark counts an episode a success from there).
+        let mut held: Option<usize> = None;
         let mut outcome = String::from("plan done");
         for skill in &plan {
             let mut r =
@@ -54,7 +56,10 @@ fn main() {
             let end = loop {
                 match r.next(&task, env.sim().unwrap()) {
                     Command::Act(a) => {
-                        env.step(a).unwrap();
+                        let res = env.step(a).unwrap();
+                        if res.terminated && held.is_none() {
+                            held = Some(total + r.steps());
+                        }
                     }
                     c => break c,
                 }
@@ -67,10 +72,10 @@ fn main() {
         }
         let goal = task.evaluate_goal(env.sim().unwrap()).unwrap().success;
         n += 1;
-        ok += goal as usize;
+        ok += held.is_some() as usize;
         println!(
-            "row {row}: {} after {total} steps ({outcome})",
-            if goal { "ok" } else { "FAIL" }
+            "row {row}: {} after {total} steps, goal first held at {held:?}, at the end {goal} ({outcome})",
+            if held.is_some() { "ok" } else { "FAIL" }
         );
     }
     println!("{ok}/{n} succeeded");

@@ -91,9 +91,12 @@ fn main() {
                             )
                             .unwrap();
                         print!(
-                            "yaw {:.2} q7 {:.2}",
+                            "yaw {:.2} q {:?}",
                             rot[3].atan2(rot[0]),
-                            env.sim().unwrap().qpos()[6]
+                            env.sim().unwrap().qpos()[..7]
+                                .iter()
+                                .map(|x| (x * 100.0).round() / 100.0)
+                                .collect::<Vec<_>>()
                         );
                         println!(
                             "  {:4} eef ({:.3} {:.3} {:.3}) grip {:.3} a {:?}",
@@ -121,7 +124,12 @@ fn main() {
                         for c in sim.contacts() {
                             let n1 = m.name(cerebra_sim::ObjKind::Geom, c.geom1).unwrap_or("?");
                             let n2 = m.name(cerebra_sim::ObjKind::Geom, c.geom2).unwrap_or("?");
-                            if n1.starts_with("gripper0") || n2.starts_with("gripper0") {
+                            let arg = skill.args.first().map(String::as_str).unwrap_or("-");
+                            if n1.starts_with("gripper0")
+                                || n2.starts_with("gripper0")
+                                || n1.starts_with(arg)
+                                || n2.starts_with(arg)
+                            {
                                 let r = |g: usize| {
                                     let b = cerebra_skills::geometry::world_bounds(sim, &[g]);
                                     format!(

@@ -111,6 +111,14 @@ fn corners(sim: &Sim, g: usize) -> Vec<[f64; 3]> {
     out
 }
 
+/// The lowest corner of the geoms' bounding boxes, in world coordinates.
+pub fn lowest_point(sim: &Sim, geoms: &[usize]) -> Option<[f64; 3]> {
+    geoms
+        .iter()
+        .flat_map(|&g| corners(sim, g))
+        .min_by(|a, b| a[2].total_cmp(&b[2]))
+}
+
 /// World bounding box of geoms.
 pub fn world_bounds(sim: &Sim, geoms: &[usize]) -> Aabb {
     let mut b = Aabb::EMPTY;

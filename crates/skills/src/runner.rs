@@ -133,6 +133,8 @@ enum Op {
         max: usize,
         at: Option<Target>,
         last: f64,
+        /// Consecutive steps the fingers have not moved.
+        still: usize,
     },
     /// Hold the hand still until `body` comes to rest (its pose changes by under 0.5 mm or
     /// 0.005 rad a step for 3 steps running), at most `max` steps.
@@ -199,6 +201,11 @@ fn direction(t: &JointTest) -> f64 {
         Cmp::Lt | Cmp::Le => -1.0,
     }
 }
+
+/// Horizontal distance from the robot base beyond which grasps lean outwards by [`FAR_LEAN`].
+const FAR_REACH: f64 = 0.76;
+/// The outward lean (rad) of grasps beyond [`FAR_REACH`].
+const FAR_LEAN: f64 = 0.15;
 
 /// Downward pitch of the approach to a drawer handle.
 const DRAWER_PITCH: f64 = 0.45;
@@ -319,11 +326,23 @@ impl SkillRunner {
                     self.steps += 1;
                     return Command::Act(a);
                 }
-                Op::Squeeze { min, max, at, last } => {
+                Op::Squeeze {
+                    min,
+                    max,
+                    at,
+                    last,
+                    still,
+                } => {
                     let opening = self.gripper.opening(sim);
-                    let stalled = (*last - opening).abs() < 0.001;
+                    if (*last - opening).abs() < 0.0005 {
+                        *still += 1;
+                    } else {
+                        *still = 0;
+                    }
                     *last = opening;
-                    if self.op_steps >= *max || (self.op_steps >= *min && stalled) {
+                    // Done once the fingers have stopped for 3 steps running: a pause while
+                    // the first finger pushes the object is not the end of the closing.
+                    if self.op_steps >= *max || (self.op_steps >= *min && *still >= 3) {
                         self.ops.pop_front();
                         self.op_steps = 0;
                         continue;
@@ -441,6 +460,7 @@ impl SkillRunner {
             max: 30,
             at: None,
             last: f64::INFINITY,
+            still: 0,
         });
     }
 
@@ -499,7 +519,8 @@ impl SkillRunner {
     }
 
     /// The hand rotation for a grasp: top-down, leaning away from the robot for points near
-    /// the edge of its reach (up to 0.5 rad), which buys reach without changing the grasp.
+    /// the edge of its reach (0.15 rad, up to 0.5 rad as a fallback), which buys reach without
+    /// changing the grasp.
     fn grasp_rot(&self, sim: &Sim, g: &Grasp) -> Mat3 {
         let r = down(self.yaw_near_current(sim, g.yaw));
         let r = if g.lean != 0.0 {
@@ -511,10 +532,15 @@ impl SkillRunner {
         let radial = [g.point[0] - base[0], g.point[1] - base[1], 0.0];
         let reach = norm(radial);
         let drop = (base[2] + 0.35 - g.point[2]).max(0.0);
-        let tilt = ((reach + 0.5 * drop - 0.70) * 2.0).clamp(0.25, 0.5);
-        if !g.tilt {
+        let tilt = if g.tilt {
+            ((reach + 0.5 * drop - 0.70) * 2.0).clamp(0.25, 0.5)
+        } else if reach >= FAR_REACH {
+            // Near the edge of the reach an upright hand straightens the elbow against its
+            // limit, where the arm can no longer pull back: lean a little.
+            FAR_LEAN
+        } else {
             return r;
-        }
+        };
         // Lean about the horizontal axis across the radial direction: the approach then points
         // down and outwards.
         let axis = unit(crate::math::cross([0.0, 0.0, 1.0], unit(radial)));
@@ -1011,7 +1037,15 @@ impl SkillRunner {
                 // its long side runs along the region's.
                 let turn = self.align_turn(sim, o, &target);
                 let rot = mat_mul(&rot_z(turn), &rot0);
-                let off = crate::math::mat_vec(&rot_z(turn), sub(origin, p));
+                // A flat object (a plate) held tilted falls flat when let go, pivoting on its
+                // lowest point: aim with the origin where it will come to rest.
+                let rest = flat_rest(sim, o).unwrap_or(origin);
+                if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() && rest != origin {
+                    eprintln!(
+                        "place {name}: held tilted, origin {origin:?} comes to rest at {rest:?}"
+                    );
+                }
+                let off = crate::math::mat_vec(&rot_z(turn), sub(rest, p));
                 let hang = p[2] - ob.min[2];
                 let mut release = [xy[0] - off[0], xy[1] - off[1], surface + 0.02 + hang];
                 // Keep the hand itself above whatever stands under it (walls of a caddy, a
@@ -1712,6 +1746,33 @@ fn overhead_escape(sim: &Sim, obstacles: &[usize], ob: &Aabb) -> Option<[f64; 3]
         }
     }
     best.map(|(_, v)| v)
+}
+
+/// Where the origin of a flat object (much wider than it is tall in its own frame: a plate, a
+/// tray) held tilted by more than 15° would come to rest if it fell flat, pivoting on its lowest
+/// point. `None` for other objects or small tilts.
+fn flat_rest(sim: &Sim, o: &ObjectInfo) -> Option<[f64; 3]> {
+    let body = cerebra_env::body_of(sim, &o.name)?;
+    let (origin, rot) = (sim.xpos(body)?, sim.xmat(body)?);
+    let geoms = collision_geoms(sim, o);
+    let local = crate::geometry::frame_bounds(sim, &geoms, origin, &rot);
+    if local.is_empty() {
+        return None;
+    }
+    let h = local.half();
+    if h[2] > 0.4 * h[0].min(h[1]) {
+        return None;
+    }
+    let z = column(&rot, 2);
+    let up = if z[2] >= 0.0 { z } else { scale(z, -1.0) };
+    let tilt = up[2].clamp(-1.0, 1.0).acos();
+    if tilt < 0.26 {
+        return None;
+    }
+    let low = crate::geometry::lowest_point(sim, &geoms)?;
+    let axis = unit(crate::math::cross(up, [0.0, 0.0, 1.0]));
+    let fix = crate::math::rot_axis(axis, tilt);
+    Some(add(low, crate::math::mat_vec(&fix, sub(origin, low))))
 }
 
 /// The hand's collision box in the grip-site frame (fingers open): `(min, max)`.
