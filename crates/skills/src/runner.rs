@@ -652,7 +652,7 @@ impl SkillRunner {
             if half_long > 1.5 * half_short {
                 out.extend(handle_grasps(sim, o));
             }
-            out.extend(rim_grasps(sim, o));
+            out.extend(rim_grasps(sim, o, 0.0));
         }
         // Dry run: candidates whose hand would hit another object go last; among the clear
         // ones the original order (preference) holds. At most three are tried.
@@ -669,6 +669,18 @@ impl SkillRunner {
         // lower on the object (the hand then passes under), then with the hand rolled about its
         // closing axis, the wrist leaning aside.
         if scored.iter().all(|s| s.1 > 1e-4) {
+            // Round the rim, the points between the first eight.
+            if 2.0 * half_short >= 0.075 && half_long <= 1.5 * half_short {
+                let n = out.len();
+                for (i, g) in rim_grasps(sim, o, std::f64::consts::FRAC_PI_8)
+                    .into_iter()
+                    .enumerate()
+                {
+                    let rot = self.grasp_rot(sim, &g);
+                    scored.push((n + i, hand_overlap(sim, &obstacles, g.point, &rot), g));
+                    out.push(g);
+                }
+            }
             let n = out.len();
             let floor = b.min[2] + 0.02;
             let variants = [
@@ -1570,7 +1582,7 @@ impl SkillRunner {
 /// rim at its top, the one facing the robot first, fingers closing radially across the wall.
 /// The rim is found in the object's own frame, so a bowl resting tilted (on a ramekin) gets
 /// each point at its own height.
-fn rim_grasps(sim: &Sim, o: &ObjectInfo) -> Vec<Grasp> {
+fn rim_grasps(sim: &Sim, o: &ObjectInfo, offset: f64) -> Vec<Grasp> {
     let Some((_, half_long, half_short, _)) = planar_shape(sim, o) else {
         return Vec::new();
     };
@@ -1608,7 +1620,10 @@ fn rim_grasps(sim: &Sim, o: &ObjectInfo) -> Vec<Grasp> {
     let depth = if height < 0.035 { 0.006 } else { 0.012 };
     (0..8)
         .map(|k| {
-            let r = crate::math::mat_vec(&rot_z(k as f64 * std::f64::consts::FRAC_PI_4), toward);
+            let r = crate::math::mat_vec(
+                &rot_z(offset + k as f64 * std::f64::consts::FRAC_PI_4),
+                toward,
+            );
             // The radial direction in the rim's plane.
             let r_in = unit(sub(r, scale(n, crate::math::dot(r, n))));
             let point = add(add(top, scale(r_in, rim)), scale(n, -depth));
