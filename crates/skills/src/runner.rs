@@ -1185,6 +1185,17 @@ impl SkillRunner {
                         "{part}: handle {handle:?} pull {pull:?} q {:?}",
                         joint_q(sim, j)
                     );
+                    if std::env::var_os("CEREBRA_SKILL_DEBUG_GEOMS").is_some() {
+                        for &g in &crate::geometry::geoms_below(sim, root_body(sim, body)) {
+                            let b = world_bounds(sim, &[g]);
+                            eprintln!(
+                                "  geom {:?} {:?}..{:?}",
+                                m.name(ObjKind::Geom, g),
+                                b.min.map(|x| (x * 1000.0).round() / 1000.0),
+                                b.max.map(|x| (x * 1000.0).round() / 1000.0)
+                            );
+                        }
+                    }
                 }
                 if opening {
                     // From the front, pitched down by DRAWER_PITCH, fingers closing vertically
@@ -1212,10 +1223,25 @@ impl SkillRunner {
                 } else {
                     // Push the front in with the closed fingertips, from the front and pitched
                     // down like the opening grasp, so the hand stays clear of the fronts above.
-                    let rot = self.front_grasp_near(sim, pull);
-                    self.work_rot = Some(rot);
+                    let mut rot = self.front_grasp_near(sim, pull);
                     let a = column(&rot, 2);
                     let front = add(h, scale(a, -0.035));
+                    // A drawer low on its cabinet: the hand, fingers closing vertically, would
+                    // reach below the cabinet's foot (into the table); turn it a quarter about
+                    // the approach so that its long side lies along the drawer front.
+                    let foot = world_bounds(
+                        sim,
+                        &crate::geometry::geoms_below(sim, root_body(sim, body)),
+                    )
+                    .min[2];
+                    if hand_lowest(front, &rot) < foot + 0.01 {
+                        let (x, y) = (column(&rot, 0), column(&rot, 1));
+                        rot = crate::math::from_columns(y, scale(x, -1.0), a);
+                        if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() {
+                            eprintln!("{part}: low front, pushing with the hand turned");
+                        }
+                    }
+                    self.work_rot = Some(rot);
                     let (p, prot) = self.gripper.pose(sim);
                     let stage = add(h, scale(a, -0.14));
                     self.mv([p[0], p[1], p[2].max(stage[2])], prot, CLOSE, 0.02, 1.0);
@@ -1788,6 +1814,31 @@ fn flat_rest(sim: &Sim, o: &ObjectInfo) -> Option<[f64; 3]> {
     let axis = unit(crate::math::cross(up, [0.0, 0.0, 1.0]));
     let fix = crate::math::rot_axis(axis, tilt);
     Some(add(low, crate::math::mat_vec(&fix, sub(origin, low))))
+}
+
+/// The lowest point of the hand box at grip-site pose `(pos, rot)`.
+fn hand_lowest(pos: [f64; 3], rot: &Mat3) -> f64 {
+    let (lo, hi) = HAND_BOX;
+    let mut z = f64::INFINITY;
+    for sx in [lo[0], hi[0]] {
+        for sy in [lo[1], hi[1]] {
+            for sz in [lo[2], hi[2]] {
+                z = z.min(add(pos, crate::math::mat_vec(rot, [sx, sy, sz]))[2]);
+            }
+        }
+    }
+    z
+}
+
+/// The topmost body below the world that holds `body` (a cabinet for its drawer).
+fn root_body(sim: &Sim, mut body: usize) -> usize {
+    while let Some(p) = sim.model().body_parent(body) {
+        if p == 0 || p == body {
+            break;
+        }
+        body = p;
+    }
+    body
 }
 
 /// The hand's collision box in the grip-site frame (fingers open): `(min, max)`.
