@@ -114,6 +114,18 @@ fn main() {
                             .first()
                             .and_then(|a| cerebra_env::body_of(sim, a))
                         {
+                            let ob = cerebra_skills::geometry::world_bounds(
+                                sim,
+                                &cerebra_skills::geometry::collision_geoms(
+                                    sim,
+                                    task.scene.object(&skill.args[0]).unwrap(),
+                                ),
+                            );
+                            println!(
+                                "      bounds {:?}..{:?}",
+                                ob.min.map(|x| (x * 1000.0).round() / 1000.0),
+                                ob.max.map(|x| (x * 1000.0).round() / 1000.0)
+                            );
                             println!(
                                 "      {} at {:?} zrow {:?}",
                                 skill.args[0],

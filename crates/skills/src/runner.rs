@@ -1051,11 +1051,32 @@ impl SkillRunner {
                 let rot = mat_mul(&rot_z(turn), &rot0);
                 // A flat object (a plate) held tilted falls flat when let go, pivoting on its
                 // lowest point: aim with the origin where it will come to rest.
-                let rest = flat_rest(sim, o).unwrap_or(origin);
+                let mut rest = flat_rest(sim, o).unwrap_or(origin);
                 if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() && rest != origin {
                     eprintln!(
                         "place {name}: held tilted, origin {origin:?} comes to rest at {rest:?}"
                     );
+                }
+                // Into a container region (a compartment, a drawer): centre the object's
+                // footprint rather than its origin, which may sit off it, as long as the
+                // origin still lands well inside the region.
+                if rest == origin
+                    && self.skill.action == ActionType::PlaceIn
+                    && let Some(site) = sim.model().id(ObjKind::Site, &target)
+                {
+                    let c = ob.center();
+                    let d = [c[0] - origin[0], c[1] - origin[1]];
+                    let h = sim.model().site_size(site).unwrap_or_default();
+                    let r = sim.site_xmat(site).unwrap_or(crate::math::IDENTITY);
+                    let ext =
+                        |row: usize| (0..3).map(|i| (r[3 * row + i] * h[i]).abs()).sum::<f64>();
+                    // Where the origin would land, from the region's centre.
+                    let sc = sim.site_xpos(site).unwrap_or_default();
+                    let t = crate::math::mat_vec(&rot_z(turn), [d[0], d[1], 0.0]);
+                    let land = [xy[0] - t[0] - sc[0], xy[1] - t[1] - sc[1]];
+                    if land[0].abs() < 0.7 * ext(0) && land[1].abs() < 0.7 * ext(1) {
+                        rest = [c[0], c[1], origin[2]];
+                    }
                 }
                 let off = crate::math::mat_vec(&rot_z(turn), sub(rest, p));
                 let hang = p[2] - ob.min[2];
@@ -1067,8 +1088,27 @@ impl SkillRunner {
                 release[2] = release[2].max(floor);
                 if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() {
                     eprintln!(
-                        "place {name} -> {target}: xy {xy:?} surface {surface:.3} hang {hang:.3} turn {turn:.2} release {release:?}"
+                        "place {name} -> {target}: xy {xy:?} surface {surface:.3} hang {hang:.3} turn {turn:.2} release {release:?} floor {floor:.3} object {ob:?}"
                     );
+                    if let Some(site) = sim.model().id(ObjKind::Site, &target) {
+                        eprintln!(
+                            "  region at {:?} half {:?} xmat {:?}",
+                            sim.site_xpos(site),
+                            sim.model().site_size(site),
+                            sim.site_xmat(site)
+                        );
+                    }
+                    for &g in &others {
+                        let b = world_bounds(sim, &[g]);
+                        if b.covers_xy(release[0], release[1], 0.12) && b.max[2] > surface + 0.005 {
+                            eprintln!(
+                                "  near {:?} {:?}..{:?}",
+                                sim.model().name(ObjKind::Geom, g),
+                                b.min.map(|x| (x * 1000.0).round() / 1000.0),
+                                b.max.map(|x| (x * 1000.0).round() / 1000.0)
+                            );
+                        }
+                    }
                 }
                 let skip = [name.as_str()];
                 self.travel(
