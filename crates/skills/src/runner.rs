@@ -1111,22 +1111,36 @@ impl SkillRunner {
                     }
                 }
                 let skip = [name.as_str()];
-                self.travel(
-                    sim,
-                    task,
-                    [release[0], release[1], release[2] + 0.06],
-                    rot,
-                    CLOSE,
-                    hang,
-                    &skip,
-                );
-                self.mv(
-                    [release[0], release[1], release[2] + 0.06],
-                    rot,
-                    CLOSE,
-                    0.01,
-                    self.settings.travel_speed,
-                );
+                // Above the release, the object's bottom clears whatever stands under its
+                // footprint there (a caddy's walls), so that it goes in slowly, from above.
+                let half = ob.half();
+                let r = half[0].max(half[1]) + 0.01;
+                let at = [
+                    ob.center()[0] + release[0] - p[0],
+                    ob.center()[1] + release[1] - p[1],
+                ];
+                let walls = others
+                    .iter()
+                    .map(|&g| world_bounds(sim, &[g]))
+                    .filter(|b| {
+                        !b.is_empty()
+                            && b.max[2] > surface + 0.005
+                            && b.min[0] < at[0] + r
+                            && b.max[0] > at[0] - r
+                            && b.min[1] < at[1] + r
+                            && b.max[1] > at[1] - r
+                    })
+                    .map(|b| b.max[2])
+                    .fold(f64::NEG_INFINITY, f64::max);
+                let above_z = (release[2] + 0.06).max(walls + hang + 0.02);
+                let above = [release[0], release[1], above_z.min(CEILING)];
+                self.travel(sim, task, above, rot, CLOSE, hang, &skip);
+                self.mv(above, rot, CLOSE, 0.01, self.settings.travel_speed);
+                if above_z > release[2] + 0.065 {
+                    // Let a tall object held at its top stop swinging before it goes in.
+                    self.mv(above, rot, CLOSE, 0.004, self.settings.contact_speed);
+                    self.hold(CLOSE, 6);
+                }
                 self.mv(release, rot, CLOSE, 0.008, self.settings.contact_speed);
                 self.hold(CLOSE, 3);
                 self.hold(OPEN, 8);
