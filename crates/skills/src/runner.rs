@@ -1697,7 +1697,15 @@ fn rim_grasps(sim: &Sim, o: &ObjectInfo, offset: f64) -> Vec<Grasp> {
     let toward = unit([base[0] - top[0], base[1] - top[1], 0.0]);
     let rim = half_short.min(half_long) - 0.005;
     let height = local.max[up] - local.min[up];
-    let depth = if height < 0.035 { 0.006 } else { 0.012 };
+    // Shallow dishes by the lip; tall walls (a pan's flares outwards, and fingers squeezing
+    // near its top slide up and off) lower down.
+    let depth = if height < 0.035 {
+        0.006
+    } else if height < 0.055 {
+        0.012
+    } else {
+        0.028
+    };
     (0..8)
         .map(|k| {
             let r = crate::math::mat_vec(
@@ -1753,7 +1761,11 @@ fn handle_grasps(sim: &Sim, o: &ObjectInfo) -> Vec<Grasp> {
         } else {
             all.min[long] + 0.02
         };
-        for _ in 0..12 {
+        // The first narrow slice from the end, then points 3 and 6 cm further in while the
+        // slice stays narrow (the hand may clear a neighbour there).
+        let mut found = 0;
+        let mut first = t;
+        for _ in 0..16 {
             let slice: Vec<&Aabb> = boxes
                 .iter()
                 .filter(|b| b.min[long] <= t + 0.01 && b.max[long] >= t - 0.01)
@@ -1775,7 +1787,14 @@ fn handle_grasps(sim: &Sim, o: &ObjectInfo) -> Vec<Grasp> {
                     .iter()
                     .map(|b| b.max[up])
                     .fold(f64::NEG_INFINITY, f64::max);
-                if hi - lo < 0.06 {
+                let narrow = hi - lo < 0.06;
+                if !narrow && found > 0 {
+                    break;
+                }
+                if found == 0 {
+                    first = t;
+                }
+                if narrow && (first - t).abs() >= 0.03 * found as f64 - 1e-9 {
                     let mut local = [0.0; 3];
                     local[long] = t;
                     local[short] = 0.5 * (lo + hi);
@@ -1788,7 +1807,10 @@ fn handle_grasps(sim: &Sim, o: &ObjectInfo) -> Vec<Grasp> {
                         tilt: false,
                         lean: 0.0,
                     });
-                    break;
+                    found += 1;
+                    if found == 3 {
+                        break;
+                    }
                 }
             }
             t -= end * 0.015;
