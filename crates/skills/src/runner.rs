@@ -163,6 +163,9 @@ struct Grasp {
     /// Roll of the hand about its closing axis (rad): a lean that keeps the wrist clear of
     /// something overhead (an open drawer) while the fingers still straddle the same point.
     lean: f64,
+    /// Tilt of the closing axis out of the horizontal (rad, about the site's y axis): one end
+    /// of the hand rises over something beside the object.
+    pitch: f64,
 }
 
 /// Runs one skill.
@@ -528,6 +531,11 @@ impl SkillRunner {
         } else {
             r
         };
+        let r = if g.pitch != 0.0 {
+            mat_mul(&crate::math::rot_axis(column(&r, 1), g.pitch), &r)
+        } else {
+            r
+        };
         let base = robot_base(sim);
         let radial = [g.point[0] - base[0], g.point[1] - base[1], 0.0];
         let reach = norm(radial);
@@ -631,6 +639,7 @@ impl SkillRunner {
                 yaw: across,
                 tilt: false,
                 lean: 0.0,
+                pitch: 0.0,
             });
             if 2.0 * half_long < 0.075 {
                 out.push(Grasp {
@@ -638,6 +647,7 @@ impl SkillRunner {
                     yaw: yaw_of(dir),
                     tilt: false,
                     lean: 0.0,
+                    pitch: 0.0,
                 });
             }
             out.push(Grasp {
@@ -645,6 +655,7 @@ impl SkillRunner {
                 yaw: across,
                 tilt: false,
                 lean: 0.0,
+                pitch: 0.0,
             });
         } else {
             // Too wide to span. An elongated object (a pan, a moka pot) is taken by its
@@ -691,14 +702,22 @@ impl SkillRunner {
                 (0.016, 0.35),
                 (0.016, -0.35),
             ];
-            for (k, (deeper, lean)) in variants.into_iter().enumerate() {
+            let variants = variants
+                .into_iter()
+                .map(|(d, l)| (d, l, 0.0))
+                .chain([0.3, -0.3, 0.5, -0.5].map(|p| (0.0, 0.0, p)));
+            for (k, (deeper, lean, pitch)) in variants.enumerate() {
                 for (i, g) in out.iter().enumerate() {
-                    if g.point[2] - deeper < floor {
+                    if deeper > 0.0 && g.point[2] - deeper < floor {
                         continue;
                     }
+                    // A tilted closing axis lowers one finger: raise the grasp to keep it
+                    // off the surface below.
+                    let rise = 0.04 * f64::sin(pitch).abs();
                     let g = Grasp {
                         lean,
-                        point: [g.point[0], g.point[1], g.point[2] - deeper],
+                        pitch,
+                        point: [g.point[0], g.point[1], g.point[2] - deeper + rise],
                         ..*g
                     };
                     let rot = self.grasp_rot(sim, &g);
@@ -1720,6 +1739,7 @@ fn rim_grasps(sim: &Sim, o: &ObjectInfo, offset: f64) -> Vec<Grasp> {
                 yaw: yaw_of(r),
                 tilt: false,
                 lean: 0.0,
+                pitch: 0.0,
             }
         })
         .collect()
@@ -1806,6 +1826,7 @@ fn handle_grasps(sim: &Sim, o: &ObjectInfo) -> Vec<Grasp> {
                         yaw: yaw_of(across),
                         tilt: false,
                         lean: 0.0,
+                        pitch: 0.0,
                     });
                     found += 1;
                     if found == 3 {
