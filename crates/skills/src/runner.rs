@@ -714,6 +714,10 @@ impl SkillRunner {
                     // A tilted closing axis lowers one finger: raise the grasp to keep it
                     // off the surface below.
                     let rise = 0.04 * f64::sin(pitch).abs();
+                    // Not so high that the upper finger would pass over a thin object.
+                    if g.point[2] + rise > b.max[2] + 0.008 {
+                        continue;
+                    }
                     let g = Grasp {
                         lean,
                         pitch,
