@@ -91,9 +91,12 @@ fn main() {
                             )
                             .unwrap();
                         print!(
-                            "yaw {:.2} q7 {:.2}",
+                            "yaw {:.2} q {:?}",
                             rot[3].atan2(rot[0]),
-                            env.sim().unwrap().qpos()[6]
+                            env.sim().unwrap().qpos()[..7]
+                                .iter()
+                                .map(|x| (x * 100.0).round() / 100.0)
+                                .collect::<Vec<_>>()
                         );
                         println!(
                             "  {:4} eef ({:.3} {:.3} {:.3}) grip {:.3} a {:?}",
@@ -104,6 +107,57 @@ fn main() {
                             env.sim().unwrap().qpos()[7] - env.sim().unwrap().qpos()[8],
                             a.map(|x| (x * 100.0).round() / 100.0)
                         );
+                        let sim = env.sim().unwrap();
+                        let m = sim.model();
+                        if let Some(b) = skill
+                            .args
+                            .first()
+                            .and_then(|a| cerebra_env::body_of(sim, a))
+                        {
+                            let ob = cerebra_skills::geometry::world_bounds(
+                                sim,
+                                &cerebra_skills::geometry::collision_geoms(
+                                    sim,
+                                    task.scene.object(&skill.args[0]).unwrap(),
+                                ),
+                            );
+                            println!(
+                                "      bounds {:?}..{:?}",
+                                ob.min.map(|x| (x * 1000.0).round() / 1000.0),
+                                ob.max.map(|x| (x * 1000.0).round() / 1000.0)
+                            );
+                            println!(
+                                "      {} at {:?} zrow {:?}",
+                                skill.args[0],
+                                sim.xpos(b).unwrap().map(|x| (x * 1000.0).round() / 1000.0),
+                                &sim.xmat(b).unwrap().map(|x| (x * 1000.0).round() / 1000.0)[6..]
+                            );
+                        }
+                        for c in sim.contacts() {
+                            let n1 = m.name(cerebra_sim::ObjKind::Geom, c.geom1).unwrap_or("?");
+                            let n2 = m.name(cerebra_sim::ObjKind::Geom, c.geom2).unwrap_or("?");
+                            let arg = skill.args.first().map(String::as_str).unwrap_or("-");
+                            if n1.starts_with("gripper0")
+                                || n2.starts_with("gripper0")
+                                || n1.starts_with(arg)
+                                || n2.starts_with(arg)
+                            {
+                                let r = |g: usize| {
+                                    let b = cerebra_skills::geometry::world_bounds(sim, &[g]);
+                                    format!(
+                                        "[{:?}..{:?}]",
+                                        b.min.map(|x| (x * 1000.0).round() / 1000.0),
+                                        b.max.map(|x| (x * 1000.0).round() / 1000.0)
+                                    )
+                                };
+                                println!(
+                                    "      touch {n1} {} {n2} {} {:.4}",
+                                    r(c.geom1),
+                                    r(c.geom2),
+                                    c.dist
+                                );
+                            }
+                        }
                     }
                 }
                 c => break c,

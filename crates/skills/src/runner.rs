@@ -133,6 +133,17 @@ enum Op {
         max: usize,
         at: Option<Target>,
         last: f64,
+        /// Consecutive steps the fingers have not moved.
+        still: usize,
+    },
+    /// Hold the hand still until `body` comes to rest (its pose changes by under 0.5 mm or
+    /// 0.005 rad a step for 3 steps running), at most `max` steps.
+    Settle {
+        body: usize,
+        max: usize,
+        last: Option<([f64; 3], Mat3)>,
+        still: usize,
+        at: Option<Target>,
     },
     Decide(Stage),
 }
@@ -149,6 +160,12 @@ struct Grasp {
     yaw: f64,
     /// Lean the approach away from the robot (a fallback near the edge of the reach).
     tilt: bool,
+    /// Roll of the hand about its closing axis (rad): a lean that keeps the wrist clear of
+    /// something overhead (an open drawer) while the fingers still straddle the same point.
+    lean: f64,
+    /// Tilt of the closing axis out of the horizontal (rad, about the site's y axis): one end
+    /// of the hand rises over something beside the object.
+    pitch: f64,
 }
 
 /// Runs one skill.
@@ -167,6 +184,8 @@ pub struct SkillRunner {
     work_rot: Option<Mat3>,
     /// The handle of the part being worked.
     handle: Option<Aabb>,
+    /// The object to pick was seen at rest (or waited for) before the grasps were planned.
+    settled: bool,
 }
 
 /// LIBERO's `(open, close)` or `(on, off)` joint tests of a category, from the assets class table.
@@ -185,6 +204,11 @@ fn direction(t: &JointTest) -> f64 {
         Cmp::Lt | Cmp::Le => -1.0,
     }
 }
+
+/// Horizontal distance from the robot base beyond which grasps lean outwards by [`FAR_LEAN`].
+const FAR_REACH: f64 = 0.76;
+/// The outward lean (rad) of grasps beyond [`FAR_REACH`].
+const FAR_LEAN: f64 = 0.15;
 
 /// Downward pitch of the approach to a drawer handle.
 const DRAWER_PITCH: f64 = 0.45;
@@ -240,6 +264,7 @@ impl SkillRunner {
             start_z: 0.0,
             work_rot: None,
             handle: None,
+            settled: false,
         })
     }
 
@@ -304,11 +329,23 @@ impl SkillRunner {
                     self.steps += 1;
                     return Command::Act(a);
                 }
-                Op::Squeeze { min, max, at, last } => {
+                Op::Squeeze {
+                    min,
+                    max,
+                    at,
+                    last,
+                    still,
+                } => {
                     let opening = self.gripper.opening(sim);
-                    let stalled = (*last - opening).abs() < 0.001;
+                    if (*last - opening).abs() < 0.0005 {
+                        *still += 1;
+                    } else {
+                        *still = 0;
+                    }
                     *last = opening;
-                    if self.op_steps >= *max || (self.op_steps >= *min && stalled) {
+                    // Done once the fingers have stopped for 3 steps running: a pause while
+                    // the first finger pushes the object is not the end of the closing.
+                    if self.op_steps >= *max || (self.op_steps >= *min && *still >= 3) {
                         self.ops.pop_front();
                         self.op_steps = 0;
                         continue;
@@ -330,6 +367,42 @@ impl SkillRunner {
                         let d = crate::math::dot(sub(pos, t.pos), c);
                         t.pos = add(t.pos, scale(c, d));
                     }
+                    self.op_steps += 1;
+                    self.steps += 1;
+                    return Command::Act(a);
+                }
+                Op::Settle {
+                    body,
+                    max,
+                    last,
+                    still,
+                    at,
+                } => {
+                    let now = (
+                        sim.xpos(*body).unwrap_or_default(),
+                        sim.xmat(*body).unwrap_or(crate::math::IDENTITY),
+                    );
+                    if let Some((p0, r0)) = last {
+                        let dp = norm(sub(now.0, *p0));
+                        let dr = (0..9).map(|i| (now.1[i] - r0[i]).abs()).fold(0.0, f64::max);
+                        if dp < 0.0005 && dr < 0.005 {
+                            *still += 1;
+                        } else {
+                            *still = 0;
+                        }
+                    }
+                    *last = Some(now);
+                    if *still >= 3 || self.op_steps >= *max {
+                        self.ops.pop_front();
+                        self.op_steps = 0;
+                        continue;
+                    }
+                    let t = *at.get_or_insert(Target {
+                        pos,
+                        rot,
+                        grip: OPEN,
+                    });
+                    let a = servo::action(pos, &rot, &t, self.settings.contact_speed, 2.0);
                     self.op_steps += 1;
                     self.steps += 1;
                     return Command::Act(a);
@@ -390,6 +463,7 @@ impl SkillRunner {
             max: 30,
             at: None,
             last: f64::INFINITY,
+            still: 0,
         });
     }
 
@@ -448,17 +522,33 @@ impl SkillRunner {
     }
 
     /// The hand rotation for a grasp: top-down, leaning away from the robot for points near
-    /// the edge of its reach (up to 0.5 rad), which buys reach without changing the grasp.
+    /// the edge of its reach (0.15 rad, up to 0.5 rad as a fallback), which buys reach without
+    /// changing the grasp.
     fn grasp_rot(&self, sim: &Sim, g: &Grasp) -> Mat3 {
         let r = down(self.yaw_near_current(sim, g.yaw));
+        let r = if g.lean != 0.0 {
+            mat_mul(&crate::math::rot_axis(column(&r, 0), g.lean), &r)
+        } else {
+            r
+        };
+        let r = if g.pitch != 0.0 {
+            mat_mul(&crate::math::rot_axis(column(&r, 1), g.pitch), &r)
+        } else {
+            r
+        };
         let base = robot_base(sim);
         let radial = [g.point[0] - base[0], g.point[1] - base[1], 0.0];
         let reach = norm(radial);
         let drop = (base[2] + 0.35 - g.point[2]).max(0.0);
-        let tilt = ((reach + 0.5 * drop - 0.70) * 2.0).clamp(0.25, 0.5);
-        if !g.tilt {
+        let tilt = if g.tilt {
+            ((reach + 0.5 * drop - 0.70) * 2.0).clamp(0.25, 0.5)
+        } else if reach >= FAR_REACH {
+            // Near the edge of the reach an upright hand straightens the elbow against its
+            // limit, where the arm can no longer pull back: lean a little.
+            FAR_LEAN
+        } else {
             return r;
-        }
+        };
         // Lean about the horizontal axis across the radial direction: the approach then points
         // down and outwards.
         let axis = unit(crate::math::cross([0.0, 0.0, 1.0], unit(radial)));
@@ -548,18 +638,24 @@ impl SkillRunner {
                 point: p,
                 yaw: across,
                 tilt: false,
+                lean: 0.0,
+                pitch: 0.0,
             });
             if 2.0 * half_long < 0.075 {
                 out.push(Grasp {
                     point: p,
                     yaw: yaw_of(dir),
                     tilt: false,
+                    lean: 0.0,
+                    pitch: 0.0,
                 });
             }
             out.push(Grasp {
                 point: [p[0], p[1], (z - 0.015).max(b.min[2] + 0.01)],
                 yaw: across,
                 tilt: false,
+                lean: 0.0,
+                pitch: 0.0,
             });
         } else {
             // Too wide to span. An elongated object (a pan, a moka pot) is taken by its
@@ -567,19 +663,76 @@ impl SkillRunner {
             if half_long > 1.5 * half_short {
                 out.extend(handle_grasps(sim, o));
             }
-            out.extend(rim_grasps(sim, o, height));
+            out.extend(rim_grasps(sim, o, 0.0));
         }
         // Dry run: candidates whose hand would hit another object go last; among the clear
         // ones the original order (preference) holds. At most three are tried.
         let obstacles = obstacle_geoms(task, sim, &[name]);
         let mut scored: Vec<(usize, f64, Grasp)> = out
-            .into_iter()
+            .iter()
             .enumerate()
             .map(|(i, g)| {
-                let rot = self.grasp_rot(sim, &g);
-                (i, hand_overlap(sim, &obstacles, g.point, &rot), g)
+                let rot = self.grasp_rot(sim, g);
+                (i, hand_overlap(sim, &obstacles, g.point, &rot), *g)
             })
             .collect();
+        // Every hand would hit something (an open drawer overhead): try each grasp again
+        // lower on the object (the hand then passes under), then with the hand rolled about its
+        // closing axis, the wrist leaning aside.
+        if scored.iter().all(|s| s.1 > 1e-4) {
+            // Round the rim, the points between the first eight.
+            if 2.0 * half_short >= 0.075 && half_long <= 1.5 * half_short {
+                let n = out.len();
+                for (i, g) in rim_grasps(sim, o, std::f64::consts::FRAC_PI_8)
+                    .into_iter()
+                    .enumerate()
+                {
+                    let rot = self.grasp_rot(sim, &g);
+                    scored.push((n + i, hand_overlap(sim, &obstacles, g.point, &rot), g));
+                    out.push(g);
+                }
+            }
+            let n = out.len();
+            let floor = b.min[2] + 0.02;
+            let variants = [
+                (0.008, 0.0),
+                (0.016, 0.0),
+                (0.0, 0.35),
+                (0.0, -0.35),
+                (0.016, 0.35),
+                (0.016, -0.35),
+            ];
+            let variants = variants
+                .into_iter()
+                .map(|(d, l)| (d, l, 0.0))
+                .chain([0.3, -0.3, 0.5, -0.5].map(|p| (0.0, 0.0, p)));
+            for (k, (deeper, lean, pitch)) in variants.enumerate() {
+                for (i, g) in out.iter().enumerate() {
+                    if deeper > 0.0 && g.point[2] - deeper < floor {
+                        continue;
+                    }
+                    // A tilted closing axis lowers one finger: raise the grasp to keep it
+                    // off the surface below.
+                    let rise = 0.04 * f64::sin(pitch).abs();
+                    // Not so high that the upper finger would pass over a thin object.
+                    if g.point[2] + rise > b.max[2] + 0.008 {
+                        continue;
+                    }
+                    let g = Grasp {
+                        lean,
+                        pitch,
+                        point: [g.point[0], g.point[1], g.point[2] - deeper + rise],
+                        ..*g
+                    };
+                    let rot = self.grasp_rot(sim, &g);
+                    scored.push((
+                        n * (k + 1) + i,
+                        hand_overlap(sim, &obstacles, g.point, &rot),
+                        g,
+                    ));
+                }
+            }
+        }
         scored.sort_by(|a, b| {
             (a.1 > 1e-4)
                 .cmp(&(b.1 > 1e-4))
@@ -592,6 +745,19 @@ impl SkillRunner {
                     "candidate {i}: overlap {o:.4} point {:?} yaw {:.2}",
                     g.point, g.yaw
                 );
+                let rot = self.grasp_rot(sim, g);
+                for &ob in &obstacles {
+                    let d = hand_overlap(sim, &[ob], g.point, &rot);
+                    if d > 1e-4 {
+                        let b = world_bounds(sim, &[ob]);
+                        eprintln!(
+                            "    hits {:?} by {d:.4}: {:?}..{:?}",
+                            sim.model().name(ObjKind::Geom, ob),
+                            b.min,
+                            b.max
+                        );
+                    }
+                }
             }
         }
         let mut out: Vec<Grasp> = scored.into_iter().map(|(_, _, g)| g).collect();
@@ -640,6 +806,20 @@ impl SkillRunner {
                     );
                     self.start_z = z_now;
                     self.then(Stage::Lifted);
+                    return Ok(None);
+                }
+                if !self.settled {
+                    // Objects dropped at reset may still be falling or rocking: plan the
+                    // grasps on the pose they come to rest in.
+                    self.settled = true;
+                    self.ops.push_back(Op::Settle {
+                        body,
+                        max: 40,
+                        last: None,
+                        still: 0,
+                        at: None,
+                    });
+                    self.then(Stage::Start);
                     return Ok(None);
                 }
                 if self.attempt == 0 {
@@ -694,7 +874,21 @@ impl SkillRunner {
                     return self.pick(task, sim, Stage::Start, lift);
                 }
                 let (p, rot) = self.gripper.pose(sim);
-                self.mv([p[0], p[1], p[2] + lift], rot, CLOSE, 0.02, 0.6);
+                // Part of the object under something (an open drawer): slide it out from
+                // under first, then lift.
+                let others = obstacle_geoms(task, sim, &[name.as_str()]);
+                let ob = world_bounds(sim, &collision_geoms(sim, o));
+                let mut at = p;
+                if let Some(shift) = overhead_escape(sim, &others, &ob) {
+                    if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() {
+                        eprintln!("{name}: under something, sliding out by {shift:?}");
+                    }
+                    let up = [p[0], p[1], p[2] + 0.008];
+                    self.mv(up, rot, CLOSE, 0.004, self.settings.contact_speed);
+                    at = add(up, shift);
+                    self.mv(at, rot, CLOSE, 0.006, self.settings.contact_speed);
+                }
+                self.mv([at[0], at[1], p[2] + lift], rot, CLOSE, 0.02, 0.6);
                 self.then(Stage::Lifted);
             }
             Stage::Lifted => {
@@ -878,7 +1072,36 @@ impl SkillRunner {
                 // its long side runs along the region's.
                 let turn = self.align_turn(sim, o, &target);
                 let rot = mat_mul(&rot_z(turn), &rot0);
-                let off = crate::math::mat_vec(&rot_z(turn), sub(origin, p));
+                // A flat object (a plate) held tilted falls flat when let go, pivoting on its
+                // lowest point: aim with the origin where it will come to rest.
+                let mut rest = flat_rest(sim, o).unwrap_or(origin);
+                if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() && rest != origin {
+                    eprintln!(
+                        "place {name}: held tilted, origin {origin:?} comes to rest at {rest:?}"
+                    );
+                }
+                // Into a container region (a compartment, a drawer): centre the object's
+                // footprint rather than its origin, which may sit off it, as long as the
+                // origin still lands well inside the region.
+                if rest == origin
+                    && self.skill.action == ActionType::PlaceIn
+                    && let Some(site) = sim.model().id(ObjKind::Site, &target)
+                {
+                    let c = ob.center();
+                    let d = [c[0] - origin[0], c[1] - origin[1]];
+                    let h = sim.model().site_size(site).unwrap_or_default();
+                    let r = sim.site_xmat(site).unwrap_or(crate::math::IDENTITY);
+                    let ext =
+                        |row: usize| (0..3).map(|i| (r[3 * row + i] * h[i]).abs()).sum::<f64>();
+                    // Where the origin would land, from the region's centre.
+                    let sc = sim.site_xpos(site).unwrap_or_default();
+                    let t = crate::math::mat_vec(&rot_z(turn), [d[0], d[1], 0.0]);
+                    let land = [xy[0] - t[0] - sc[0], xy[1] - t[1] - sc[1]];
+                    if land[0].abs() < 0.7 * ext(0) && land[1].abs() < 0.7 * ext(1) {
+                        rest = [c[0], c[1], origin[2]];
+                    }
+                }
+                let off = crate::math::mat_vec(&rot_z(turn), sub(rest, p));
                 let hang = p[2] - ob.min[2];
                 let mut release = [xy[0] - off[0], xy[1] - off[1], surface + 0.02 + hang];
                 // Keep the hand itself above whatever stands under it (walls of a caddy, a
@@ -888,26 +1111,59 @@ impl SkillRunner {
                 release[2] = release[2].max(floor);
                 if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() {
                     eprintln!(
-                        "place {name} -> {target}: xy {xy:?} surface {surface:.3} hang {hang:.3} turn {turn:.2} release {release:?}"
+                        "place {name} -> {target}: xy {xy:?} surface {surface:.3} hang {hang:.3} turn {turn:.2} release {release:?} floor {floor:.3} object {ob:?}"
                     );
+                    if let Some(site) = sim.model().id(ObjKind::Site, &target) {
+                        eprintln!(
+                            "  region at {:?} half {:?} xmat {:?}",
+                            sim.site_xpos(site),
+                            sim.model().site_size(site),
+                            sim.site_xmat(site)
+                        );
+                    }
+                    for &g in &others {
+                        let b = world_bounds(sim, &[g]);
+                        if b.covers_xy(release[0], release[1], 0.12) && b.max[2] > surface + 0.005 {
+                            eprintln!(
+                                "  near {:?} {:?}..{:?}",
+                                sim.model().name(ObjKind::Geom, g),
+                                b.min.map(|x| (x * 1000.0).round() / 1000.0),
+                                b.max.map(|x| (x * 1000.0).round() / 1000.0)
+                            );
+                        }
+                    }
                 }
                 let skip = [name.as_str()];
-                self.travel(
-                    sim,
-                    task,
-                    [release[0], release[1], release[2] + 0.06],
-                    rot,
-                    CLOSE,
-                    hang,
-                    &skip,
-                );
-                self.mv(
-                    [release[0], release[1], release[2] + 0.06],
-                    rot,
-                    CLOSE,
-                    0.01,
-                    self.settings.travel_speed,
-                );
+                // Above the release, the object's bottom clears whatever stands under its
+                // footprint there (a caddy's walls), so that it goes in slowly, from above.
+                let half = ob.half();
+                let r = half[0].max(half[1]) + 0.01;
+                let at = [
+                    ob.center()[0] + release[0] - p[0],
+                    ob.center()[1] + release[1] - p[1],
+                ];
+                let walls = others
+                    .iter()
+                    .map(|&g| world_bounds(sim, &[g]))
+                    .filter(|b| {
+                        !b.is_empty()
+                            && b.max[2] > surface + 0.005
+                            && b.min[0] < at[0] + r
+                            && b.max[0] > at[0] - r
+                            && b.min[1] < at[1] + r
+                            && b.max[1] > at[1] - r
+                    })
+                    .map(|b| b.max[2])
+                    .fold(f64::NEG_INFINITY, f64::max);
+                let above_z = (release[2] + 0.06).max(walls + hang + 0.02);
+                let above = [release[0], release[1], above_z.min(CEILING)];
+                self.travel(sim, task, above, rot, CLOSE, hang, &skip);
+                self.mv(above, rot, CLOSE, 0.01, self.settings.travel_speed);
+                if above_z > release[2] + 0.065 {
+                    // Let a tall object held at its top stop swinging before it goes in.
+                    self.mv(above, rot, CLOSE, 0.004, self.settings.contact_speed);
+                    self.hold(CLOSE, 6);
+                }
                 self.mv(release, rot, CLOSE, 0.008, self.settings.contact_speed);
                 self.hold(CLOSE, 3);
                 self.hold(OPEN, 8);
@@ -1006,6 +1262,17 @@ impl SkillRunner {
                         "{part}: handle {handle:?} pull {pull:?} q {:?}",
                         joint_q(sim, j)
                     );
+                    if std::env::var_os("CEREBRA_SKILL_DEBUG_GEOMS").is_some() {
+                        for &g in &crate::geometry::geoms_below(sim, root_body(sim, body)) {
+                            let b = world_bounds(sim, &[g]);
+                            eprintln!(
+                                "  geom {:?} {:?}..{:?}",
+                                m.name(ObjKind::Geom, g),
+                                b.min.map(|x| (x * 1000.0).round() / 1000.0),
+                                b.max.map(|x| (x * 1000.0).round() / 1000.0)
+                            );
+                        }
+                    }
                 }
                 if opening {
                     // From the front, pitched down by DRAWER_PITCH, fingers closing vertically
@@ -1033,10 +1300,25 @@ impl SkillRunner {
                 } else {
                     // Push the front in with the closed fingertips, from the front and pitched
                     // down like the opening grasp, so the hand stays clear of the fronts above.
-                    let rot = self.front_grasp_near(sim, pull);
-                    self.work_rot = Some(rot);
+                    let mut rot = self.front_grasp_near(sim, pull);
                     let a = column(&rot, 2);
                     let front = add(h, scale(a, -0.035));
+                    // A drawer low on its cabinet: the hand, fingers closing vertically, would
+                    // reach below the cabinet's foot (into the table); turn it a quarter about
+                    // the approach so that its long side lies along the drawer front.
+                    let foot = world_bounds(
+                        sim,
+                        &crate::geometry::geoms_below(sim, root_body(sim, body)),
+                    )
+                    .min[2];
+                    if hand_lowest(front, &rot) < foot + 0.01 {
+                        let (x, y) = (column(&rot, 0), column(&rot, 1));
+                        rot = crate::math::from_columns(y, scale(x, -1.0), a);
+                        if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() {
+                            eprintln!("{part}: low front, pushing with the hand turned");
+                        }
+                    }
+                    self.work_rot = Some(rot);
                     let (p, prot) = self.gripper.pose(sim);
                     let stage = add(h, scale(a, -0.14));
                     self.mv([p[0], p[1], p[2].max(stage[2])], prot, CLOSE, 0.02, 1.0);
@@ -1401,22 +1683,67 @@ impl SkillRunner {
 
 /// Grasps straddling the rim of a round, wide object (a bowl, a mug): eight points round the
 /// rim at its top, the one facing the robot first, fingers closing radially across the wall.
-fn rim_grasps(sim: &Sim, o: &ObjectInfo, height: f64) -> Vec<Grasp> {
-    let Some((_, half_long, half_short, centre)) = planar_shape(sim, o) else {
+/// The rim is found in the object's own frame, so a bowl resting tilted (on a ramekin) gets
+/// each point at its own height.
+fn rim_grasps(sim: &Sim, o: &ObjectInfo, offset: f64) -> Vec<Grasp> {
+    let Some((_, half_long, half_short, _)) = planar_shape(sim, o) else {
         return Vec::new();
     };
-    let b = world_bounds(sim, &collision_geoms(sim, o));
+    let Some(body) = cerebra_env::body_of(sim, &o.name) else {
+        return Vec::new();
+    };
+    let (Some(origin), Some(rot)) = (sim.xpos(body), sim.xmat(body)) else {
+        return Vec::new();
+    };
+    let local = crate::geometry::frame_bounds(sim, &collision_geoms(sim, o), origin, &rot);
+    if local.is_empty() {
+        return Vec::new();
+    }
+    // The body axis closest to vertical, pointing up, and the local top along it.
+    let up = (0..3)
+        .max_by(|&a, &b| {
+            column(&rot, a)[2]
+                .abs()
+                .total_cmp(&column(&rot, b)[2].abs())
+        })
+        .unwrap_or(2);
+    let sign = column(&rot, up)[2].signum();
+    let n = scale(column(&rot, up), sign);
+    let mut top_local = local.center();
+    top_local[up] = if sign > 0.0 {
+        local.max[up]
+    } else {
+        local.min[up]
+    };
+    let top = add(origin, crate::math::mat_vec(&rot, top_local));
     let base = robot_base(sim);
-    let toward = unit([base[0] - centre[0], base[1] - centre[1], 0.0]);
+    let toward = unit([base[0] - top[0], base[1] - top[1], 0.0]);
     let rim = half_short.min(half_long) - 0.005;
-    let z = b.max[2] - if height < 0.035 { 0.006 } else { 0.012 };
+    let height = local.max[up] - local.min[up];
+    // Shallow dishes by the lip; tall walls (a pan's flares outwards, and fingers squeezing
+    // near its top slide up and off) lower down.
+    let depth = if height < 0.035 {
+        0.006
+    } else if height < 0.055 {
+        0.012
+    } else {
+        0.028
+    };
     (0..8)
         .map(|k| {
-            let r = crate::math::mat_vec(&rot_z(k as f64 * std::f64::consts::FRAC_PI_4), toward);
+            let r = crate::math::mat_vec(
+                &rot_z(offset + k as f64 * std::f64::consts::FRAC_PI_4),
+                toward,
+            );
+            // The radial direction in the rim's plane.
+            let r_in = unit(sub(r, scale(n, crate::math::dot(r, n))));
+            let point = add(add(top, scale(r_in, rim)), scale(n, -depth));
             Grasp {
-                point: add([centre[0], centre[1], z], scale(r, rim)),
+                point,
                 yaw: yaw_of(r),
                 tilt: false,
+                lean: 0.0,
+                pitch: 0.0,
             }
         })
         .collect()
@@ -1458,7 +1785,11 @@ fn handle_grasps(sim: &Sim, o: &ObjectInfo) -> Vec<Grasp> {
         } else {
             all.min[long] + 0.02
         };
-        for _ in 0..12 {
+        // The first narrow slice from the end, then points 3 and 6 cm further in while the
+        // slice stays narrow (the hand may clear a neighbour there).
+        let mut found = 0;
+        let mut first = t;
+        for _ in 0..16 {
             let slice: Vec<&Aabb> = boxes
                 .iter()
                 .filter(|b| b.min[long] <= t + 0.01 && b.max[long] >= t - 0.01)
@@ -1480,7 +1811,14 @@ fn handle_grasps(sim: &Sim, o: &ObjectInfo) -> Vec<Grasp> {
                     .iter()
                     .map(|b| b.max[up])
                     .fold(f64::NEG_INFINITY, f64::max);
-                if hi - lo < 0.06 {
+                let narrow = hi - lo < 0.06;
+                if !narrow && found > 0 {
+                    break;
+                }
+                if found == 0 {
+                    first = t;
+                }
+                if narrow && (first - t).abs() >= 0.03 * found as f64 - 1e-9 {
                     let mut local = [0.0; 3];
                     local[long] = t;
                     local[short] = 0.5 * (lo + hi);
@@ -1491,14 +1829,117 @@ fn handle_grasps(sim: &Sim, o: &ObjectInfo) -> Vec<Grasp> {
                         point: w,
                         yaw: yaw_of(across),
                         tilt: false,
+                        lean: 0.0,
+                        pitch: 0.0,
                     });
-                    break;
+                    found += 1;
+                    if found == 3 {
+                        break;
+                    }
                 }
             }
             t -= end * 0.015;
         }
     }
     out
+}
+
+/// The horizontal move that takes an object with bounds `ob` out from under every obstacle
+/// overhanging it (bottom above the object's top, footprint overlapping), with 2 cm to spare:
+/// the shortest of the moves along ±x and ±y that clears them all. `None` when nothing
+/// overhangs it, or no such move under 15 cm exists.
+fn overhead_escape(sim: &Sim, obstacles: &[usize], ob: &Aabb) -> Option<[f64; 3]> {
+    let over: Vec<Aabb> = obstacles
+        .iter()
+        .map(|&g| world_bounds(sim, &[g]))
+        .filter(|b| {
+            !b.is_empty()
+                && b.min[2] > ob.max[2] - 0.005
+                && b.min[2] < ob.max[2] + 0.20
+                && b.min[0] < ob.max[0]
+                && b.max[0] > ob.min[0]
+                && b.min[1] < ob.max[1]
+                && b.max[1] > ob.min[1]
+        })
+        .collect();
+    if over.is_empty() {
+        return None;
+    }
+    let margin = 0.02;
+    let mut best: Option<(f64, [f64; 3])> = None;
+    for axis in 0..2 {
+        for sign in [1.0, -1.0] {
+            // The shortest move along this direction that clears every overhanging box.
+            let d = over
+                .iter()
+                .map(|b| {
+                    if sign > 0.0 {
+                        b.max[axis] - ob.min[axis] + margin
+                    } else {
+                        ob.max[axis] - b.min[axis] + margin
+                    }
+                })
+                .fold(0.0, f64::max);
+            if d < 0.15 && best.is_none_or(|(bd, _)| d < bd) {
+                let mut v = [0.0; 3];
+                v[axis] = sign * d;
+                best = Some((d, v));
+            }
+        }
+    }
+    best.map(|(_, v)| v)
+}
+
+/// Where the origin of a flat object (much wider than it is tall in its own frame: a plate, a
+/// tray) held tilted by more than 15° would come to rest if it fell flat, pivoting on its lowest
+/// point. `None` for other objects or small tilts.
+fn flat_rest(sim: &Sim, o: &ObjectInfo) -> Option<[f64; 3]> {
+    let body = cerebra_env::body_of(sim, &o.name)?;
+    let (origin, rot) = (sim.xpos(body)?, sim.xmat(body)?);
+    let geoms = collision_geoms(sim, o);
+    let local = crate::geometry::frame_bounds(sim, &geoms, origin, &rot);
+    if local.is_empty() {
+        return None;
+    }
+    let h = local.half();
+    if h[2] > 0.4 * h[0].min(h[1]) {
+        return None;
+    }
+    let z = column(&rot, 2);
+    let up = if z[2] >= 0.0 { z } else { scale(z, -1.0) };
+    let tilt = up[2].clamp(-1.0, 1.0).acos();
+    if tilt < 0.26 {
+        return None;
+    }
+    let low = crate::geometry::lowest_point(sim, &geoms)?;
+    let axis = unit(crate::math::cross(up, [0.0, 0.0, 1.0]));
+    let fix = crate::math::rot_axis(axis, tilt);
+    Some(add(low, crate::math::mat_vec(&fix, sub(origin, low))))
+}
+
+/// The lowest point of the hand box at grip-site pose `(pos, rot)`.
+fn hand_lowest(pos: [f64; 3], rot: &Mat3) -> f64 {
+    let (lo, hi) = HAND_BOX;
+    let mut z = f64::INFINITY;
+    for sx in [lo[0], hi[0]] {
+        for sy in [lo[1], hi[1]] {
+            for sz in [lo[2], hi[2]] {
+                z = z.min(add(pos, crate::math::mat_vec(rot, [sx, sy, sz]))[2]);
+            }
+        }
+    }
+    z
+}
+
+/// The topmost body below the world that holds `body` (a cabinet for its drawer).
+fn root_body(sim: &Sim, mut body: usize) -> usize {
+    while let Some(p) = sim.model().body_parent(body) {
+        if p == 0 || p == body {
+            break;
+        }
+        body = p;
+    }
+    body
 }
 
 /// The hand's collision box in the grip-site frame (fingers open): `(min, max)`.
@@ -1540,8 +1981,10 @@ fn hand_overlap(sim: &Sim, obstacles: &[usize], pos: [f64; 3], rot: &Mat3) -> f6
         .map(|&g| world_bounds(sim, &[g]))
         .collect::<Vec<_>>();
     let mut total = 0.0;
+    // Back along the approach (the grip site's z axis points into the grasp).
+    let back = scale(column(rot, 2), -1.0);
     for lift in [0.0, 0.05, 0.10] {
-        let p = add(pos, [0.0, 0.0, lift]);
+        let p = add(pos, scale(back, lift));
         for part in [HAND_BOX, FINGER_BOX] {
             total += box_overlap(&boxes, p, rot, part);
         }
