@@ -50,12 +50,13 @@ pub fn run(global: &Global, args: Args) -> anyhow::Result<Status> {
         ..PhysicalSpeedConfig::default()
     };
     let bar = Bar::new(global.no_progress || args.output_format == OutputFormat::Json);
-    let load_before = loadavg();
+    // Read before the run, which takes minutes: the checkout may move meanwhile.
+    let (load_before, commit, machine) = (loadavg(), commit(), machine());
     let r = bench_physical(&tasks, &home, &cfg, &bar);
     let value = json!({
         "schema": "cerebra.bench-physical/1",
-        "machine": machine(),
-        "commit": commit(),
+        "machine": machine,
+        "commit": commit,
         "load_before": load_before,
         "load_after": loadavg(),
         "version": env!("CARGO_PKG_VERSION"),
@@ -64,8 +65,8 @@ pub fn run(global: &Global, args: Args) -> anyhow::Result<Status> {
     let header = format!(
         "physical backend, {} tasks, scripted System 1, symbolic planner, no video; {}, commit {}, load {:.2} → {:.2}\n\n",
         tasks.len(),
-        machine(),
-        commit().unwrap_or_else(|| "?".into()),
+        machine,
+        commit.clone().unwrap_or_else(|| "?".into()),
         load_before.unwrap_or(f64::NAN),
         loadavg().unwrap_or(f64::NAN)
     );
