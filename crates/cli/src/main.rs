@@ -41,6 +41,15 @@ enum Command {
     /// Throughput benchmarks.
     #[command(subcommand)]
     Bench(commands::bench::Cmd),
+    /// Record GT-plan demonstrations with the scripted System 1 in physics (parallel, resumable).
+    Collect(commands::dataset::CollectArgs),
+    /// Render the camera observations of recorded demonstrations (sharded).
+    Render(commands::dataset::RenderArgs),
+    /// Demonstration sets: case folders, round-trip verification, the progress set.
+    #[command(subcommand)]
+    Dataset(commands::dataset::DatasetCmd),
+    /// Suite statistics (the paper's Fig. 3) as tables and plots.
+    Stats(commands::dataset::StatsArgs),
 }
 
 fn main() -> ExitCode {
@@ -57,6 +66,10 @@ fn main() -> ExitCode {
         Command::Eval(args) => commands::eval::run(&global, *args),
         Command::Merge(args) => commands::merge::run(&global, args),
         Command::Bench(cmd) => commands::bench::run(&global, cmd),
+        Command::Collect(args) => commands::dataset::collect(&global, args),
+        Command::Render(args) => commands::dataset::render(&global, args),
+        Command::Dataset(cmd) => commands::dataset::dataset(&global, cmd),
+        Command::Stats(args) => commands::dataset::stats_cmd(&global, args),
     };
     output::exit(result)
 }

@@ -164,6 +164,8 @@ pub struct PhysicalBackend<'a> {
     ticks: usize,
     /// When tracing: every stretch of control steps since the last state load (for benchmarks).
     trace: Option<Vec<cerebra_env::bench::Segment>>,
+    /// When recording: the state before every control step and the step's action (demonstrations).
+    frames: Option<Vec<(Vec<f64>, [f64; 7])>>,
 }
 
 impl std::fmt::Debug for PhysicalBackend<'_> {
@@ -213,6 +215,7 @@ impl<'a> PhysicalBackend<'a> {
             rollout: None,
             ticks: 0,
             trace: None,
+            frames: None,
         }
     }
 
@@ -264,6 +267,88 @@ impl<'a> PhysicalBackend<'a> {
     /// The trace kept since [`set_trace`](Self::set_trace) or the last call (emptied).
     pub fn take_trace(&mut self) -> Vec<cerebra_env::bench::Segment> {
         self.trace.as_mut().map(std::mem::take).unwrap_or_default()
+    }
+
+    /// Starts (or stops) recording every control step as a demonstration frame: the flat state
+    /// before the step (`[time, qpos…, qvel…]`) and the action stepped, robomimic's
+    /// `states[t]`/`actions[t]` pairing. Settle steps and [`step_action`](Self::step_action)
+    /// count as well as the subgoals' steps.
+    pub fn set_frames(&mut self, on: bool) {
+        self.frames = on.then(Vec::new);
+    }
+
+    /// The frames recorded so far (kept).
+    pub fn frames(&self) -> &[(Vec<f64>, [f64; 7])] {
+        self.frames.as_deref().unwrap_or_default()
+    }
+
+    /// The frames recorded since [`set_frames`](Self::set_frames) or the last call (emptied).
+    pub fn take_frames(&mut self) -> Vec<(Vec<f64>, [f64; 7])> {
+        self.frames.as_mut().map(std::mem::take).unwrap_or_default()
+    }
+
+    /// Starts an episode at `row`, a flat state loaded over the [`ANCHOR_SEED`] reset (the way
+    /// RoboCerebra and LIBERO load a demonstration or init state: fixture poses from the seed-0
+    /// draws, every joint from the row), or at the plain seed-0 reset when `row` is `None`. No
+    /// settle steps are run; the monitors start afresh.
+    ///
+    /// # Errors
+    /// [`BackendError`] when the reset or the state load fails.
+    pub fn start_at_row(&mut self, row: Option<&[f64]>) -> Result<(), BackendError> {
+        self.policy.begin_episode();
+        self.monitors.reset();
+        self.poured.clear();
+        self.broken = None;
+        self.ticks = 0;
+        self.reset_to(ANCHOR_SEED, row)?;
+        self.capture_base_y();
+        self.trace_state();
+        self.note("start", "row");
+        Ok(())
+    }
+
+    /// One control step of `action` outside any subgoal (settling, replaying a demonstration).
+    ///
+    /// # Errors
+    /// The simulator's error, or instability, as a message; the episode is then broken.
+    pub fn step_action(&mut self, action: [f64; 7]) -> Result<(), String> {
+        let r = self.step(action);
+        if let Err(e) = &r {
+            self.broken = Some(e.clone());
+        }
+        self.ticks += 1;
+        r
+    }
+
+    /// A goal predicate read without advancing the monitors (as [`World::peek`]).
+    pub fn peek_predicate(&self, p: &Predicate) -> bool {
+        self.peek_inner(p)
+    }
+
+    /// The current flat state `[time, qpos…, qvel…]`.
+    ///
+    /// # Errors
+    /// [`BackendError`] before the first start.
+    pub fn flat_state(&self) -> Result<Vec<f64>, BackendError> {
+        self.env
+            .flat_state()
+            .map_err(|e| err(format!("reading the state: {e}")))
+    }
+
+    fn capture_base_y(&mut self) {
+        // RC captures the base y of every movable object once, after the scene is placed.
+        self.base_y.clear();
+        if let Some(sim) = self.env.sim() {
+            for o in &self.task.info.objects {
+                if let Some(adr) = sim
+                    .model()
+                    .id(ObjKind::Joint, &format!("{o}_joint0"))
+                    .and_then(|j| sim.model().jnt_qposadr(j))
+                {
+                    self.base_y.insert(o.clone(), sim.qpos()[adr + 1]);
+                }
+            }
+        }
     }
 
     /// Opens a new stretch of the trace at the current state.
@@ -547,6 +632,15 @@ impl<'a> PhysicalBackend<'a> {
         if let Some(seg) = self.trace.as_mut().and_then(|t| t.last_mut()) {
             seg.2.push(action);
         }
+        if self.frames.is_some() {
+            let flat = self
+                .env
+                .flat_state()
+                .map_err(|e| format!("reading the state: {e}"))?;
+            if let Some(f) = self.frames.as_mut() {
+                f.push((flat, action));
+            }
+        }
         if !self.policy.wants_images() {
             self.env.skip_images_once();
         }
@@ -695,19 +789,7 @@ impl Backend for PhysicalBackend<'_> {
             self.reset_to(seed32(seed), None)?;
             self.settle_steps()?;
         }
-        // RC captures the base y of every movable object once, after the scene is placed.
-        self.base_y.clear();
-        if let Some(sim) = self.env.sim() {
-            for o in &self.task.info.objects {
-                if let Some(adr) = sim
-                    .model()
-                    .id(ObjKind::Joint, &format!("{o}_joint0"))
-                    .and_then(|j| sim.model().jnt_qposadr(j))
-                {
-                    self.base_y.insert(o.clone(), sim.qpos()[adr + 1]);
-                }
-            }
-        }
+        self.capture_base_y();
         self.trace_state();
         self.note("start", &format!("seed {seed}"));
         Ok(())

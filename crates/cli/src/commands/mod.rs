@@ -3,6 +3,7 @@
 pub mod assets;
 pub mod bddl;
 pub mod bench;
+pub mod dataset;
 pub mod doctor;
 pub mod eval;
 pub mod merge;

@@ -1,0 +1,69 @@
+//! Demonstrations and datasets: the scripted System 1's GT-plan demonstrations recorded in
+//! physics, RoboCerebraBench case folders with `demo.hdf5`, the System 2 progress set, camera
+//! observations rendered from recorded states, and the suite statistics of the paper's Fig. 3.
+//!
+//! Principal pieces:
+//! - [`collect`]: `cerebra collect` — parallel, resumable collection of states and actions
+//!   ([`collect::Trajectory`] records beside robomimic-layout HDF5 files);
+//! - [`cases`]: successful trajectories as case folders (one case per trajectory, so that the
+//!   evaluator's `demo_1` is the trajectory the `[start, end]` ranges describe) and the round
+//!   trip that reloads them and replays them in the physical backend;
+//! - [`render`]: `cerebra render` — agentview and wrist videos from the recorded states, sharded;
+//! - `lerobot` (feature `lerobot`): the LeRobot v3.0 dataset and its round trip;
+//! - [`progress_set`]: the System 2 progress set (step clips labelled complete or incomplete);
+//! - [`stats`] and [`plot`]: `cerebra stats` — steps per task, action-category frequencies,
+//!   categories per task and trajectory lengths, as tables and SVG/PNG plots.
+//!
+//! What it does not do: train anything, or write RLDS.
+
+pub mod cases;
+pub mod collect;
+#[cfg(feature = "lerobot")]
+pub mod lerobot;
+pub mod plot;
+pub mod progress;
+pub mod progress_set;
+pub mod render;
+pub mod stats;
+pub mod suite;
+
+use std::path::{Path, PathBuf};
+
+/// A dataset file or folder could not be read or written.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{}: {message}", path.display())]
+pub struct DatasetError {
+    /// The file or folder at fault.
+    pub path: PathBuf,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl DatasetError {
+    /// An error about `path`.
+    pub fn new(path: &Path, message: impl Into<String>) -> DatasetError {
+        DatasetError {
+            path: path.to_path_buf(),
+            message: message.into(),
+        }
+    }
+}
+
+/// Writes `bytes` to `path` through a temporary file in the same folder and a rename.
+///
+/// # Errors
+/// [`DatasetError`] naming the file.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), DatasetError> {
+    if let Some(d) = path.parent() {
+        std::fs::create_dir_all(d)
+            .map_err(|e| DatasetError::new(d, format!("cannot create: {e}")))?;
+    }
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let tmp = path.with_file_name(format!(".{name}.tmp"));
+    std::fs::write(&tmp, bytes)
+        .map_err(|e| DatasetError::new(&tmp, format!("cannot write: {e}")))?;
+    std::fs::rename(&tmp, path).map_err(|e| DatasetError::new(path, format!("cannot rename: {e}")))
+}

@@ -1,0 +1,206 @@
+//! Camera observations from recorded states (robomimic's states-to-observations step): every
+//! frame's flat state is loaded into the scene (fixtures from the [`ANCHOR_SEED`] reset, as at
+//! collection) and the agentview and wrist cameras are rendered, then written as mp4 through the
+//! `ffmpeg` program, beside the attempt: `attempt-<k>.image.mp4` (agentview) and
+//! `attempt-<k>.wrist_image.mp4` (`robot0_eye_in_hand`), upright (top row first), at the control
+//! rate (20 fps).
+//!
+//! Rendering is the expensive part of a dataset (software GL here costs about 75–150 ms a frame),
+//! so it is sharded: attempt `j` of the sorted list belongs to shard `j mod n`. A video is written
+//! to a temporary name and renamed, and an attempt whose videos exist is skipped, so shards can be
+//! rerun and retried anywhere.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use cerebra_bench::backend::{ANCHOR_SEED, compose};
+use cerebra_bench::run::Shard;
+use cerebra_bench::video::Mp4Writer;
+use cerebra_sim::{ObjKind, RenderSettings, Renderer};
+use cerebra_world::demo::Demo;
+use serde::{Deserialize, Serialize};
+
+use crate::DatasetError;
+use crate::collect::{Trajectory, demo_path, finished};
+
+/// The rendered cameras: (LeRobot feature key suffix, MuJoCo camera).
+pub const CAMERAS: [(&str, &str); 2] = [
+    ("image", "agentview"),
+    ("wrist_image", "robot0_eye_in_hand"),
+];
+
+/// The control rate, frames per second.
+pub const FPS: u32 = 20;
+
+/// Settings of a render run.
+#[derive(Debug, Clone)]
+pub struct RenderConfig {
+    /// The cache root.
+    pub home: PathBuf,
+    /// The demonstration set.
+    pub demos: PathBuf,
+    /// This worker's shard. Default `0/1`.
+    pub shard: Shard,
+    /// Image side in pixels. Default 256 (LIBERO's).
+    pub size: usize,
+    /// Render failed attempts too (for the progress set's incomplete clips). Default off.
+    pub failed: bool,
+    /// Render at most this many attempts of the shard (after skipping finished ones).
+    pub limit: Option<usize>,
+    /// MuJoCo's shadows and multisampling (LIBERO's look) instead of the fast settings.
+    pub libero_quality: bool,
+    /// Hide the progress bar.
+    pub quiet: bool,
+}
+
+/// What a render run did.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+pub struct RenderSummary {
+    /// Attempts of this shard.
+    pub shard_attempts: usize,
+    /// Skipped because their videos exist.
+    pub skipped: usize,
+    /// Rendered now.
+    pub rendered: usize,
+    /// Frames rendered now, per camera.
+    pub frames: usize,
+    /// Camera images rendered now (frames × cameras).
+    pub images: usize,
+    /// Seconds spent rendering (state loads and GL), excluding video encoding.
+    pub render_s: f64,
+    /// Seconds spent encoding videos.
+    pub encode_s: f64,
+    /// Wall seconds of the run.
+    pub wall_s: f64,
+    /// Image side.
+    pub size: usize,
+    /// Errors, naming the attempt.
+    pub errors: Vec<String>,
+}
+
+impl RenderSummary {
+    /// Camera images per second of rendering time.
+    pub fn images_per_s(&self) -> f64 {
+        self.images as f64 / self.render_s.max(1e-9)
+    }
+
+    /// Frames (all cameras of one time step) per second of wall time.
+    pub fn frames_per_s(&self) -> f64 {
+        self.frames as f64 / self.wall_s.max(1e-9)
+    }
+}
+
+/// The video of camera `key` of the attempt whose record is `json`.
+pub fn video_path(json: &Path, key: &str) -> PathBuf {
+    let stem = json
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    json.with_file_name(format!("{stem}.{key}.mp4"))
+}
+
+/// Renders the attempts of the configured shard.
+///
+/// # Errors
+/// [`DatasetError`] when the demonstration set cannot be read; a failing attempt is recorded
+/// in [`RenderSummary::errors`] and the run goes on.
+pub fn render(cfg: &RenderConfig) -> Result<RenderSummary, DatasetError> {
+    let t0 = Instant::now();
+    let all: Vec<(PathBuf, Trajectory)> = finished(&cfg.demos)?
+        .into_iter()
+        .filter(|(_, t)| t.frames > 0 && (t.success || cfg.failed))
+        .enumerate()
+        .filter(|(j, _)| j % cfg.shard.count == cfg.shard.index)
+        .map(|(_, x)| x)
+        .collect();
+    let mut sum = RenderSummary {
+        shard_attempts: all.len(),
+        size: cfg.size,
+        ..RenderSummary::default()
+    };
+    let todo: Vec<&(PathBuf, Trajectory)> = all
+        .iter()
+        .filter(|(json, _)| !CAMERAS.iter().all(|(k, _)| video_path(json, k).is_file()))
+        .collect();
+    sum.skipped = all.len() - todo.len();
+    let todo: Vec<_> = todo
+        .into_iter()
+        .take(cfg.limit.unwrap_or(usize::MAX))
+        .collect();
+    let frames_total: usize = todo.iter().map(|(_, t)| t.frames).sum();
+    let bar = crate::progress::bar(frames_total as u64, cfg.quiet, "frames");
+    for (json, t) in todo {
+        match render_one(cfg, json, t, &bar, &mut sum) {
+            Ok(()) => sum.rendered += 1,
+            Err(e) => sum.errors.push(e.to_string()),
+        }
+    }
+    bar.finish_and_clear();
+    sum.wall_s = t0.elapsed().as_secs_f64();
+    Ok(sum)
+}
+
+fn render_one(
+    cfg: &RenderConfig,
+    json: &Path,
+    t: &Trajectory,
+    bar: &indicatif::ProgressBar,
+    sum: &mut RenderSummary,
+) -> Result<(), DatasetError> {
+    let task = crate::cases::load_task(&cfg.demos, &t.variant)?;
+    let h5 = demo_path(json);
+    let demo = Demo::read(&h5).map_err(|e| DatasetError::new(&h5, e.to_string()))?;
+    let scene = compose(&task, &cfg.home).map_err(|e| DatasetError::new(json, e.to_string()))?;
+    let first = demo
+        .states
+        .row(0)
+        .ok_or_else(|| DatasetError::new(&h5, "no frames"))?;
+    let mut sim = scene
+        .reset(ANCHOR_SEED, Some(first))
+        .map_err(|e| DatasetError::new(json, format!("reset: {e}")))?;
+    let settings = if cfg.libero_quality {
+        RenderSettings::libero()
+    } else {
+        RenderSettings::fast()
+    };
+    let mut cams = Vec::new();
+    for (key, name) in CAMERAS {
+        let id = scene
+            .model
+            .id(ObjKind::Camera, name)
+            .ok_or_else(|| DatasetError::new(json, format!("the scene has no camera '{name}'")))?;
+        let r = Renderer::new(&scene.model, cfg.size, cfg.size, settings, false)
+            .map_err(|e| DatasetError::new(json, format!("renderer: {e}")))?;
+        let path = video_path(json, key);
+        let tmp = path.with_extension("part.mp4");
+        let enc = Mp4Writer::start(&tmp, cfg.size, cfg.size, FPS)
+            .map_err(|e| DatasetError::new(&path, e))?;
+        cams.push((id, r, enc, tmp, path));
+    }
+    let t_render = Instant::now();
+    let mut enc_s = 0.0;
+    for i in 0..demo.states.rows() {
+        let row = demo.states.row(i).unwrap_or_default();
+        sim.set_flat_state(row)
+            .map_err(|e| DatasetError::new(&h5, format!("frame {i}: {e}")))?;
+        for (id, r, enc, _, path) in cams.iter_mut() {
+            r.render(&mut sim, *id)
+                .map_err(|e| DatasetError::new(json, format!("frame {i}: render: {e}")))?;
+            let t = Instant::now();
+            enc.frame(r.rgb()).map_err(|e| DatasetError::new(path, e))?;
+            enc_s += t.elapsed().as_secs_f64();
+        }
+        bar.inc(1);
+    }
+    sum.render_s += t_render.elapsed().as_secs_f64() - enc_s;
+    sum.frames += demo.states.rows();
+    sum.images += demo.states.rows() * cams.len();
+    let t_enc = Instant::now();
+    for (_, _, enc, tmp, path) in cams {
+        enc.finish().map_err(|e| DatasetError::new(&path, e))?;
+        std::fs::rename(&tmp, &path)
+            .map_err(|e| DatasetError::new(&path, format!("cannot rename: {e}")))?;
+    }
+    sum.encode_s += enc_s + t_enc.elapsed().as_secs_f64();
+    Ok(())
+}
