@@ -151,13 +151,18 @@ pub struct RoundTrip {
     pub replayed: Vec<PredicateValue>,
     /// After loading the last state and stepping its action (`None` without stored states).
     pub from_state: Option<Vec<PredicateValue>>,
+    /// The actions are stored exactly as stepped (float64), so replaying them must reach the
+    /// recorded predicates. LeRobot stores actions as float32: replaying the rounded actions is
+    /// reported but not required (contacts amplify the rounding), and the loaded states decide.
+    pub actions_exact: bool,
 }
 
 impl RoundTrip {
-    /// Both reloads reach the recorded final predicates and the ranges match.
+    /// The ranges match, the loaded last state reaches the recorded final predicates, and so does
+    /// the replay of exactly stored actions.
     pub fn ok(&self) -> bool {
         self.ranges_match
-            && self.replayed == self.recorded
+            && (!self.actions_exact || self.replayed == self.recorded)
             && self.from_state.as_ref().is_none_or(|s| *s == self.recorded)
     }
 }
@@ -230,6 +235,7 @@ pub fn verify_case(dir: &Path, home: &Path) -> Result<RoundTrip, DatasetError> {
         recorded: rec.final_predicates,
         replayed,
         from_state: Some(from_state),
+        actions_exact: true,
     })
 }
 

@@ -750,9 +750,10 @@ pub fn read_episodes(root: &Path) -> Result<Vec<ReadEpisode>, DatasetError> {
     Ok(eps)
 }
 
-/// The round trip of a LeRobot dataset: every episode's actions (as stored, float32) replayed
-/// from its first stored state, and its last state loaded and stepped, against the predicates
-/// recorded at collection.
+/// The round trip of a LeRobot dataset: every episode's last stored state (`observation.sim_state`,
+/// float64) loaded and its action stepped, against the predicates recorded at collection; its
+/// actions as stored (float32) are replayed from its first state too and reported, not required
+/// ([`crate::cases::RoundTrip::actions_exact`]).
 ///
 /// # Errors
 /// [`DatasetError`] naming the file at fault.
@@ -800,6 +801,7 @@ pub fn verify(
             recorded: info.final_predicates.clone(),
             replayed,
             from_state: Some(from_state),
+            actions_exact: false,
         });
     }
     if infos.len() != eps.len() {

@@ -377,17 +377,23 @@ pub fn dataset(_global: &Global, cmd: DatasetCmd) -> anyhow::Result<Status> {
 
 fn round_trip_table(results: &[cases::RoundTrip]) -> String {
     let mut text = String::from(
-        "| source | frames | ranges | max state diff | replayed = recorded | loaded state = recorded |\n|---|---:|---|---:|---|---|\n",
+        "| source | frames | ranges | max state diff | replayed = recorded | loaded state = recorded | verdict |\n|---|---:|---|---:|---|---|---|\n",
     );
     for r in results {
         text.push_str(&format!(
-            "| {} | {} | {} | {:.3e} | {} | {} |\n",
+            "| {} | {} | {} | {:.3e} | {}{} | {} | {} |\n",
             r.source,
             r.frames,
             if r.ranges_match { "match" } else { "DIFFER" },
             r.max_state_diff,
             r.replayed == r.recorded,
-            r.from_state.as_ref().is_none_or(|s| *s == r.recorded)
+            if r.actions_exact {
+                ""
+            } else {
+                " (float32 actions)"
+            },
+            r.from_state.as_ref().is_none_or(|s| *s == r.recorded),
+            if r.ok() { "ok" } else { "FAILED" }
         ));
     }
     let ok = results.iter().filter(|r| r.ok()).count();
