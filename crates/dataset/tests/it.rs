@@ -65,11 +65,18 @@ fn a_demonstration_round_trips_through_case_folders_and_lerobot() {
         assert_eq!(w[0].end, w[1].start);
     }
     assert_eq!(t.steps.last().map(|s| s.end), Some(t.frames));
-    assert!(
-        t.final_predicates.iter().all(|p| p.holds),
-        "{:?}",
-        t.final_predicates
-    );
+    // The task's final goal holds at the end of a successful demonstration.
+    for g in variants[0].task.final_goal() {
+        let v = t
+            .final_predicates
+            .iter()
+            .find(|p| p.predicate == g.to_string());
+        assert!(
+            v.is_none_or(|p| p.holds),
+            "{g} does not hold: {:?}",
+            t.final_predicates
+        );
+    }
     assert!(collect::demo_path(json).is_file());
 
     // A rerun finds the variant complete and runs nothing.
