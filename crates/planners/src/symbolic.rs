@@ -365,17 +365,20 @@ impl Planner for SymbolicPlanner {
 
 /// The plan the symbolic planner derives for a BDDL scene's `:goal` under full observability
 /// (the true state, nothing hidden): the GT plan of a LIBERO task, which has no step list.
+/// Goals that close a part come last: a goal that puts something into a drawer left open
+/// would otherwise close it first and open it again.
 ///
 /// # Errors
 /// A message naming the scene problem or the goal that no action could advance.
 pub fn full_plan(scene: &cerebra_world::Scene) -> Result<Vec<Skill>, String> {
     let info = SceneInfo::new(scene);
     let mut state = WorldState::from_scene(scene, &info).map_err(|e| e.to_string())?;
-    let goals: Vec<Predicate> = scene
+    let mut goals: Vec<Predicate> = scene
         .goal
         .iter()
         .map(|a| Predicate::from_words(&a.words).map_err(|e| e.to_string()))
         .collect::<Result<_, _>>()?;
+    goals.sort_by_key(|g| matches!(g, Predicate::Close(_)));
     let explored = BTreeSet::new();
     let mut reached = BTreeSet::new();
     let mut plan = Vec::new();
