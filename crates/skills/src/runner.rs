@@ -186,6 +186,22 @@ pub struct SkillRunner {
     handle: Option<Aabb>,
     /// The object to pick was seen at rest (or waited for) before the grasps were planned.
     settled: bool,
+    /// Where the hand withdraws to, horizontally, after letting go inside an enclosed region.
+    withdraw: Option<[f64; 3]>,
+}
+
+/// A region under a fixed roof (a microwave's cavity, a shelf's compartment): entered sideways.
+#[derive(Debug, Clone)]
+struct Enclosure {
+    centre: [f64; 3],
+    /// Half extents along the world axes.
+    ext: [f64; 3],
+    floor: f64,
+    ceiling: f64,
+    /// The roof's geoms.
+    roof: Vec<usize>,
+    /// Outward horizontal normal of the open side.
+    out: [f64; 3],
 }
 
 /// LIBERO's `(open, close)` or `(on, off)` joint tests of a category, from the assets class table.
@@ -265,6 +281,7 @@ impl SkillRunner {
             work_rot: None,
             handle: None,
             settled: false,
+            withdraw: None,
         })
     }
 
@@ -1062,6 +1079,12 @@ impl SkillRunner {
                 if !self.holding(task, sim, &name) {
                     return Err(Failure::NotHolding);
                 }
+                if self.skill.action == ActionType::PlaceIn
+                    && let Some(e) = enclosure(task, sim, &target)
+                    && self.insert(task, sim, &name, &e)?
+                {
+                    return Ok(None);
+                }
                 let o = self.object(task, &name)?;
                 let ob = world_bounds(sim, &collision_geoms(sim, o));
                 let body = cerebra_env::body_of(sim, &name).ok_or(Failure::NotHolding)?;
@@ -1171,6 +1194,12 @@ impl SkillRunner {
             }
             Stage::Released => {
                 let (p, rot) = self.gripper.pose(sim);
+                if let Some(w) = self.withdraw.take() {
+                    self.mv(w, rot, OPEN, 0.01, self.settings.contact_speed);
+                    self.mv(add(w, [0.0, 0.0, 0.08]), rot, OPEN, 0.02, 0.6);
+                    self.then(Stage::Verify);
+                    return Ok(None);
+                }
                 self.mv([p[0], p[1], p[2] + 0.10], rot, OPEN, 0.02, 0.6);
                 self.hold(OPEN, 4);
                 self.then(Stage::Verify);
@@ -1178,6 +1207,145 @@ impl SkillRunner {
             _ => return self.verify(task, sim),
         }
         Ok(None)
+    }
+
+    /// Places the held object into an enclosed region sideways: in front of its open side,
+    /// at the height that sets the object just above the floor, the hand as held when it fits
+    /// under the roof (or stays outside), otherwise turned to point horizontally into the
+    /// opening (the object then lies on its side); in along the opening's normal, let go,
+    /// and out the same way.
+    fn insert(
+        &mut self,
+        task: &CompiledTask,
+        sim: &Sim,
+        name: &str,
+        e: &Enclosure,
+    ) -> Result<bool, Failure> {
+        let o = self.object(task, name)?;
+        let og = collision_geoms(sim, o);
+        let (p, r0) = self.gripper.pose(sim);
+        // The object's box in the hand frame.
+        let local = crate::geometry::frame_bounds(sim, &og, p, &r0);
+        let corners: Vec<[f64; 3]> = (0..8)
+            .map(|i| {
+                [
+                    if i & 1 == 0 {
+                        local.min[0]
+                    } else {
+                        local.max[0]
+                    },
+                    if i & 2 == 0 {
+                        local.min[1]
+                    } else {
+                        local.max[1]
+                    },
+                    if i & 4 == 0 {
+                        local.min[2]
+                    } else {
+                        local.max[2]
+                    },
+                ]
+            })
+            .collect();
+        let n = scale(e.out, -1.0);
+        let roof: Vec<Aabb> = e.roof.iter().map(|&g| world_bounds(sim, &[g])).collect();
+        let body = cerebra_env::body_of(sim, name).ok_or(Failure::NotHolding)?;
+        let origin = crate::math::mat_t_vec(&r0, sub(sim.xpos(body).unwrap_or_default(), p));
+        let site = sim.model().id(
+            ObjKind::Site,
+            &self.skill.target().unwrap_or_default().to_string(),
+        );
+        let inside = |q: [f64; 3]| {
+            (0..2).all(|i| (q[i] - e.centre[i]).abs() < e.ext[i] - 0.01) && site.is_some()
+        };
+        // The pose that sets the object's box centre `depth` in from the region's centre
+        // (along the normal) and its bottom just above the floor, and whether it fits.
+        let pose_for = |r: &Mat3, depth: f64| {
+            let world: Vec<[f64; 3]> = corners
+                .iter()
+                .map(|c| crate::math::mat_vec(r, *c))
+                .collect();
+            let lo = world.iter().map(|w| w[2]).fold(f64::INFINITY, f64::min);
+            let hi = world.iter().map(|w| w[2]).fold(f64::NEG_INFINITY, f64::max);
+            let mid = crate::math::mat_vec(r, local.center());
+            let deep = world
+                .iter()
+                .map(|w| crate::math::dot(*w, n))
+                .fold(f64::NEG_INFINITY, f64::max);
+            let c = add(e.centre, scale(n, depth));
+            let at = [c[0] - mid[0], c[1] - mid[1], e.floor + 0.012 - lo];
+            let fits = at[2] + hi < e.ceiling - 0.004
+                && box_overlap(&roof, at, r, HAND_BOX) + box_overlap(&roof, at, r, FINGER_BOX)
+                    == 0.0
+                && inside(add(at, crate::math::mat_vec(r, origin)));
+            (at, deep, fits)
+        };
+        // Candidates: the hand as held, then turned about world z so that its fingers close
+        // across the normal, tilted about that closing axis towards the opening by up to 90°
+        // (the object tilting with it), set deeper or shallower.
+        let x1 = unit(crate::math::cross([0.0, 0.0, 1.0], n));
+        let mut cands: Vec<Mat3> = vec![r0];
+        for sign in [1.0, -1.0] {
+            let x = scale(x1, sign);
+            let down_rot = crate::math::from_columns(
+                x,
+                crate::math::cross([0.0, 0.0, -1.0], x),
+                [0.0, 0.0, -1.0],
+            );
+            for k in 0..=6 {
+                let a = k as f64 * std::f64::consts::FRAC_PI_2 / 6.0;
+                // Tilt the approach (z = down) towards n about x.
+                for s in [1.0, -1.0] {
+                    let r = mat_mul(&crate::math::rot_axis(x, s * a), &down_rot);
+                    if crate::math::dot(column(&r, 2), n) >= -1e-9 {
+                        // Carry the object as it sits in the hand now: the turn from r0.
+                        cands.push(r);
+                    }
+                }
+            }
+        }
+        let mut pick = None;
+        'search: for r in &cands {
+            for depth in [-0.3, 0.0, -0.6, 0.3] {
+                let d = depth * (0..3).map(|i| (e.out[i] * e.ext[i]).abs()).sum::<f64>();
+                let (at, deep, fits) = pose_for(r, d);
+                if fits {
+                    pick = Some((*r, at, deep));
+                    break 'search;
+                }
+            }
+        }
+        let fits = pick.is_some();
+        if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() && !fits {
+            eprintln!("insert {name}: no pose fits {e:?}, object in the hand {local:?}");
+        }
+        let Some((rot, at, deep)) = pick else {
+            return Ok(false);
+        };
+        // Back out along the normal until the object's deepest point clears the opening.
+        let front = crate::math::dot(e.centre, n)
+            - (0..3).map(|i| (e.out[i] * e.ext[i]).abs()).sum::<f64>();
+        let shift = (crate::math::dot(at, n) + deep - front + 0.04).max(0.04);
+        let stage = add(at, scale(e.out, shift));
+        if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() {
+            eprintln!(
+                "insert {name}: {e:?} at {at:?} stage {stage:?} turned {} fits {fits} local {local:?}",
+                rot != r0
+            );
+        }
+        let skip = [name];
+        let hang = p[2] - world_bounds(sim, &og).min[2];
+        self.travel(sim, task, stage, r0, CLOSE, hang, &skip);
+        let (q, _) = (stage, ());
+        let high = [q[0], q[1], q[2].max(e.ceiling + 0.05)];
+        self.mv(high, rot, CLOSE, 0.01, 0.6);
+        self.mv(stage, rot, CLOSE, 0.006, self.settings.contact_speed);
+        self.mv_within(at, rot, CLOSE, 0.006, self.settings.contact_speed, 150);
+        self.hold(CLOSE, 3);
+        self.hold(OPEN, 8);
+        self.withdraw = Some(add(at, scale(e.out, shift + 0.02)));
+        self.then(Stage::Released);
+        Ok(true)
     }
 
     fn verify(&self, task: &CompiledTask, sim: &Sim) -> Result<Option<Command>, Failure> {
@@ -2011,6 +2179,85 @@ fn box_overlap(boxes: &[Aabb], pos: [f64; 3], rot: &Mat3, part: ([f64; 3], [f64;
             d.iter().copied().fold(f64::INFINITY, f64::min)
         })
         .sum()
+}
+
+/// The enclosure of region `target` when a fixed roof of its own body covers it: the floor
+/// and roof over its centre, and the open side facing the robot most.
+fn enclosure(task: &CompiledTask, sim: &Sim, target: &str) -> Option<Enclosure> {
+    let m = sim.model();
+    let site = m.id(ObjKind::Site, target)?;
+    let body = m.site_body(site)?;
+    let owner = task
+        .scene
+        .objects
+        .iter()
+        .find(|o| o.sites.iter().any(|s| s.name == target))?;
+    let geoms: Vec<usize> = collision_geoms(sim, owner)
+        .into_iter()
+        .filter(|&g| m.geom_body(g) == Some(body))
+        .collect();
+    let c = sim.site_xpos(site)?;
+    let h = m.site_size(site)?;
+    let r = sim.site_xmat(site)?;
+    let ext: [f64; 3] =
+        std::array::from_fn(|row| (0..3).map(|i| (r[3 * row + i] * h[i]).abs()).sum::<f64>());
+    let mut floor = f64::NEG_INFINITY;
+    let mut ceiling = f64::INFINITY;
+    let mut roof = Vec::new();
+    for &g in &geoms {
+        let b = world_bounds(sim, &[g]);
+        if b.is_empty() || !b.covers_xy(c[0], c[1], 0.0) {
+            continue;
+        }
+        if b.max[2] <= c[2] + 0.02 {
+            floor = floor.max(b.max[2]);
+        } else if b.min[2] >= c[2] - 0.02 {
+            // A roof spans the region's footprint (a basket's handle arching over does not).
+            let spans = (0..2)
+                .all(|i| b.max[i].min(c[i] + ext[i]) - b.min[i].max(c[i] - ext[i]) > 1.6 * ext[i]);
+            if spans {
+                ceiling = ceiling.min(b.min[2]);
+                roof.push(g);
+            }
+        }
+    }
+    if !ceiling.is_finite() || ceiling - c[2] > 0.35 {
+        return None;
+    }
+    if !floor.is_finite() {
+        floor = c[2] - ext[2];
+    }
+    let mid = 0.5 * (floor + ceiling);
+    let base = robot_base(sim);
+    let to_robot = unit([base[0] - c[0], base[1] - c[1], 0.0]);
+    let boxes: Vec<Aabb> = geoms.iter().map(|&g| world_bounds(sim, &[g])).collect();
+    let blocked = |u: [f64; 3]| {
+        let reach = (0..3).map(|i| (u[i] * ext[i]).abs()).sum::<f64>();
+        (0..=8).any(|k| {
+            let t = reach * (0.5 + 0.6 * k as f64 / 8.0);
+            let q = [c[0] + u[0] * t, c[1] + u[1] * t, mid];
+            boxes
+                .iter()
+                .any(|b| (0..3).all(|i| q[i] > b.min[i] && q[i] < b.max[i]))
+        })
+    };
+    let out = [
+        [1.0, 0.0, 0.0],
+        [-1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.0, -1.0, 0.0],
+    ]
+    .into_iter()
+    .filter(|u| !blocked(*u))
+    .max_by(|a, b| crate::math::dot(*a, to_robot).total_cmp(&crate::math::dot(*b, to_robot)))?;
+    Some(Enclosure {
+        centre: c,
+        ext,
+        floor,
+        ceiling,
+        roof,
+        out,
+    })
 }
 
 /// The robot base position (`robot0_base`).
