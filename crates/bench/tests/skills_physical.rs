@@ -110,3 +110,41 @@ fn a_step_without_skill_is_grounded_from_its_text_or_fails_clearly() {
         s => panic!("expected an unsupported failure, got {s:?}"),
     }
 }
+
+#[test]
+fn a_drawer_left_open_is_filled_before_it_is_closed() {
+    // The drawer starts open; the GT plan puts the bowl in and closes it, without closing it
+    // first and opening it again.
+    let r = run_one(
+        &home(),
+        "libero_10",
+        "KITCHEN_SCENE4_put_the_black_bowl_in_the_bottom_drawer_of_the_cabinet_and_close_it",
+        0,
+        &Settings::default(),
+    )
+    .unwrap();
+    let actions: Vec<&str> = r.skills.iter().map(|s| s.action.as_str()).collect();
+    assert_eq!(actions, ["pick", "place_in", "close"], "{r:?}");
+    assert!(r.success, "{r:?}");
+}
+
+#[test]
+fn the_mug_goes_into_the_microwave_sideways() {
+    // The cavity is lower than the mug held from above: the mug is set down, grasped again,
+    // turned on its side and slid in through the open side; then the door is closed.
+    let r = run_one(
+        &home(),
+        "libero_10",
+        "KITCHEN_SCENE6_put_the_yellow_and_white_mug_in_the_microwave_and_close_it",
+        0,
+        &Settings::default(),
+    )
+    .unwrap();
+    let place = r
+        .skills
+        .iter()
+        .find(|s| s.action == "place_in")
+        .expect("a place_in step");
+    assert!(place.ok, "{r:?}");
+    assert!(r.success, "{r:?}");
+}

@@ -188,6 +188,10 @@ pub struct SkillRunner {
     settled: bool,
     /// Where the hand withdraws to, horizontally, after letting go inside an enclosed region.
     withdraw: Option<[f64; 3]>,
+    /// Grasping the object again, to fit it into this enclosure.
+    regrasp: Option<Enclosure>,
+    /// The object was grasped again once already.
+    regrasped: bool,
 }
 
 /// A region under a fixed roof (a microwave's cavity, a shelf's compartment): entered sideways.
@@ -198,7 +202,7 @@ struct Enclosure {
     ext: [f64; 3],
     floor: f64,
     ceiling: f64,
-    /// The roof's geoms.
+    /// The roof's and walls' geoms (the region's body's, less those under the floor).
     roof: Vec<usize>,
     /// Outward horizontal normal of the open side.
     out: [f64; 3],
@@ -282,6 +286,8 @@ impl SkillRunner {
             handle: None,
             settled: false,
             withdraw: None,
+            regrasp: None,
+            regrasped: false,
         })
     }
 
@@ -320,6 +326,14 @@ impl SkillRunner {
                     // Blocked: no progress for 15 steps once the rotation is done.
                     let stalled = self.op_steps > best.1 + 15 && er < 0.1;
                     if (ep < *tol && er < 0.06) || self.op_steps >= *budget || stalled {
+                        if std::env::var_os("CEREBRA_SKILL_TRACE").is_some() {
+                            eprintln!(
+                                "  move to {:?}: {} steps, error {ep:.3} m {er:.3} rad{}",
+                                target.pos.map(|x| (x * 1000.0).round() / 1000.0),
+                                self.op_steps,
+                                if stalled { ", stalled" } else { "" }
+                            );
+                        }
                         self.ops.pop_front();
                         self.op_steps = 0;
                         continue;
@@ -841,6 +855,30 @@ impl SkillRunner {
                 }
                 if self.attempt == 0 {
                     self.grasps = self.grasp_candidates(task, sim, &name)?;
+                    if let Some(e) = &self.regrasp {
+                        // Grasping again to go into an enclosure: the grasps it fits with
+                        // first, from the object's box as each would hold it.
+                        let og = collision_geoms(sim, o);
+                        let origin = sim.xpos(body).unwrap_or_default();
+                        let others = self.other_boxes(task, sim, &name);
+                        let fits = |g: &Grasp| {
+                            let r = self.grasp_rot(sim, g);
+                            let local = crate::geometry::frame_bounds(sim, &og, g.point, &r);
+                            let o = crate::math::mat_t_vec(&r, sub(origin, g.point));
+                            insert_pose(sim, e, &local, o, &r, &others).is_some()
+                        };
+                        let mut ranked: Vec<(bool, Grasp)> =
+                            self.grasps.iter().map(|g| (!fits(g), *g)).collect();
+                        ranked.sort_by_key(|(k, _)| *k);
+                        if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() {
+                            eprintln!(
+                                "regrasp {name}: {} of {} grasps fit",
+                                ranked.iter().filter(|(k, _)| !k).count(),
+                                ranked.len()
+                            );
+                        }
+                        self.grasps = ranked.into_iter().map(|(_, g)| g).collect();
+                    }
                 }
                 if self.attempt >= (self.settings.grasp_attempts + 1).min(self.grasps.len().max(1))
                 {
@@ -1074,6 +1112,20 @@ impl SkillRunner {
     ) -> Result<Option<Command>, Failure> {
         let name = self.skill.object().to_string();
         let target = self.skill.target().unwrap_or_default().to_string();
+        if let Some(e) = self.regrasp.clone() {
+            // Grasping it again (a pick's stages), then in it goes.
+            return match self.pick(task, sim, stage, 0.15)? {
+                Some(Command::Done) => {
+                    self.regrasp = None;
+                    if self.insert(task, sim, &name, &e)? {
+                        Ok(None)
+                    } else {
+                        Err(Failure::Missed)
+                    }
+                }
+                other => Ok(other),
+            };
+        }
         match stage {
             Stage::Start => {
                 if !self.holding(task, sim, &name) {
@@ -1081,9 +1133,15 @@ impl SkillRunner {
                 }
                 if self.skill.action == ActionType::PlaceIn
                     && let Some(e) = enclosure(task, sim, &target)
-                    && self.insert(task, sim, &name, &e)?
                 {
-                    return Ok(None);
+                    if self.insert(task, sim, &name, &e)? {
+                        return Ok(None);
+                    }
+                    if !self.regrasped {
+                        self.regrasped = true;
+                        self.set_down(task, sim, &name, e);
+                        return Ok(None);
+                    }
                 }
                 let o = self.object(task, &name)?;
                 let ob = world_bounds(sim, &collision_geoms(sim, o));
@@ -1224,104 +1282,17 @@ impl SkillRunner {
         let o = self.object(task, name)?;
         let og = collision_geoms(sim, o);
         let (p, r0) = self.gripper.pose(sim);
-        // The object's box in the hand frame.
-        let local = crate::geometry::frame_bounds(sim, &og, p, &r0);
-        let corners: Vec<[f64; 3]> = (0..8)
-            .map(|i| {
-                [
-                    if i & 1 == 0 {
-                        local.min[0]
-                    } else {
-                        local.max[0]
-                    },
-                    if i & 2 == 0 {
-                        local.min[1]
-                    } else {
-                        local.max[1]
-                    },
-                    if i & 4 == 0 {
-                        local.min[2]
-                    } else {
-                        local.max[2]
-                    },
-                ]
-            })
-            .collect();
-        let n = scale(e.out, -1.0);
-        let roof: Vec<Aabb> = e.roof.iter().map(|&g| world_bounds(sim, &[g])).collect();
         let body = cerebra_env::body_of(sim, name).ok_or(Failure::NotHolding)?;
         let origin = crate::math::mat_t_vec(&r0, sub(sim.xpos(body).unwrap_or_default(), p));
-        let site = sim.model().id(
-            ObjKind::Site,
-            &self.skill.target().unwrap_or_default().to_string(),
-        );
-        let inside = |q: [f64; 3]| {
-            (0..2).all(|i| (q[i] - e.centre[i]).abs() < e.ext[i] - 0.01) && site.is_some()
-        };
-        // The pose that sets the object's box centre `depth` in from the region's centre
-        // (along the normal) and its bottom just above the floor, and whether it fits.
-        let pose_for = |r: &Mat3, depth: f64| {
-            let world: Vec<[f64; 3]> = corners
-                .iter()
-                .map(|c| crate::math::mat_vec(r, *c))
-                .collect();
-            let lo = world.iter().map(|w| w[2]).fold(f64::INFINITY, f64::min);
-            let hi = world.iter().map(|w| w[2]).fold(f64::NEG_INFINITY, f64::max);
-            let mid = crate::math::mat_vec(r, local.center());
-            let deep = world
-                .iter()
-                .map(|w| crate::math::dot(*w, n))
-                .fold(f64::NEG_INFINITY, f64::max);
-            let c = add(e.centre, scale(n, depth));
-            let at = [c[0] - mid[0], c[1] - mid[1], e.floor + 0.012 - lo];
-            let fits = at[2] + hi < e.ceiling - 0.004
-                && box_overlap(&roof, at, r, HAND_BOX) + box_overlap(&roof, at, r, FINGER_BOX)
-                    == 0.0
-                && inside(add(at, crate::math::mat_vec(r, origin)));
-            (at, deep, fits)
-        };
-        // Candidates: the hand as held, then turned about world z so that its fingers close
-        // across the normal, tilted about that closing axis towards the opening by up to 90°
-        // (the object tilting with it), set deeper or shallower.
-        let x1 = unit(crate::math::cross([0.0, 0.0, 1.0], n));
-        let mut cands: Vec<Mat3> = vec![r0];
-        for sign in [1.0, -1.0] {
-            let x = scale(x1, sign);
-            let down_rot = crate::math::from_columns(
-                x,
-                crate::math::cross([0.0, 0.0, -1.0], x),
-                [0.0, 0.0, -1.0],
-            );
-            for k in 0..=6 {
-                let a = k as f64 * std::f64::consts::FRAC_PI_2 / 6.0;
-                // Tilt the approach (z = down) towards n about x.
-                for s in [1.0, -1.0] {
-                    let r = mat_mul(&crate::math::rot_axis(x, s * a), &down_rot);
-                    if crate::math::dot(column(&r, 2), n) >= -1e-9 {
-                        // Carry the object as it sits in the hand now: the turn from r0.
-                        cands.push(r);
-                    }
-                }
+        let local = crate::geometry::frame_bounds(sim, &og, p, &r0);
+        let others = self.other_boxes(task, sim, name);
+        let Some((rot, at, deep)) = insert_pose(sim, e, &local, origin, &r0, &others) else {
+            if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() {
+                eprintln!("insert {name}: no pose fits {e:?}, object in the hand {local:?}");
             }
-        }
-        let mut pick = None;
-        'search: for r in &cands {
-            for depth in [-0.3, 0.0, -0.6, 0.3] {
-                let d = depth * (0..3).map(|i| (e.out[i] * e.ext[i]).abs()).sum::<f64>();
-                let (at, deep, fits) = pose_for(r, d);
-                if fits {
-                    pick = Some((*r, at, deep));
-                    break 'search;
-                }
-            }
-        }
-        let fits = pick.is_some();
-        if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() && !fits {
-            eprintln!("insert {name}: no pose fits {e:?}, object in the hand {local:?}");
-        }
-        let Some((rot, at, deep)) = pick else {
             return Ok(false);
         };
+        let n = scale(e.out, -1.0);
         // Back out along the normal until the object's deepest point clears the opening.
         let front = crate::math::dot(e.centre, n)
             - (0..3).map(|i| (e.out[i] * e.ext[i]).abs()).sum::<f64>();
@@ -1329,15 +1300,33 @@ impl SkillRunner {
         let stage = add(at, scale(e.out, shift));
         if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() {
             eprintln!(
-                "insert {name}: {e:?} at {at:?} stage {stage:?} turned {} fits {fits} local {local:?}",
+                "insert {name}: {e:?} at {at:?} stage {stage:?} turned {} local {local:?}",
                 rot != r0
             );
         }
         let skip = [name];
+        if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() {
+            for other in task.scene.movables().filter(|m| m.name != name) {
+                eprintln!(
+                    "  other {}: {:?}",
+                    other.name,
+                    world_bounds(sim, &collision_geoms(sim, other))
+                );
+            }
+        }
         let hang = p[2] - world_bounds(sim, &og).min[2];
         self.travel(sim, task, stage, r0, CLOSE, hang, &skip);
-        let (q, _) = (stage, ());
-        let high = [q[0], q[1], q[2].max(e.ceiling + 0.05)];
+        let high = [stage[0], stage[1], stage[2].max(e.ceiling + 0.05)];
+        // Turn in steps of at most 0.3 rad so that the arm follows.
+        let w = crate::math::axis_angle(&mat_mul(&rot, &crate::math::transpose(&r0)));
+        let k = (norm(w) / 0.3).ceil().max(1.0) as usize;
+        for i in 1..=k {
+            let r = mat_mul(
+                &crate::math::axis_angle_to_mat(scale(w, i as f64 / k as f64)),
+                &r0,
+            );
+            self.mv_within(high, r, CLOSE, 0.01, 0.6, 40);
+        }
         self.mv(high, rot, CLOSE, 0.01, 0.6);
         self.mv(stage, rot, CLOSE, 0.006, self.settings.contact_speed);
         self.mv_within(at, rot, CLOSE, 0.006, self.settings.contact_speed, 150);
@@ -1346,6 +1335,42 @@ impl SkillRunner {
         self.withdraw = Some(add(at, scale(e.out, shift + 0.02)));
         self.then(Stage::Released);
         Ok(true)
+    }
+
+    /// Bounding boxes of the movable objects other than `name`.
+    fn other_boxes(&self, task: &CompiledTask, sim: &Sim, name: &str) -> Vec<Aabb> {
+        task.scene
+            .movables()
+            .filter(|m| m.name != name)
+            .map(|m| world_bounds(sim, &collision_geoms(sim, m)))
+            .filter(|b| !b.is_empty())
+            .collect()
+    }
+
+    /// Sets the held object down upright where it is (on whatever is under it) and lets go,
+    /// to grasp it again in a way that fits `e`.
+    fn set_down(&mut self, task: &CompiledTask, sim: &Sim, name: &str, e: Enclosure) {
+        let (p, rot) = self.gripper.pose(sim);
+        let Some(o) = task.scene.object(name) else {
+            return;
+        };
+        let ob = world_bounds(sim, &collision_geoms(sim, o));
+        let others = obstacle_geoms(task, sim, &[name]);
+        let c = ob.center();
+        let surface = surface_at(sim, &others, c[0], c[1], 0.0).unwrap_or(ob.min[2] - 0.15);
+        let down = [p[0], p[1], p[2] - (ob.min[2] - surface) + 0.008];
+        if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() {
+            eprintln!("insert {name}: setting it down at {down:?} to grasp it again");
+        }
+        self.mv(down, rot, CLOSE, 0.006, self.settings.contact_speed);
+        self.hold(CLOSE, 3);
+        self.hold(OPEN, 8);
+        self.mv(add(down, [0.0, 0.0, 0.08]), rot, OPEN, 0.02, 0.6);
+        self.regrasp = Some(e);
+        self.attempt = 0;
+        self.settled = false;
+        self.grasps.clear();
+        self.then(Stage::Start);
     }
 
     fn verify(&self, task: &CompiledTask, sim: &Sim) -> Result<Option<Command>, Failure> {
@@ -2181,6 +2206,125 @@ fn box_overlap(boxes: &[Aabb], pos: [f64; 3], rot: &Mat3, part: ([f64; 3], [f64;
         .sum()
 }
 
+/// Where the hand goes to set an object (its box `local` and origin `origin` in the hand
+/// frame, the hand now at `r0`) into enclosure `e`: `(rotation, grip point, deepest reach of
+/// the object along the inward normal from the grip)`. Tried in order: the hand as it is, then
+/// turned about world z so that its fingers close across the normal and tilted about that
+/// closing axis towards the opening by up to 90° (the object tilting with it); each set with
+/// the object's centre at, in front of or behind the region's centre. It fits when the object
+/// clears the roof, the hand and fingers keep out of the roof's box and the object's origin
+/// lands inside the region.
+fn insert_pose(
+    sim: &Sim,
+    e: &Enclosure,
+    local: &Aabb,
+    origin: [f64; 3],
+    r0: &Mat3,
+    others: &[Aabb],
+) -> Option<(Mat3, [f64; 3], f64)> {
+    let corners: Vec<[f64; 3]> = (0..8)
+        .map(|i| {
+            let pick = |bit: usize, k: usize| {
+                if i & bit == 0 {
+                    local.min[k]
+                } else {
+                    local.max[k]
+                }
+            };
+            [pick(1, 0), pick(2, 1), pick(4, 2)]
+        })
+        .collect();
+    let n = scale(e.out, -1.0);
+    let roof: Vec<Aabb> = e.roof.iter().map(|&g| world_bounds(sim, &[g])).collect();
+    let inside = |q: [f64; 3]| (0..2).all(|i| (q[i] - e.centre[i]).abs() < e.ext[i] - 0.01);
+    let side = unit(crate::math::cross([0.0, 0.0, 1.0], e.out));
+    // The forearm trails the hand out of the opening: nothing may stand in that corridor
+    // (35 cm long, 10 cm wide) at the hand's height.
+    let corridor_clear = |at: [f64; 3]| {
+        others.iter().all(|b| {
+            if b.max[2] < at[2] - 0.06 || b.min[2] > at[2] + 0.06 {
+                return true;
+            }
+            (0..=14).all(|k| {
+                let q = add(at, scale(e.out, 0.05 + 0.3 * k as f64 / 14.0));
+                !b.covers_xy(q[0], q[1], 0.05)
+            })
+        })
+    };
+    let pose_for = |r: &Mat3, depth: f64, lateral: f64| {
+        let world: Vec<[f64; 3]> = corners
+            .iter()
+            .map(|c| crate::math::mat_vec(r, *c))
+            .collect();
+        let lo = world.iter().map(|w| w[2]).fold(f64::INFINITY, f64::min);
+        let hi = world.iter().map(|w| w[2]).fold(f64::NEG_INFINITY, f64::max);
+        let mid = crate::math::mat_vec(r, local.center());
+        let deep = world
+            .iter()
+            .map(|w| crate::math::dot(*w, n))
+            .fold(f64::NEG_INFINITY, f64::max);
+        let c = add(add(e.centre, scale(n, depth)), scale(side, lateral));
+        let at = [c[0] - mid[0], c[1] - mid[1], e.floor + 0.012 - lo];
+        let f1 = at[2] + hi < e.ceiling - 0.004;
+        let ov = box_overlap(&roof, at, r, HAND_BOX) + box_overlap(&roof, at, r, FINGER_BOX);
+        let f3 = inside(add(at, crate::math::mat_vec(r, origin)));
+        if std::env::var_os("CEREBRA_SKILL_TRACE").is_some() {
+            eprintln!(
+                "  pose z {:.3} depth {depth:.3}: height {:.3} of {:.3}, overlap {ov:.4}, origin inside {f3}",
+                column(r, 2)[2],
+                hi - lo,
+                e.ceiling - e.floor
+            );
+        }
+        let fits = f1 && ov == 0.0 && f3 && corridor_clear(at);
+        (at, deep, fits, e.ceiling - e.floor - (hi - lo))
+    };
+    // The closing axis nearer the hand's now first: the smaller turn.
+    let mut x1 = unit(crate::math::cross([0.0, 0.0, 1.0], n));
+    if crate::math::dot(x1, column(r0, 0)) < 0.0 {
+        x1 = scale(x1, -1.0);
+    }
+    let mut cands: Vec<Mat3> = vec![*r0];
+    for sign in [1.0, -1.0] {
+        let x = scale(x1, sign);
+        let down_rot =
+            crate::math::from_columns(x, crate::math::cross([0.0, 0.0, -1.0], x), [0.0, 0.0, -1.0]);
+        for k in 0..=6 {
+            let a = k as f64 * std::f64::consts::FRAC_PI_2 / 6.0;
+            for s in [1.0, -1.0] {
+                let r = mat_mul(&crate::math::rot_axis(x, s * a), &down_rot);
+                if crate::math::dot(column(&r, 2), n) >= -1e-9 {
+                    cands.push(r);
+                }
+            }
+        }
+    }
+    let reach = (0..3).map(|i| (e.out[i] * e.ext[i]).abs()).sum::<f64>();
+    // The first that leaves 2 cm under the roof, else the one that leaves most.
+    let mut best: Option<(Mat3, [f64; 3], f64, f64)> = None;
+    let width = (0..3).map(|i| (side[i] * e.ext[i]).abs()).sum::<f64>();
+    let laterals = [0.0, 0.3, -0.3, 0.6, -0.6].map(|f| f * width);
+    for (r, depth, lateral) in laterals.iter().flat_map(|&l| {
+        cands
+            .iter()
+            .flat_map(move |r| [-0.3, 0.0, -0.6, 0.3, -0.8, -1.0].map(|d| (*r, d, l)))
+    }) {
+        {
+            let (at, deep, fits, room) = pose_for(&r, depth * reach, lateral);
+            if !fits {
+                continue;
+            }
+            if room >= 0.02 {
+                return Some((r, at, deep));
+            }
+            if best.is_none_or(|b| room > b.3) {
+                best = Some((r, at, deep, room));
+            }
+        }
+    }
+    best.map(|(r, at, deep, _)| (r, at, deep))
+}
+
 /// The enclosure of region `target` when a fixed roof of its own body covers it: the floor
 /// and roof over its centre, and the open side facing the robot most.
 fn enclosure(task: &CompiledTask, sim: &Sim, target: &str) -> Option<Enclosure> {
@@ -2214,7 +2358,7 @@ fn enclosure(task: &CompiledTask, sim: &Sim, target: &str) -> Option<Enclosure> 
         } else if b.min[2] >= c[2] - 0.02 {
             // A roof spans the region's footprint (a basket's handle arching over does not).
             let spans = (0..2)
-                .all(|i| b.max[i].min(c[i] + ext[i]) - b.min[i].max(c[i] - ext[i]) > 1.6 * ext[i]);
+                .all(|i| b.max[i].min(c[i] + ext[i]) - b.min[i].max(c[i] - ext[i]) > 1.2 * ext[i]);
             if spans {
                 ceiling = ceiling.min(b.min[2]);
                 roof.push(g);
@@ -2227,6 +2371,21 @@ fn enclosure(task: &CompiledTask, sim: &Sim, target: &str) -> Option<Enclosure> 
     if !floor.is_finite() {
         floor = c[2] - ext[2];
     }
+    // The hand keeps out of the walls round the opening too.
+    for &g in &geoms {
+        let b = world_bounds(sim, &[g]);
+        if std::env::var_os("CEREBRA_SKILL_DEBUG_GEOMS").is_some() {
+            eprintln!(
+                "  enclosure geom {:?} {:?}..{:?}",
+                m.name(ObjKind::Geom, g),
+                b.min.map(|x| (x * 1000.0).round() / 1000.0),
+                b.max.map(|x| (x * 1000.0).round() / 1000.0)
+            );
+        }
+        if !b.is_empty() && b.max[2] > floor + 0.002 && !roof.contains(&g) {
+            roof.push(g);
+        }
+    }
     let mid = 0.5 * (floor + ceiling);
     let base = robot_base(sim);
     let to_robot = unit([base[0] - c[0], base[1] - c[1], 0.0]);
@@ -2234,7 +2393,7 @@ fn enclosure(task: &CompiledTask, sim: &Sim, target: &str) -> Option<Enclosure> 
     let blocked = |u: [f64; 3]| {
         let reach = (0..3).map(|i| (u[i] * ext[i]).abs()).sum::<f64>();
         (0..=8).any(|k| {
-            let t = reach * (0.5 + 0.6 * k as f64 / 8.0);
+            let t = 0.5 * reach + (0.5 * reach + 0.06) * k as f64 / 8.0;
             let q = [c[0] + u[0] * t, c[1] + u[1] * t, mid];
             boxes
                 .iter()
