@@ -192,7 +192,14 @@ pub struct SkillRunner {
     regrasp: Option<Enclosure>,
     /// The object was grasped again once already.
     regrasped: bool,
+    /// Pour: the poured object's body position and quaternion and the target's position at
+    /// every control step of the tilt, as the goal monitor logs them.
+    pour_log: Option<Vec<PourEntry>>,
 }
+
+/// One pour-monitor entry: the poured object's body position and quaternion, the target's
+/// position.
+type PourEntry = ([f64; 3], [f64; 4], [f64; 3]);
 
 /// A region under a fixed roof (a microwave's cavity, a shelf's compartment): entered sideways.
 #[derive(Debug, Clone)]
@@ -288,6 +295,7 @@ impl SkillRunner {
             withdraw: None,
             regrasp: None,
             regrasped: false,
+            pour_log: None,
         })
     }
 
@@ -303,6 +311,29 @@ impl SkillRunner {
 
     /// The next command.
     pub fn next(&mut self, task: &CompiledTask, sim: &Sim) -> Command {
+        let c = self.next_command(task, sim);
+        if matches!(c, Command::Act(_))
+            && self.pour_log.is_some()
+            && let Some(entry) = self.pour_entry(task, sim)
+            && let Some(log) = self.pour_log.as_mut()
+        {
+            log.push(entry);
+        }
+        c
+    }
+
+    /// The poured object's body position and quaternion and the target's position now.
+    fn pour_entry(&self, task: &CompiledTask, sim: &Sim) -> Option<([f64; 3], [f64; 4], [f64; 3])> {
+        let a = cerebra_env::body_of(sim, self.skill.object())?;
+        let t = self.skill.target()?;
+        let pb = match task.scene.object(t) {
+            Some(_) => sim.xpos(cerebra_env::body_of(sim, t)?)?,
+            None => sim.site_xpos(sim.model().id(ObjKind::Site, t)?)?,
+        };
+        Some((sim.xpos(a)?, sim.xquat(a)?, pb))
+    }
+
+    fn next_command(&mut self, task: &CompiledTask, sim: &Sim) -> Command {
         loop {
             if self.steps >= self.settings.max_steps {
                 return Command::Failed(Failure::TimedOut);
@@ -1853,26 +1884,252 @@ impl SkillRunner {
         Ok(None)
     }
 
+    /// Push and pull: slide the object over the table into the target region without
+    /// grasping it. The closed hand, fingers across the direction of travel, comes down behind
+    /// the object (on the side away from the region's centre) at a third of its height and
+    /// moves towards the centre in 3 cm waypoints until the object's origin would be at the
+    /// region's centre; then it backs off and rises. Where the hand cannot go down behind the
+    /// object (something stands there) and the object is flat (a plate), the fingertips press
+    /// down on it inside its trailing edge and drag it by friction. Up to three tries. Done when `On(object,
+    /// region)` holds (the skill's symbolic effect). Pull is the same slide (the hand is then
+    /// on the far side of the object and moves towards the robot).
     fn slide(
         &mut self,
-        _task: &CompiledTask,
-        _sim: &Sim,
-        _stage: Stage,
+        task: &CompiledTask,
+        sim: &Sim,
+        stage: Stage,
     ) -> Result<Option<Command>, Failure> {
-        Err(Failure::Unsupported(
-            "push and pull are not scripted yet".into(),
-        ))
+        let name = self.skill.object().to_string();
+        let target = self.skill.target().unwrap_or_default().to_string();
+        let o = self.object(task, &name)?;
+        let body = cerebra_env::body_of(sim, &name)
+            .ok_or(Failure::Unsupported(format!("'{name}' has no body")))?;
+        let site = sim
+            .model()
+            .id(ObjKind::Site, &target)
+            .ok_or(Failure::Unsupported(format!("'{target}' is not a region")))?;
+        let c = sim.site_xpos(site).unwrap_or_default();
+        let origin = sim.xpos(body).unwrap_or_default();
+        match stage {
+            Stage::Start => {
+                if let Ok(Some(done)) = self.verify(task, sim) {
+                    return Ok(Some(done));
+                }
+                let ob = world_bounds(sim, &collision_geoms(sim, o));
+                let dir = unit([c[0] - origin[0], c[1] - origin[1], 0.0]);
+                // How far the object's footprint reaches along the travel, behind its origin.
+                let half = ob.half();
+                let behind = (dir[0] * half[0]).abs() + (dir[1] * half[1]).abs();
+                let back = crate::math::dot(sub(origin, ob.center()), dir);
+                let z = ob.min[2] + (ob.max[2] - ob.min[2]) / 3.0 + 0.0125;
+                let z = z.max(ob.min[2] + 0.02);
+                // Fingers closed across the travel; the fingertips lead.
+                let rot =
+                    down(self.yaw_near_current(sim, yaw_of(dir) + std::f64::consts::FRAC_PI_2));
+                let contact = add(
+                    [origin[0], origin[1], z],
+                    scale(dir, -(behind + back.max(0.0) + 0.015)),
+                );
+                let mut start = add(contact, scale(dir, -0.05));
+                let mut pressing = false;
+                // Something stands behind the object (a cabinet behind a plate): a flat object
+                // is dragged instead, the closed fingertips pressing down on it from 2.5 cm in
+                // from its trailing edge (further in where the hand still hits something).
+                let others = obstacle_geoms(task, sim, &[name.as_str()]);
+                let floor = hand_floor(sim, &others, start, &rot);
+                let flat = ob.max[2] - ob.min[2] < 0.05;
+                if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() {
+                    eprintln!(
+                        "{}: behind the object the hand can go down to {floor:.3} (wants {z:.3}); flat {flat}",
+                        self.skill
+                    );
+                    for &g in &others {
+                        let b = world_bounds(sim, &[g]);
+                        if b.covers_xy(start[0], start[1], 0.11) && b.max[2] > z {
+                            eprintln!(
+                                "  behind: {:?} {:?}..{:?}",
+                                sim.model().name(ObjKind::Geom, g),
+                                b.min.map(|x| (x * 1000.0).round() / 1000.0),
+                                b.max.map(|x| (x * 1000.0).round() / 1000.0)
+                            );
+                        }
+                    }
+                    eprintln!("  object {ob:?} dir {dir:?}");
+                }
+                if floor > z + 0.005 && flat {
+                    // The first point, 2.5 to 8 cm in, where the hand clears what is behind;
+                    // aimed 4 mm under the object's bottom, so that the hand presses on it.
+                    let zi = ob.min[2] + 0.0125 - 0.004;
+                    let inner = (0..=11)
+                        .map(|k| {
+                            add(
+                                [origin[0], origin[1], zi],
+                                scale(dir, -(behind + back.max(0.0) - 0.025 - 0.005 * k as f64)),
+                            )
+                        })
+                        .find(|q| hand_floor(sim, &others, *q, &rot) < zi + 0.03)
+                        .unwrap_or_else(|| {
+                            add([origin[0], origin[1], zi], scale(dir, -(behind - 0.08)))
+                        });
+                    start = inner;
+                    pressing = true;
+                }
+                self.work_rot = Some(rot);
+                let (p, prot) = self.gripper.pose(sim);
+                self.mv([p[0], p[1], p[2] + 0.04], prot, CLOSE, 0.01, 0.6);
+                self.hold(CLOSE, 6);
+                self.travel(
+                    sim,
+                    task,
+                    [start[0], start[1], z + 0.12],
+                    rot,
+                    CLOSE,
+                    0.0,
+                    &[],
+                );
+                self.mv(start, rot, CLOSE, 0.005, self.settings.contact_speed);
+                let dist = norm(sub([c[0], c[1], 0.0], [origin[0], origin[1], 0.0]));
+                // Aim the origin at the region's centre (the footprint may be small: LIBERO's
+                // are 8 cm squares); from behind, the hand first closes the 5 cm gap.
+                let travel = dist + if pressing { 0.0 } else { 0.05 };
+                let n = (travel / 0.03).ceil().max(1.0) as usize;
+                for k in 1..=n {
+                    let w = add(start, scale(dir, travel * k as f64 / n as f64));
+                    self.mv_within(w, rot, CLOSE, 0.006, self.settings.contact_speed, 30);
+                }
+                self.then(Stage::Pulled);
+            }
+            Stage::Pulled => {
+                let (p, rot) = self.gripper.pose(sim);
+                let dir = unit([c[0] - origin[0], c[1] - origin[1], 0.0]);
+                let back = sub(p, scale(dir, 0.04));
+                self.mv(back, rot, CLOSE, 0.01, self.settings.contact_speed);
+                self.mv(add(back, [0.0, 0.0, 0.10]), rot, CLOSE, 0.02, 0.6);
+                self.then(Stage::Verify);
+            }
+            _ => {
+                if let Ok(Some(done)) = self.verify(task, sim) {
+                    return Ok(Some(done));
+                }
+                return self.retry(3);
+            }
+        }
+        Ok(None)
     }
 
+    /// Pour: with the object in the hand, bring its body origin 12 cm above the target's top
+    /// (in the xy of the target's origin, 4 cm short of it towards the robot), then tilt it
+    /// about the horizontal axis across the robot's reach by 1.4 rad within 20 control steps
+    /// (after 12 still ones), hold the tilt 24 steps and turn back. Succeeds when RoboCerebra's pour predicate holds over the steps of the tilt:
+    /// within one 40-step log the object's body quaternion changed by more than 0.2 (raw
+    /// 2-norm; the coffee-table class's threshold, the kitchen and study classes use 0.1) and
+    /// the bodies came within 0.3 m.
     fn pour(
         &mut self,
-        _task: &CompiledTask,
-        _sim: &Sim,
-        _stage: Stage,
+        task: &CompiledTask,
+        sim: &Sim,
+        stage: Stage,
     ) -> Result<Option<Command>, Failure> {
-        Err(Failure::Unsupported("pour is not scripted yet".into()))
+        let name = self.skill.object().to_string();
+        let target = self.skill.target().unwrap_or_default().to_string();
+        match stage {
+            Stage::Start => {
+                if !self.holding(task, sim, &name) {
+                    return Err(Failure::NotHolding);
+                }
+                let (xy, top) = if task.scene.object(&target).is_some() {
+                    self.place_target(task, sim, &target)?
+                } else {
+                    let site = sim
+                        .model()
+                        .id(ObjKind::Site, &target)
+                        .ok_or(Failure::Unsupported(format!("'{target}' is not a region")))?;
+                    let c = sim.site_xpos(site).unwrap_or_default();
+                    ([c[0], c[1]], c[2])
+                };
+                let o = self.object(task, &name)?;
+                let og = collision_geoms(sim, o);
+                let body = cerebra_env::body_of(sim, &name).ok_or(Failure::NotHolding)?;
+                let origin = sim.xpos(body).unwrap_or_default();
+                let (p, rot) = self.gripper.pose(sim);
+                let base = robot_base(sim);
+                let towards = unit([base[0] - xy[0], base[1] - xy[1], 0.0]);
+                let aim = add([xy[0], xy[1], 0.0], scale(towards, 0.04));
+                let ob = world_bounds(sim, &og);
+                // Origin 12 cm above the top, and the object's bottom at least 6 cm above it.
+                let lift = (top + 0.12 - origin[2]).max(top + 0.06 - ob.min[2]);
+                let at = [
+                    aim[0] + p[0] - origin[0],
+                    aim[1] + p[1] - origin[1],
+                    p[2] + lift,
+                ];
+                self.travel(
+                    sim,
+                    task,
+                    at,
+                    rot,
+                    CLOSE,
+                    p[2] - ob.min[2],
+                    &[name.as_str()],
+                );
+                self.mv(at, rot, CLOSE, 0.008, self.settings.contact_speed);
+                self.hold(CLOSE, 4);
+                self.then(Stage::Grabbed);
+            }
+            Stage::Grabbed => {
+                let (p, rot) = self.gripper.pose(sim);
+                // Tilt so that the object's bottom swings away from the robot and its top (the
+                // opening, held in the hand) leans over the target.
+                let base = robot_base(sim);
+                let away = unit([p[0] - base[0], p[1] - base[1], 0.0]);
+                let axis = unit(crate::math::cross([0.0, 0.0, 1.0], away));
+                let total = 1.4;
+                // The monitor's window is 40 steps: still before, tilted after.
+                self.pour_log = Some(Vec::new());
+                self.hold(CLOSE, 12);
+                for k in 1..=5 {
+                    let r = mat_mul(&crate::math::rot_axis(axis, total * k as f64 / 5.0), &rot);
+                    self.mv_within(p, r, CLOSE, 0.02, 0.5, 4);
+                }
+                self.hold(CLOSE, 24);
+                self.then(Stage::Pulled);
+                self.mv_within(p, rot, CLOSE, 0.02, 0.5, 30);
+                self.then(Stage::Verify);
+            }
+            Stage::Pulled => {
+                let log = self.pour_log.take().unwrap_or_default();
+                let mut m = cerebra_env::monitors::Monitors::default();
+                let poured = log
+                    .iter()
+                    .any(|(pa, qa, pb)| m.pour(&name, &target, *pa, *qa, *pb, POUR_TURN));
+                // Keep the verdict for the check after the object is upright again.
+                self.pour_log = poured.then(Vec::new);
+                if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() {
+                    eprintln!(
+                        "pour {name} -> {target}: {} steps logged, poured {poured}",
+                        log.len()
+                    );
+                }
+            }
+            _ => {
+                let poured = self.pour_log.take().is_some();
+                if !self.holding(task, sim, &name) {
+                    return Err(Failure::Slipped);
+                }
+                return if poured {
+                    Ok(Some(Command::Done))
+                } else {
+                    Err(Failure::Missed)
+                };
+            }
+        }
+        Ok(None)
     }
 }
+
+/// The pour turn the scripted pour must exceed: the strictest of the fork's thresholds (the
+/// coffee-table class's 0.2; kitchen and study use 0.1).
+const POUR_TURN: f64 = cerebra_env::monitors::POUR_QUAT_THRESHOLD_COFFEE;
 
 /// Grasps straddling the rim of a round, wide object (a bowl, a mug): eight points round the
 /// rim at its top, the one facing the robot first, fingers closing radially across the wall.
