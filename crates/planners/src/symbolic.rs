@@ -365,20 +365,33 @@ impl Planner for SymbolicPlanner {
 
 /// The plan the symbolic planner derives for a BDDL scene's `:goal` under full observability
 /// (the true state, nothing hidden): the GT plan of a LIBERO task, which has no step list.
-/// Goals that close a part come last: a goal that puts something into a drawer left open
-/// would otherwise close it first and open it again.
+/// A goal that closes a part another goal names comes after it: a goal that puts something
+/// into a drawer left open would otherwise close the drawer first and open it again.
 ///
 /// # Errors
 /// A message naming the scene problem or the goal that no action could advance.
 pub fn full_plan(scene: &cerebra_world::Scene) -> Result<Vec<Skill>, String> {
     let info = SceneInfo::new(scene);
     let mut state = WorldState::from_scene(scene, &info).map_err(|e| e.to_string())?;
-    let mut goals: Vec<Predicate> = scene
+    let goals: Vec<Predicate> = scene
         .goal
         .iter()
         .map(|a| Predicate::from_words(&a.words).map_err(|e| e.to_string()))
         .collect::<Result<_, _>>()?;
-    goals.sort_by_key(|g| matches!(g, Predicate::Close(_)));
+    // A part to be closed that another goal names (the drawer a bowl goes into) is closed
+    // after that goal; other goals keep their order.
+    let named_elsewhere = |p: &str, goals: &[Predicate]| {
+        goals
+            .iter()
+            .any(|g| !matches!(g, Predicate::Close(_)) && g.args().contains(&p))
+    };
+    let late: Vec<bool> = goals
+        .iter()
+        .map(|g| matches!(g, Predicate::Close(p) if named_elsewhere(p, &goals)))
+        .collect();
+    let mut order: Vec<usize> = (0..goals.len()).collect();
+    order.sort_by_key(|&i| late[i]);
+    let goals: Vec<Predicate> = order.into_iter().map(|i| goals[i].clone()).collect();
     let explored = BTreeSet::new();
     let mut reached = BTreeSet::new();
     let mut plan = Vec::new();
