@@ -186,6 +186,33 @@ pub struct SkillRunner {
     handle: Option<Aabb>,
     /// The object to pick was seen at rest (or waited for) before the grasps were planned.
     settled: bool,
+    /// Where the hand withdraws to, horizontally, after letting go inside an enclosed region.
+    withdraw: Option<[f64; 3]>,
+    /// Grasping the object again, to fit it into this enclosure.
+    regrasp: Option<Enclosure>,
+    /// The object was grasped again once already.
+    regrasped: bool,
+    /// Pour: the poured object's body position and quaternion and the target's position at
+    /// every control step of the tilt, as the goal monitor logs them.
+    pour_log: Option<Vec<PourEntry>>,
+}
+
+/// One pour-monitor entry: the poured object's body position and quaternion, the target's
+/// position.
+type PourEntry = ([f64; 3], [f64; 4], [f64; 3]);
+
+/// A region under a fixed roof (a microwave's cavity, a shelf's compartment): entered sideways.
+#[derive(Debug, Clone)]
+struct Enclosure {
+    centre: [f64; 3],
+    /// Half extents along the world axes.
+    ext: [f64; 3],
+    floor: f64,
+    ceiling: f64,
+    /// The roof's and walls' geoms (the region's body's, less those under the floor).
+    roof: Vec<usize>,
+    /// Outward horizontal normal of the open side.
+    out: [f64; 3],
 }
 
 /// LIBERO's `(open, close)` or `(on, off)` joint tests of a category, from the assets class table.
@@ -265,6 +292,10 @@ impl SkillRunner {
             work_rot: None,
             handle: None,
             settled: false,
+            withdraw: None,
+            regrasp: None,
+            regrasped: false,
+            pour_log: None,
         })
     }
 
@@ -280,6 +311,29 @@ impl SkillRunner {
 
     /// The next command.
     pub fn next(&mut self, task: &CompiledTask, sim: &Sim) -> Command {
+        let c = self.next_command(task, sim);
+        if matches!(c, Command::Act(_))
+            && self.pour_log.is_some()
+            && let Some(entry) = self.pour_entry(task, sim)
+            && let Some(log) = self.pour_log.as_mut()
+        {
+            log.push(entry);
+        }
+        c
+    }
+
+    /// The poured object's body position and quaternion and the target's position now.
+    fn pour_entry(&self, task: &CompiledTask, sim: &Sim) -> Option<([f64; 3], [f64; 4], [f64; 3])> {
+        let a = cerebra_env::body_of(sim, self.skill.object())?;
+        let t = self.skill.target()?;
+        let pb = match task.scene.object(t) {
+            Some(_) => sim.xpos(cerebra_env::body_of(sim, t)?)?,
+            None => sim.site_xpos(sim.model().id(ObjKind::Site, t)?)?,
+        };
+        Some((sim.xpos(a)?, sim.xquat(a)?, pb))
+    }
+
+    fn next_command(&mut self, task: &CompiledTask, sim: &Sim) -> Command {
         loop {
             if self.steps >= self.settings.max_steps {
                 return Command::Failed(Failure::TimedOut);
@@ -303,6 +357,14 @@ impl SkillRunner {
                     // Blocked: no progress for 15 steps once the rotation is done.
                     let stalled = self.op_steps > best.1 + 15 && er < 0.1;
                     if (ep < *tol && er < 0.06) || self.op_steps >= *budget || stalled {
+                        if std::env::var_os("CEREBRA_SKILL_TRACE").is_some() {
+                            eprintln!(
+                                "  move to {:?}: {} steps, error {ep:.3} m {er:.3} rad{}",
+                                target.pos.map(|x| (x * 1000.0).round() / 1000.0),
+                                self.op_steps,
+                                if stalled { ", stalled" } else { "" }
+                            );
+                        }
                         self.ops.pop_front();
                         self.op_steps = 0;
                         continue;
@@ -824,6 +886,30 @@ impl SkillRunner {
                 }
                 if self.attempt == 0 {
                     self.grasps = self.grasp_candidates(task, sim, &name)?;
+                    if let Some(e) = &self.regrasp {
+                        // Grasping again to go into an enclosure: the grasps it fits with
+                        // first, from the object's box as each would hold it.
+                        let og = collision_geoms(sim, o);
+                        let origin = sim.xpos(body).unwrap_or_default();
+                        let others = self.other_boxes(task, sim, &name);
+                        let fits = |g: &Grasp| {
+                            let r = self.grasp_rot(sim, g);
+                            let local = crate::geometry::frame_bounds(sim, &og, g.point, &r);
+                            let o = crate::math::mat_t_vec(&r, sub(origin, g.point));
+                            insert_pose(sim, e, &local, o, &r, &others).is_some()
+                        };
+                        let mut ranked: Vec<(bool, Grasp)> =
+                            self.grasps.iter().map(|g| (!fits(g), *g)).collect();
+                        ranked.sort_by_key(|(k, _)| *k);
+                        if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() {
+                            eprintln!(
+                                "regrasp {name}: {} of {} grasps fit",
+                                ranked.iter().filter(|(k, _)| !k).count(),
+                                ranked.len()
+                            );
+                        }
+                        self.grasps = ranked.into_iter().map(|(_, g)| g).collect();
+                    }
                 }
                 if self.attempt >= (self.settings.grasp_attempts + 1).min(self.grasps.len().max(1))
                 {
@@ -1057,10 +1143,36 @@ impl SkillRunner {
     ) -> Result<Option<Command>, Failure> {
         let name = self.skill.object().to_string();
         let target = self.skill.target().unwrap_or_default().to_string();
+        if let Some(e) = self.regrasp.clone() {
+            // Grasping it again (a pick's stages), then in it goes.
+            return match self.pick(task, sim, stage, 0.15)? {
+                Some(Command::Done) => {
+                    self.regrasp = None;
+                    if self.insert(task, sim, &name, &e)? {
+                        Ok(None)
+                    } else {
+                        Err(Failure::Missed)
+                    }
+                }
+                other => Ok(other),
+            };
+        }
         match stage {
             Stage::Start => {
                 if !self.holding(task, sim, &name) {
                     return Err(Failure::NotHolding);
+                }
+                if self.skill.action == ActionType::PlaceIn
+                    && let Some(e) = enclosure(task, sim, &target)
+                {
+                    if self.insert(task, sim, &name, &e)? {
+                        return Ok(None);
+                    }
+                    if !self.regrasped {
+                        self.regrasped = true;
+                        self.set_down(task, sim, &name, e);
+                        return Ok(None);
+                    }
                 }
                 let o = self.object(task, &name)?;
                 let ob = world_bounds(sim, &collision_geoms(sim, o));
@@ -1171,6 +1283,12 @@ impl SkillRunner {
             }
             Stage::Released => {
                 let (p, rot) = self.gripper.pose(sim);
+                if let Some(w) = self.withdraw.take() {
+                    self.mv(w, rot, OPEN, 0.01, self.settings.contact_speed);
+                    self.mv(add(w, [0.0, 0.0, 0.08]), rot, OPEN, 0.02, 0.6);
+                    self.then(Stage::Verify);
+                    return Ok(None);
+                }
                 self.mv([p[0], p[1], p[2] + 0.10], rot, OPEN, 0.02, 0.6);
                 self.hold(OPEN, 4);
                 self.then(Stage::Verify);
@@ -1178,6 +1296,112 @@ impl SkillRunner {
             _ => return self.verify(task, sim),
         }
         Ok(None)
+    }
+
+    /// Places the held object into an enclosed region sideways: in front of its open side,
+    /// at the height that sets the object just above the floor, the hand as held when it fits
+    /// under the roof (or stays outside), otherwise turned to point horizontally into the
+    /// opening (the object then lies on its side); in along the opening's normal, let go,
+    /// and out the same way.
+    fn insert(
+        &mut self,
+        task: &CompiledTask,
+        sim: &Sim,
+        name: &str,
+        e: &Enclosure,
+    ) -> Result<bool, Failure> {
+        let o = self.object(task, name)?;
+        let og = collision_geoms(sim, o);
+        let (p, r0) = self.gripper.pose(sim);
+        let body = cerebra_env::body_of(sim, name).ok_or(Failure::NotHolding)?;
+        let origin = crate::math::mat_t_vec(&r0, sub(sim.xpos(body).unwrap_or_default(), p));
+        let local = crate::geometry::frame_bounds(sim, &og, p, &r0);
+        let others = self.other_boxes(task, sim, name);
+        let Some((rot, at, deep)) = insert_pose(sim, e, &local, origin, &r0, &others) else {
+            if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() {
+                eprintln!("insert {name}: no pose fits {e:?}, object in the hand {local:?}");
+            }
+            return Ok(false);
+        };
+        let n = scale(e.out, -1.0);
+        // Back out along the normal until the object's deepest point clears the opening.
+        let front = crate::math::dot(e.centre, n)
+            - (0..3).map(|i| (e.out[i] * e.ext[i]).abs()).sum::<f64>();
+        let shift = (crate::math::dot(at, n) + deep - front + 0.04).max(0.04);
+        let stage = add(at, scale(e.out, shift));
+        if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() {
+            eprintln!(
+                "insert {name}: {e:?} at {at:?} stage {stage:?} turned {} local {local:?}",
+                rot != r0
+            );
+        }
+        let skip = [name];
+        if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() {
+            for other in task.scene.movables().filter(|m| m.name != name) {
+                eprintln!(
+                    "  other {}: {:?}",
+                    other.name,
+                    world_bounds(sim, &collision_geoms(sim, other))
+                );
+            }
+        }
+        let hang = p[2] - world_bounds(sim, &og).min[2];
+        self.travel(sim, task, stage, r0, CLOSE, hang, &skip);
+        let high = [stage[0], stage[1], stage[2].max(e.ceiling + 0.05)];
+        // Turn in steps of at most 0.3 rad so that the arm follows.
+        let w = crate::math::axis_angle(&mat_mul(&rot, &crate::math::transpose(&r0)));
+        let k = (norm(w) / 0.3).ceil().max(1.0) as usize;
+        for i in 1..=k {
+            let r = mat_mul(
+                &crate::math::axis_angle_to_mat(scale(w, i as f64 / k as f64)),
+                &r0,
+            );
+            self.mv_within(high, r, CLOSE, 0.01, 0.6, 40);
+        }
+        self.mv(high, rot, CLOSE, 0.01, 0.6);
+        self.mv(stage, rot, CLOSE, 0.006, self.settings.contact_speed);
+        self.mv_within(at, rot, CLOSE, 0.006, self.settings.contact_speed, 150);
+        self.hold(CLOSE, 3);
+        self.hold(OPEN, 8);
+        self.withdraw = Some(add(at, scale(e.out, shift + 0.02)));
+        self.then(Stage::Released);
+        Ok(true)
+    }
+
+    /// Bounding boxes of the movable objects other than `name`.
+    fn other_boxes(&self, task: &CompiledTask, sim: &Sim, name: &str) -> Vec<Aabb> {
+        task.scene
+            .movables()
+            .filter(|m| m.name != name)
+            .map(|m| world_bounds(sim, &collision_geoms(sim, m)))
+            .filter(|b| !b.is_empty())
+            .collect()
+    }
+
+    /// Sets the held object down upright where it is (on whatever is under it) and lets go,
+    /// to grasp it again in a way that fits `e`.
+    fn set_down(&mut self, task: &CompiledTask, sim: &Sim, name: &str, e: Enclosure) {
+        let (p, rot) = self.gripper.pose(sim);
+        let Some(o) = task.scene.object(name) else {
+            return;
+        };
+        let ob = world_bounds(sim, &collision_geoms(sim, o));
+        let others = obstacle_geoms(task, sim, &[name]);
+        let c = ob.center();
+        let surface = surface_at(sim, &others, c[0], c[1], 0.0).unwrap_or(ob.min[2] - 0.15);
+        let down = [p[0], p[1], p[2] - (ob.min[2] - surface) + 0.008];
+        if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() {
+            eprintln!("insert {name}: setting it down at {down:?} to grasp it again");
+        }
+        self.mv(down, rot, CLOSE, 0.006, self.settings.contact_speed);
+        self.hold(CLOSE, 3);
+        self.hold(OPEN, 8);
+        self.mv(add(down, [0.0, 0.0, 0.08]), rot, OPEN, 0.02, 0.6);
+        self.regrasp = Some(e);
+        self.attempt = 0;
+        self.settled = false;
+        self.grasps.clear();
+        self.then(Stage::Start);
     }
 
     fn verify(&self, task: &CompiledTask, sim: &Sim) -> Result<Option<Command>, Failure> {
@@ -1660,26 +1884,252 @@ impl SkillRunner {
         Ok(None)
     }
 
+    /// Push and pull: slide the object over the table into the target region without
+    /// grasping it. The closed hand, fingers across the direction of travel, comes down behind
+    /// the object (on the side away from the region's centre) at a third of its height and
+    /// moves towards the centre in 3 cm waypoints until the object's origin would be at the
+    /// region's centre; then it backs off and rises. Where the hand cannot go down behind the
+    /// object (something stands there) and the object is flat (a plate), the fingertips press
+    /// down on it inside its trailing edge and drag it by friction. Up to three tries. Done when `On(object,
+    /// region)` holds (the skill's symbolic effect). Pull is the same slide (the hand is then
+    /// on the far side of the object and moves towards the robot).
     fn slide(
         &mut self,
-        _task: &CompiledTask,
-        _sim: &Sim,
-        _stage: Stage,
+        task: &CompiledTask,
+        sim: &Sim,
+        stage: Stage,
     ) -> Result<Option<Command>, Failure> {
-        Err(Failure::Unsupported(
-            "push and pull are not scripted yet".into(),
-        ))
+        let name = self.skill.object().to_string();
+        let target = self.skill.target().unwrap_or_default().to_string();
+        let o = self.object(task, &name)?;
+        let body = cerebra_env::body_of(sim, &name)
+            .ok_or(Failure::Unsupported(format!("'{name}' has no body")))?;
+        let site = sim
+            .model()
+            .id(ObjKind::Site, &target)
+            .ok_or(Failure::Unsupported(format!("'{target}' is not a region")))?;
+        let c = sim.site_xpos(site).unwrap_or_default();
+        let origin = sim.xpos(body).unwrap_or_default();
+        match stage {
+            Stage::Start => {
+                if let Ok(Some(done)) = self.verify(task, sim) {
+                    return Ok(Some(done));
+                }
+                let ob = world_bounds(sim, &collision_geoms(sim, o));
+                let dir = unit([c[0] - origin[0], c[1] - origin[1], 0.0]);
+                // How far the object's footprint reaches along the travel, behind its origin.
+                let half = ob.half();
+                let behind = (dir[0] * half[0]).abs() + (dir[1] * half[1]).abs();
+                let back = crate::math::dot(sub(origin, ob.center()), dir);
+                let z = ob.min[2] + (ob.max[2] - ob.min[2]) / 3.0 + 0.0125;
+                let z = z.max(ob.min[2] + 0.02);
+                // Fingers closed across the travel; the fingertips lead.
+                let rot =
+                    down(self.yaw_near_current(sim, yaw_of(dir) + std::f64::consts::FRAC_PI_2));
+                let contact = add(
+                    [origin[0], origin[1], z],
+                    scale(dir, -(behind + back.max(0.0) + 0.015)),
+                );
+                let mut start = add(contact, scale(dir, -0.05));
+                let mut pressing = false;
+                // Something stands behind the object (a cabinet behind a plate): a flat object
+                // is dragged instead, the closed fingertips pressing down on it from 2.5 cm in
+                // from its trailing edge (further in where the hand still hits something).
+                let others = obstacle_geoms(task, sim, &[name.as_str()]);
+                let floor = hand_floor(sim, &others, start, &rot);
+                let flat = ob.max[2] - ob.min[2] < 0.05;
+                if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() {
+                    eprintln!(
+                        "{}: behind the object the hand can go down to {floor:.3} (wants {z:.3}); flat {flat}",
+                        self.skill
+                    );
+                    for &g in &others {
+                        let b = world_bounds(sim, &[g]);
+                        if b.covers_xy(start[0], start[1], 0.11) && b.max[2] > z {
+                            eprintln!(
+                                "  behind: {:?} {:?}..{:?}",
+                                sim.model().name(ObjKind::Geom, g),
+                                b.min.map(|x| (x * 1000.0).round() / 1000.0),
+                                b.max.map(|x| (x * 1000.0).round() / 1000.0)
+                            );
+                        }
+                    }
+                    eprintln!("  object {ob:?} dir {dir:?}");
+                }
+                if floor > z + 0.005 && flat {
+                    // The first point, 2.5 to 8 cm in, where the hand clears what is behind;
+                    // aimed 4 mm under the object's bottom, so that the hand presses on it.
+                    let zi = ob.min[2] + 0.0125 - 0.004;
+                    let inner = (0..=11)
+                        .map(|k| {
+                            add(
+                                [origin[0], origin[1], zi],
+                                scale(dir, -(behind + back.max(0.0) - 0.025 - 0.005 * k as f64)),
+                            )
+                        })
+                        .find(|q| hand_floor(sim, &others, *q, &rot) < zi + 0.03)
+                        .unwrap_or_else(|| {
+                            add([origin[0], origin[1], zi], scale(dir, -(behind - 0.08)))
+                        });
+                    start = inner;
+                    pressing = true;
+                }
+                self.work_rot = Some(rot);
+                let (p, prot) = self.gripper.pose(sim);
+                self.mv([p[0], p[1], p[2] + 0.04], prot, CLOSE, 0.01, 0.6);
+                self.hold(CLOSE, 6);
+                self.travel(
+                    sim,
+                    task,
+                    [start[0], start[1], z + 0.12],
+                    rot,
+                    CLOSE,
+                    0.0,
+                    &[],
+                );
+                self.mv(start, rot, CLOSE, 0.005, self.settings.contact_speed);
+                let dist = norm(sub([c[0], c[1], 0.0], [origin[0], origin[1], 0.0]));
+                // Aim the origin at the region's centre (the footprint may be small: LIBERO's
+                // are 8 cm squares); from behind, the hand first closes the 5 cm gap.
+                let travel = dist + if pressing { 0.0 } else { 0.05 };
+                let n = (travel / 0.03).ceil().max(1.0) as usize;
+                for k in 1..=n {
+                    let w = add(start, scale(dir, travel * k as f64 / n as f64));
+                    self.mv_within(w, rot, CLOSE, 0.006, self.settings.contact_speed, 30);
+                }
+                self.then(Stage::Pulled);
+            }
+            Stage::Pulled => {
+                let (p, rot) = self.gripper.pose(sim);
+                let dir = unit([c[0] - origin[0], c[1] - origin[1], 0.0]);
+                let back = sub(p, scale(dir, 0.04));
+                self.mv(back, rot, CLOSE, 0.01, self.settings.contact_speed);
+                self.mv(add(back, [0.0, 0.0, 0.10]), rot, CLOSE, 0.02, 0.6);
+                self.then(Stage::Verify);
+            }
+            _ => {
+                if let Ok(Some(done)) = self.verify(task, sim) {
+                    return Ok(Some(done));
+                }
+                return self.retry(3);
+            }
+        }
+        Ok(None)
     }
 
+    /// Pour: with the object in the hand, bring its body origin 12 cm above the target's top
+    /// (in the xy of the target's origin, 4 cm short of it towards the robot), then tilt it
+    /// about the horizontal axis across the robot's reach by 1.4 rad within 20 control steps
+    /// (after 12 still ones), hold the tilt 24 steps and turn back. Succeeds when RoboCerebra's pour predicate holds over the steps of the tilt:
+    /// within one 40-step log the object's body quaternion changed by more than 0.2 (raw
+    /// 2-norm; the coffee-table class's threshold, the kitchen and study classes use 0.1) and
+    /// the bodies came within 0.3 m.
     fn pour(
         &mut self,
-        _task: &CompiledTask,
-        _sim: &Sim,
-        _stage: Stage,
+        task: &CompiledTask,
+        sim: &Sim,
+        stage: Stage,
     ) -> Result<Option<Command>, Failure> {
-        Err(Failure::Unsupported("pour is not scripted yet".into()))
+        let name = self.skill.object().to_string();
+        let target = self.skill.target().unwrap_or_default().to_string();
+        match stage {
+            Stage::Start => {
+                if !self.holding(task, sim, &name) {
+                    return Err(Failure::NotHolding);
+                }
+                let (xy, top) = if task.scene.object(&target).is_some() {
+                    self.place_target(task, sim, &target)?
+                } else {
+                    let site = sim
+                        .model()
+                        .id(ObjKind::Site, &target)
+                        .ok_or(Failure::Unsupported(format!("'{target}' is not a region")))?;
+                    let c = sim.site_xpos(site).unwrap_or_default();
+                    ([c[0], c[1]], c[2])
+                };
+                let o = self.object(task, &name)?;
+                let og = collision_geoms(sim, o);
+                let body = cerebra_env::body_of(sim, &name).ok_or(Failure::NotHolding)?;
+                let origin = sim.xpos(body).unwrap_or_default();
+                let (p, rot) = self.gripper.pose(sim);
+                let base = robot_base(sim);
+                let towards = unit([base[0] - xy[0], base[1] - xy[1], 0.0]);
+                let aim = add([xy[0], xy[1], 0.0], scale(towards, 0.04));
+                let ob = world_bounds(sim, &og);
+                // Origin 12 cm above the top, and the object's bottom at least 6 cm above it.
+                let lift = (top + 0.12 - origin[2]).max(top + 0.06 - ob.min[2]);
+                let at = [
+                    aim[0] + p[0] - origin[0],
+                    aim[1] + p[1] - origin[1],
+                    p[2] + lift,
+                ];
+                self.travel(
+                    sim,
+                    task,
+                    at,
+                    rot,
+                    CLOSE,
+                    p[2] - ob.min[2],
+                    &[name.as_str()],
+                );
+                self.mv(at, rot, CLOSE, 0.008, self.settings.contact_speed);
+                self.hold(CLOSE, 4);
+                self.then(Stage::Grabbed);
+            }
+            Stage::Grabbed => {
+                let (p, rot) = self.gripper.pose(sim);
+                // Tilt so that the object's bottom swings away from the robot and its top (the
+                // opening, held in the hand) leans over the target.
+                let base = robot_base(sim);
+                let away = unit([p[0] - base[0], p[1] - base[1], 0.0]);
+                let axis = unit(crate::math::cross([0.0, 0.0, 1.0], away));
+                let total = 1.4;
+                // The monitor's window is 40 steps: still before, tilted after.
+                self.pour_log = Some(Vec::new());
+                self.hold(CLOSE, 12);
+                for k in 1..=5 {
+                    let r = mat_mul(&crate::math::rot_axis(axis, total * k as f64 / 5.0), &rot);
+                    self.mv_within(p, r, CLOSE, 0.02, 0.5, 4);
+                }
+                self.hold(CLOSE, 24);
+                self.then(Stage::Pulled);
+                self.mv_within(p, rot, CLOSE, 0.02, 0.5, 30);
+                self.then(Stage::Verify);
+            }
+            Stage::Pulled => {
+                let log = self.pour_log.take().unwrap_or_default();
+                let mut m = cerebra_env::monitors::Monitors::default();
+                let poured = log
+                    .iter()
+                    .any(|(pa, qa, pb)| m.pour(&name, &target, *pa, *qa, *pb, POUR_TURN));
+                // Keep the verdict for the check after the object is upright again.
+                self.pour_log = poured.then(Vec::new);
+                if std::env::var_os("CEREBRA_SKILL_DEBUG").is_some() {
+                    eprintln!(
+                        "pour {name} -> {target}: {} steps logged, poured {poured}",
+                        log.len()
+                    );
+                }
+            }
+            _ => {
+                let poured = self.pour_log.take().is_some();
+                if !self.holding(task, sim, &name) {
+                    return Err(Failure::Slipped);
+                }
+                return if poured {
+                    Ok(Some(Command::Done))
+                } else {
+                    Err(Failure::Missed)
+                };
+            }
+        }
+        Ok(None)
     }
 }
+
+/// The pour turn the scripted pour must exceed: the strictest of the fork's thresholds (the
+/// coffee-table class's 0.2; kitchen and study use 0.1).
+const POUR_TURN: f64 = cerebra_env::monitors::POUR_QUAT_THRESHOLD_COFFEE;
 
 /// Grasps straddling the rim of a round, wide object (a bowl, a mug): eight points round the
 /// rim at its top, the one facing the robot first, fingers closing radially across the wall.
@@ -2011,6 +2461,219 @@ fn box_overlap(boxes: &[Aabb], pos: [f64; 3], rot: &Mat3, part: ([f64; 3], [f64;
             d.iter().copied().fold(f64::INFINITY, f64::min)
         })
         .sum()
+}
+
+/// Where the hand goes to set an object (its box `local` and origin `origin` in the hand
+/// frame, the hand now at `r0`) into enclosure `e`: `(rotation, grip point, deepest reach of
+/// the object along the inward normal from the grip)`. Tried in order: the hand as it is, then
+/// turned about world z so that its fingers close across the normal and tilted about that
+/// closing axis towards the opening by up to 90° (the object tilting with it); each set with
+/// the object's centre at, in front of or behind the region's centre. It fits when the object
+/// clears the roof, the hand and fingers keep out of the roof's box and the object's origin
+/// lands inside the region.
+fn insert_pose(
+    sim: &Sim,
+    e: &Enclosure,
+    local: &Aabb,
+    origin: [f64; 3],
+    r0: &Mat3,
+    others: &[Aabb],
+) -> Option<(Mat3, [f64; 3], f64)> {
+    let corners: Vec<[f64; 3]> = (0..8)
+        .map(|i| {
+            let pick = |bit: usize, k: usize| {
+                if i & bit == 0 {
+                    local.min[k]
+                } else {
+                    local.max[k]
+                }
+            };
+            [pick(1, 0), pick(2, 1), pick(4, 2)]
+        })
+        .collect();
+    let n = scale(e.out, -1.0);
+    let roof: Vec<Aabb> = e.roof.iter().map(|&g| world_bounds(sim, &[g])).collect();
+    let inside = |q: [f64; 3]| (0..2).all(|i| (q[i] - e.centre[i]).abs() < e.ext[i] - 0.01);
+    let side = unit(crate::math::cross([0.0, 0.0, 1.0], e.out));
+    // The forearm trails the hand out of the opening: nothing may stand in that corridor
+    // (35 cm long, 10 cm wide) at the hand's height.
+    let corridor_clear = |at: [f64; 3]| {
+        others.iter().all(|b| {
+            if b.max[2] < at[2] - 0.06 || b.min[2] > at[2] + 0.06 {
+                return true;
+            }
+            (0..=14).all(|k| {
+                let q = add(at, scale(e.out, 0.05 + 0.3 * k as f64 / 14.0));
+                !b.covers_xy(q[0], q[1], 0.05)
+            })
+        })
+    };
+    let pose_for = |r: &Mat3, depth: f64, lateral: f64| {
+        let world: Vec<[f64; 3]> = corners
+            .iter()
+            .map(|c| crate::math::mat_vec(r, *c))
+            .collect();
+        let lo = world.iter().map(|w| w[2]).fold(f64::INFINITY, f64::min);
+        let hi = world.iter().map(|w| w[2]).fold(f64::NEG_INFINITY, f64::max);
+        let mid = crate::math::mat_vec(r, local.center());
+        let deep = world
+            .iter()
+            .map(|w| crate::math::dot(*w, n))
+            .fold(f64::NEG_INFINITY, f64::max);
+        let c = add(add(e.centre, scale(n, depth)), scale(side, lateral));
+        let at = [c[0] - mid[0], c[1] - mid[1], e.floor + 0.012 - lo];
+        let f1 = at[2] + hi < e.ceiling - 0.004;
+        let ov = box_overlap(&roof, at, r, HAND_BOX) + box_overlap(&roof, at, r, FINGER_BOX);
+        let f3 = inside(add(at, crate::math::mat_vec(r, origin)));
+        if std::env::var_os("CEREBRA_SKILL_TRACE").is_some() {
+            eprintln!(
+                "  pose z {:.3} depth {depth:.3}: height {:.3} of {:.3}, overlap {ov:.4}, origin inside {f3}",
+                column(r, 2)[2],
+                hi - lo,
+                e.ceiling - e.floor
+            );
+        }
+        let fits = f1 && ov == 0.0 && f3 && corridor_clear(at);
+        (at, deep, fits, e.ceiling - e.floor - (hi - lo))
+    };
+    // The closing axis nearer the hand's now first: the smaller turn.
+    let mut x1 = unit(crate::math::cross([0.0, 0.0, 1.0], n));
+    if crate::math::dot(x1, column(r0, 0)) < 0.0 {
+        x1 = scale(x1, -1.0);
+    }
+    let mut cands: Vec<Mat3> = vec![*r0];
+    for sign in [1.0, -1.0] {
+        let x = scale(x1, sign);
+        let down_rot =
+            crate::math::from_columns(x, crate::math::cross([0.0, 0.0, -1.0], x), [0.0, 0.0, -1.0]);
+        for k in 0..=6 {
+            let a = k as f64 * std::f64::consts::FRAC_PI_2 / 6.0;
+            for s in [1.0, -1.0] {
+                let r = mat_mul(&crate::math::rot_axis(x, s * a), &down_rot);
+                if crate::math::dot(column(&r, 2), n) >= -1e-9 {
+                    cands.push(r);
+                }
+            }
+        }
+    }
+    let reach = (0..3).map(|i| (e.out[i] * e.ext[i]).abs()).sum::<f64>();
+    // The first that leaves 2 cm under the roof, else the one that leaves most.
+    let mut best: Option<(Mat3, [f64; 3], f64, f64)> = None;
+    let width = (0..3).map(|i| (side[i] * e.ext[i]).abs()).sum::<f64>();
+    let laterals = [0.0, 0.3, -0.3, 0.6, -0.6].map(|f| f * width);
+    for (r, depth, lateral) in laterals.iter().flat_map(|&l| {
+        cands
+            .iter()
+            .flat_map(move |r| [-0.3, 0.0, -0.6, 0.3, -0.8, -1.0].map(|d| (*r, d, l)))
+    }) {
+        {
+            let (at, deep, fits, room) = pose_for(&r, depth * reach, lateral);
+            if !fits {
+                continue;
+            }
+            if room >= 0.02 {
+                return Some((r, at, deep));
+            }
+            if best.is_none_or(|b| room > b.3) {
+                best = Some((r, at, deep, room));
+            }
+        }
+    }
+    best.map(|(r, at, deep, _)| (r, at, deep))
+}
+
+/// The enclosure of region `target` when a fixed roof of its own body covers it: the floor
+/// and roof over its centre, and the open side facing the robot most.
+fn enclosure(task: &CompiledTask, sim: &Sim, target: &str) -> Option<Enclosure> {
+    let m = sim.model();
+    let site = m.id(ObjKind::Site, target)?;
+    let body = m.site_body(site)?;
+    let owner = task
+        .scene
+        .objects
+        .iter()
+        .find(|o| o.sites.iter().any(|s| s.name == target))?;
+    let geoms: Vec<usize> = collision_geoms(sim, owner)
+        .into_iter()
+        .filter(|&g| m.geom_body(g) == Some(body))
+        .collect();
+    let c = sim.site_xpos(site)?;
+    let h = m.site_size(site)?;
+    let r = sim.site_xmat(site)?;
+    let ext: [f64; 3] =
+        std::array::from_fn(|row| (0..3).map(|i| (r[3 * row + i] * h[i]).abs()).sum::<f64>());
+    let mut floor = f64::NEG_INFINITY;
+    let mut ceiling = f64::INFINITY;
+    let mut roof = Vec::new();
+    for &g in &geoms {
+        let b = world_bounds(sim, &[g]);
+        if b.is_empty() || !b.covers_xy(c[0], c[1], 0.0) {
+            continue;
+        }
+        if b.max[2] <= c[2] + 0.02 {
+            floor = floor.max(b.max[2]);
+        } else if b.min[2] >= c[2] - 0.02 {
+            // A roof spans the region's footprint (a basket's handle arching over does not).
+            let spans = (0..2)
+                .all(|i| b.max[i].min(c[i] + ext[i]) - b.min[i].max(c[i] - ext[i]) > 1.2 * ext[i]);
+            if spans {
+                ceiling = ceiling.min(b.min[2]);
+                roof.push(g);
+            }
+        }
+    }
+    if !ceiling.is_finite() || ceiling - c[2] > 0.35 {
+        return None;
+    }
+    if !floor.is_finite() {
+        floor = c[2] - ext[2];
+    }
+    // The hand keeps out of the walls round the opening too.
+    for &g in &geoms {
+        let b = world_bounds(sim, &[g]);
+        if std::env::var_os("CEREBRA_SKILL_DEBUG_GEOMS").is_some() {
+            eprintln!(
+                "  enclosure geom {:?} {:?}..{:?}",
+                m.name(ObjKind::Geom, g),
+                b.min.map(|x| (x * 1000.0).round() / 1000.0),
+                b.max.map(|x| (x * 1000.0).round() / 1000.0)
+            );
+        }
+        if !b.is_empty() && b.max[2] > floor + 0.002 && !roof.contains(&g) {
+            roof.push(g);
+        }
+    }
+    let mid = 0.5 * (floor + ceiling);
+    let base = robot_base(sim);
+    let to_robot = unit([base[0] - c[0], base[1] - c[1], 0.0]);
+    let boxes: Vec<Aabb> = geoms.iter().map(|&g| world_bounds(sim, &[g])).collect();
+    let blocked = |u: [f64; 3]| {
+        let reach = (0..3).map(|i| (u[i] * ext[i]).abs()).sum::<f64>();
+        (0..=8).any(|k| {
+            let t = 0.5 * reach + (0.5 * reach + 0.06) * k as f64 / 8.0;
+            let q = [c[0] + u[0] * t, c[1] + u[1] * t, mid];
+            boxes
+                .iter()
+                .any(|b| (0..3).all(|i| q[i] > b.min[i] && q[i] < b.max[i]))
+        })
+    };
+    let out = [
+        [1.0, 0.0, 0.0],
+        [-1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.0, -1.0, 0.0],
+    ]
+    .into_iter()
+    .filter(|u| !blocked(*u))
+    .max_by(|a, b| crate::math::dot(*a, to_robot).total_cmp(&crate::math::dot(*b, to_robot)))?;
+    Some(Enclosure {
+        centre: c,
+        ext,
+        floor,
+        ceiling,
+        roof,
+        out,
+    })
 }
 
 /// The robot base position (`robot0_base`).
