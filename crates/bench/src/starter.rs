@@ -9,15 +9,24 @@ use cerebra_world::{
     Step, StepGoal, StepMode, TASK_SCHEMA, Task, TaskError, TaskSpec, TaskType, Trigger, Who,
 };
 
-struct SceneDef {
-    problem: &'static str,
-    workspace: &'static str,
-    table: &'static [(&'static str, [f64; 4])],
-    sites: &'static [(&'static str, &'static str)],
-    fixtures: &'static [(&'static str, &'static str)],
-    objects: &'static [(&'static str, &'static str)],
+/// A scene layout: problem class, workspace, table regions (`[x0, y0, x1, y1]`), fixture sites,
+/// fixtures, objects and where each stands by default.
+#[derive(Debug)]
+pub struct SceneDef {
+    /// The BDDL problem class.
+    pub problem: &'static str,
+    /// The workspace fixture (`kitchen_table`).
+    pub workspace: &'static str,
+    /// Table regions: name → ranges.
+    pub table: &'static [(&'static str, [f64; 4])],
+    /// Fixture sites: (site, fixture).
+    pub sites: &'static [(&'static str, &'static str)],
+    /// Fixtures: (instance, category).
+    pub fixtures: &'static [(&'static str, &'static str)],
+    /// Movable objects: (instance, category).
+    pub objects: &'static [(&'static str, &'static str)],
     /// Default placement: object → region key.
-    place: &'static [(&'static str, &'static str)],
+    pub place: &'static [(&'static str, &'static str)],
 }
 
 const KITCHEN_CABINET: SceneDef = SceneDef {
@@ -192,8 +201,9 @@ fn fmt_f(x: f64) -> String {
 /// wooden cabinet by π so that the drawers face the table's centre and the robot.
 const TURNED: [&str; 2] = ["wooden_cabinet_init_region", "white_cabinet_init_region"];
 
-/// BDDL text for a scene with placement overrides, extra init atoms and a goal.
-fn bddl(
+/// BDDL text for a scene with placement overrides (object → region key), extra init atoms and a
+/// goal. Objects the scene lists in `place` appear in `:init`; `place` overrides their region.
+pub fn bddl(
     def: &SceneDef,
     language: &str,
     place: &[(&str, &str)],
@@ -276,7 +286,9 @@ struct Def {
     mismatch: Option<Mismatch>,
 }
 
-fn paper_rd(from: usize) -> Vec<Disturbance> {
+/// RoboCerebra's disturbance schedule: from segment `from` on, a displacement of the step's related
+/// object or of an unrelated one, with equal probability.
+pub fn paper_rd(from: usize) -> Vec<Disturbance> {
     vec![Disturbance {
         when: Trigger::EverySegment { from },
         event: SceneEvent::Displace {
@@ -285,7 +297,8 @@ fn paper_rd(from: usize) -> Vec<Disturbance> {
     }]
 }
 
-fn memory(hidden: &[&str], targets: &[&str], cues: &[&str]) -> MemoryNotes {
+/// Memory notes from hidden objects, exploration targets and cues.
+pub fn memory(hidden: &[&str], targets: &[&str], cues: &[&str]) -> MemoryNotes {
     MemoryNotes {
         hidden_objects: hidden.iter().map(|s| s.to_string()).collect(),
         exploration_targets: targets.iter().map(|s| s.to_string()).collect(),
@@ -764,15 +777,79 @@ fn defs() -> Vec<Def> {
     v
 }
 
+/// A task before compilation: everything [`compile`] needs to write its BDDL and `task.json`.
+#[derive(Debug, Clone)]
+pub struct Draft {
+    /// Task id (its folder name).
+    pub id: String,
+    /// The task type (its parent folder).
+    pub task_type: TaskType,
+    /// The scene layout.
+    pub scene: &'static SceneDef,
+    /// The high-level instruction (BDDL `:language` too).
+    pub instruction: String,
+    /// Placement overrides: object → region key.
+    pub place: Vec<(String, String)>,
+    /// Extra `:init` atoms.
+    pub extra: Vec<String>,
+    /// The BDDL goal atoms.
+    pub goal: Vec<String>,
+    /// The steps: (instruction, canonical skill call, explore?).
+    pub steps: Vec<(String, String, bool)>,
+    /// Scheduled scene events.
+    pub disturbances: Vec<Disturbance>,
+    /// Memory notes.
+    pub memory: MemoryNotes,
+    /// Observation mismatching.
+    pub mismatch: Option<Mismatch>,
+}
+
 fn build(def: Def) -> Result<Task, TaskError> {
-    let text = bddl(def.scene, def.instruction, def.place, def.extra, def.goal);
+    compile(&Draft {
+        id: def.id.to_string(),
+        task_type: def.task_type,
+        scene: def.scene,
+        instruction: def.instruction.to_string(),
+        place: def
+            .place
+            .iter()
+            .map(|(o, r)| (o.to_string(), r.to_string()))
+            .collect(),
+        extra: def.extra.iter().map(|a| a.to_string()).collect(),
+        goal: def.goal.iter().map(|g| g.to_string()).collect(),
+        steps: def
+            .steps
+            .iter()
+            .map(|(i, k, e)| (i.to_string(), k.to_string(), *e))
+            .collect(),
+        disturbances: def.disturbances,
+        memory: def.memory,
+        mismatch: def.mismatch,
+    })
+}
+
+/// Compiles a draft by the suite's rules: the BDDL text, one goal per step (the skill's effect,
+/// keyed by the object it concerns), related objects (a step that opens a container to reach a
+/// hidden object involves that object), a VideoQA item on the first step and 150-frame anchors.
+///
+/// # Errors
+/// [`TaskError`] naming the draft when its BDDL or a skill call does not parse.
+pub fn compile(def: &Draft) -> Result<Task, TaskError> {
+    let place: Vec<(&str, &str)> = def
+        .place
+        .iter()
+        .map(|(o, r)| (o.as_str(), r.as_str()))
+        .collect();
+    let extra: Vec<&str> = def.extra.iter().map(String::as_str).collect();
+    let goal: Vec<&str> = def.goal.iter().map(String::as_str).collect();
+    let text = bddl(def.scene, &def.instruction, &place, &extra, &goal);
     let scene = cerebra_world::Scene::parse(&text)
-        .map_err(|e| TaskError::new(def.id, format!("generated BDDL: {e}")))?;
+        .map_err(|e| TaskError::new(&def.id, format!("generated BDDL: {e}")))?;
     let info = SceneInfo::new(&scene);
     let mut steps = Vec::new();
     let hidden = def.memory.hidden_objects.clone();
     for (i, (instr, skill, explore)) in def.steps.iter().enumerate() {
-        let skill = Skill::parse(skill).map_err(|e| TaskError::new(def.id, e.to_string()))?;
+        let skill = Skill::parse(skill).map_err(|e| TaskError::new(&def.id, e.to_string()))?;
         let pred = skill.effect();
         let subject = pred.subject().unwrap_or_default().to_string();
         let object = info.parts.get(&subject).cloned().unwrap_or(subject);
@@ -819,9 +896,9 @@ fn build(def: Def) -> Result<Task, TaskError> {
         instruction: def.instruction.to_string(),
         scene: "scene.bddl".into(),
         steps,
-        disturbances: def.disturbances,
-        memory: def.memory,
-        mismatch: def.mismatch,
+        disturbances: def.disturbances.clone(),
+        memory: def.memory.clone(),
+        mismatch: def.mismatch.clone(),
         videoqa,
         anchors: (0..n)
             .map(|s| Anchor {
@@ -830,7 +907,7 @@ fn build(def: Def) -> Result<Task, TaskError> {
             })
             .collect(),
     };
-    let dir = Path::new(def.task_type.dir_name()).join(def.id);
+    let dir = Path::new(def.task_type.dir_name()).join(&def.id);
     Task::from_parts(spec, text, &dir)
 }
 

@@ -34,6 +34,8 @@ enum Command {
     /// Task specs and RoboCerebraBench case folders: check, import, export, the starter suite.
     #[command(subcommand)]
     Task(commands::task::Cmd),
+    /// Generate verified long-horizon tasks (embedded generator or LLM cascade) into task folders.
+    Gen(Box<commands::r#gen::Args>),
     /// Evaluate a System 2 planner (parallel, resumable, shardable); prints results tables or JSON.
     Eval(Box<commands::eval::Args>),
     /// Merge shard journals of one evaluation into one result.
@@ -54,6 +56,7 @@ fn main() -> ExitCode {
         Command::Assets(cmd) => commands::assets::run(&global, cmd),
         Command::Scene(cmd) => commands::scene::run(&global, cmd),
         Command::Task(cmd) => commands::task::run(&global, cmd),
+        Command::Gen(args) => commands::r#gen::run(&global, *args),
         Command::Eval(args) => commands::eval::run(&global, *args),
         Command::Merge(args) => commands::merge::run(&global, args),
         Command::Bench(cmd) => commands::bench::run(&global, cmd),

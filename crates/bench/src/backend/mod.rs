@@ -24,8 +24,9 @@ mod physical;
 mod symbolic;
 
 pub use physical::{
-    ANCHOR_SEED, MOVE_DY, PhysicalAnchors, PhysicalBackend, PhysicalOptions, PhysicalState,
-    RECORD_BUDGET, SETTLE_STEPS, anchor_key, anchors_for, compose, record_anchors,
+    ANCHOR_SEED, GtVerification, MOVE_DY, PhysicalAnchors, PhysicalBackend, PhysicalOptions,
+    PhysicalState, RECORD_BUDGET, SETTLE_STEPS, anchor_key, anchors_for, compose, record_anchors,
+    verify_gt,
 };
 pub use symbolic::SymbolicBackend;
 

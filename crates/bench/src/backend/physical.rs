@@ -902,6 +902,56 @@ pub fn record_anchors(
     scene: cerebra_env::CompiledTask,
     policy: Box<dyn Policy>,
 ) -> PhysicalAnchors {
+    gt_run(task, scene, policy, RECORD_BUDGET, false).0
+}
+
+/// The GT plan of a task executed to its end by System 1 from the seed-0 reset: verification by
+/// execution for generated tasks.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GtVerification {
+    /// Steps completed with their goals holding.
+    pub steps_done: usize,
+    /// Steps of the plan.
+    pub steps: usize,
+    /// Control steps each completed step took.
+    pub ticks: Vec<usize>,
+    /// Why it stopped early (`None` when every step's goals were reached).
+    pub failure: Option<String>,
+}
+
+impl GtVerification {
+    /// Whether every step reached its goals.
+    pub fn passed(&self) -> bool {
+        self.failure.is_none() && self.steps_done == self.steps
+    }
+}
+
+/// Runs the whole GT plan of `task` with `policy`, every step within `budget` control steps, and
+/// checks every step's goals (other than `pick`/`pour`, which are events) once it is done.
+pub fn verify_gt(
+    task: &Task,
+    scene: cerebra_env::CompiledTask,
+    policy: Box<dyn Policy>,
+    budget: usize,
+) -> GtVerification {
+    let (a, ticks) = gt_run(task, scene, policy, budget, true);
+    GtVerification {
+        steps_done: ticks.len(),
+        steps: task.spec.steps.len(),
+        ticks,
+        failure: a.stopped,
+    }
+}
+
+/// The scripted GT run behind [`record_anchors`] (which stops before executing the last step) and
+/// [`verify_gt`] (which executes every step): anchors and the control steps per completed step.
+fn gt_run(
+    task: &Task,
+    scene: cerebra_env::CompiledTask,
+    policy: Box<dyn Policy>,
+    budget: usize,
+    all: bool,
+) -> (PhysicalAnchors, Vec<usize>) {
     let empty = Arc::new(PhysicalAnchors {
         seed: ANCHOR_SEED,
         states: Vec::new(),
@@ -917,29 +967,30 @@ pub fn record_anchors(
         stopped: None,
         stopped_by_system1: false,
     };
+    let mut ticks = Vec::new();
     if let Err(e) = b
         .reset_to(ANCHOR_SEED, None)
         .and_then(|()| b.settle_steps())
     {
         out.stopped = Some(e.message);
-        return out;
+        return (out, ticks);
     }
     for (s, step) in task.spec.steps.iter().enumerate() {
         match b.snapshot() {
             Ok(st) => out.states.push(st.flat),
             Err(e) => {
                 out.stopped = Some(e.message);
-                return out;
+                return (out, ticks);
             }
         }
-        if s + 1 == task.spec.steps.len() {
+        if !all && s + 1 == task.spec.steps.len() {
             break;
         }
         let sub = Subgoal {
             skill: Some(step.skill.clone()),
             instruction: step.instruction.clone(),
         };
-        let o = b.execute(&sub, RECORD_BUDGET, &mut |_, _| Flow::Continue);
+        let o = b.execute(&sub, budget, &mut |_, _| Flow::Continue);
         let why = match o.failure {
             Some(f) => Some(f.reason),
             None => {
@@ -960,10 +1011,11 @@ pub fn record_anchors(
                 step.skill
             ));
             out.stopped_by_system1 = true;
-            return out;
+            return (out, ticks);
         }
+        ticks.push(o.ticks);
     }
-    out
+    (out, ticks)
 }
 
 /// The key of a task's cached anchors: its content digest, the harness version, a digest of

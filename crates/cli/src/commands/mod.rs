@@ -5,6 +5,7 @@ pub mod bddl;
 pub mod bench;
 pub mod doctor;
 pub mod eval;
+pub mod r#gen;
 pub mod merge;
 pub mod physical_bench;
 pub mod scene;

@@ -1,0 +1,656 @@
+//! The embedded generator: seeded procedural composition of household activities (packing
+//! groceries, setting the table, tidying up, storing things away, cooking, preparing drinks) over
+//! the roles of a [`GenScene`], with the variants each task type needs. It needs no model: the same
+//! seed, type, scene and index always give the same candidate.
+
+use std::collections::BTreeMap;
+
+use cerebra_bench::starter::{Draft, memory, paper_rd};
+use cerebra_world::{ActionType, Mismatch, TaskType, catalog::display_name};
+use rand_chacha::ChaCha8Rng;
+use rand_chacha::rand_core::{Rng, SeedableRng};
+
+use crate::scenes::{GenScene, SCENES};
+
+/// The generator's name and version, recorded in every task it writes.
+pub const GENERATOR: &str = "cerebra-taskgen embedded/1";
+
+/// The mean and spread of the target step count. RoboCerebra reports a mean of 9.1 steps; the
+/// target is lower because activities overshoot it by one or two steps.
+const LEN_MEAN: f64 = 8.0;
+const LEN_SD: f64 = 3.6;
+
+/// A generated candidate before verification.
+#[derive(Debug, Clone)]
+pub struct Candidate {
+    /// Its id (also the task id): `<type prefix>_<scene>_s<seed>_<index>`.
+    pub id: String,
+    /// The run seed.
+    pub seed: u64,
+    /// Its index among the candidates of its type.
+    pub index: u64,
+    /// The scene key.
+    pub scene: &'static str,
+    /// The activities it is made of (`pack`, `store`, …).
+    pub activities: Vec<&'static str>,
+    /// The draft to compile.
+    pub draft: Draft,
+}
+
+/// The short id prefix of a task type.
+pub fn prefix(t: TaskType) -> &'static str {
+    match t {
+        TaskType::Ideal => "ideal",
+        TaskType::MemoryExecution => "exe",
+        TaskType::MemoryExploration => "exp",
+        TaskType::Mix => "mix",
+        TaskType::ObservationMismatching => "om",
+        TaskType::RandomDisturbance => "rd",
+    }
+}
+
+/// The scenes a task type can use: the memory types and Mix need a closed container.
+pub fn scenes_for(t: TaskType) -> Vec<&'static GenScene> {
+    SCENES
+        .iter()
+        .filter(|s| !needs_container(t) || (!s.hiding.is_empty() && !s.hideable.is_empty()))
+        .collect()
+}
+
+fn needs_container(t: TaskType) -> bool {
+    t.is_memory() || t == TaskType::Mix
+}
+
+/// A seeded stream per (seed, type, index): candidates do not depend on one another.
+fn rng_for(seed: u64, t: TaskType, index: u64) -> ChaCha8Rng {
+    let ty = TaskType::ALL.iter().position(|x| *x == t).unwrap_or(0) as u64;
+    let mut s = seed ^ 0x9e37_79b9_7f4a_7c15;
+    s = s.wrapping_mul(0x100_0000_01b3) ^ (ty + 1);
+    s = s.wrapping_mul(0x100_0000_01b3) ^ index.wrapping_add(0x51);
+    ChaCha8Rng::seed_from_u64(s)
+}
+
+fn unit(rng: &mut ChaCha8Rng) -> f64 {
+    (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+}
+
+fn pick_one<'a, T>(rng: &mut ChaCha8Rng, v: &'a [T]) -> Option<&'a T> {
+    if v.is_empty() {
+        None
+    } else {
+        Some(&v[(rng.next_u64() % v.len() as u64) as usize])
+    }
+}
+
+/// A target step count: a rounded normal around [`LEN_MEAN`], 2 to 22.
+fn target_len(rng: &mut ChaCha8Rng) -> usize {
+    let u1 = unit(rng).max(1e-12);
+    let u2 = unit(rng);
+    let z = (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos();
+    (LEN_MEAN + LEN_SD * z).round().clamp(2.0, 22.0) as usize
+}
+
+/// Where things are while a task is being composed.
+struct Board<'s> {
+    scene: &'s GenScene,
+    table: String,
+    /// Object → free on the table (true) or put away (false).
+    free: BTreeMap<&'static str, bool>,
+    /// Spots and stack bases already occupied.
+    taken: Vec<&'static str>,
+    stove_on: bool,
+    cooked: bool,
+    slid: u8,
+    steps: Vec<(String, String, bool)>,
+    goal: Vec<String>,
+    phrases: Vec<String>,
+    activities: Vec<&'static str>,
+    theme: Vec<&'static str>,
+    /// Action types no activity may use.
+    skip: Vec<ActionType>,
+}
+
+/// The action types an activity uses.
+pub fn actions_of(activity: &str) -> &'static [ActionType] {
+    use ActionType::*;
+    match activity {
+        "pack" => &[Pick, PlaceIn],
+        "serve" => &[Pick, Stack],
+        "tidy" => &[Pick, PlaceOn],
+        "inspect" => &[Pick, Lift, PlaceOn],
+        "store" | "heat" => &[Open, Pick, PlaceIn, Close],
+        "cook" => &[TurnOn, Pick, PlaceOn],
+        "pour" => &[Pick, Pour, PlaceOn],
+        "slide" => &[Push, Pull],
+        _ => &[],
+    }
+}
+
+fn n(inst: &str) -> String {
+    display_name(inst)
+}
+
+impl<'s> Board<'s> {
+    fn new(scene: &'s GenScene, skip: &[ActionType]) -> Self {
+        let mut free = BTreeMap::new();
+        for o in scene
+            .graspable
+            .iter()
+            .chain(scene.hideable)
+            .chain(scene.cookware)
+            .chain(scene.pourers)
+        {
+            free.insert(*o, true);
+        }
+        Board {
+            scene,
+            table: display_name(scene.def.workspace),
+            free,
+            taken: Vec::new(),
+            stove_on: false,
+            cooked: false,
+            slid: 0,
+            steps: Vec::new(),
+            goal: Vec::new(),
+            phrases: Vec::new(),
+            activities: Vec::new(),
+            theme: Vec::new(),
+            skip: skip.to_vec(),
+        }
+    }
+
+    fn step(&mut self, instr: String, skill: String) {
+        self.steps.push((instr, skill, false));
+    }
+
+    fn free_objects(&self, pool: &[&'static str], hidden: Option<&str>) -> Vec<&'static str> {
+        pool.iter()
+            .copied()
+            .filter(|o| self.free.get(o) == Some(&true) && Some(*o) != hidden)
+            .collect()
+    }
+
+    fn pick(&mut self, o: &str, from: &str) {
+        // A moved object's earlier final condition no longer holds.
+        self.goal
+            .retain(|g| !g.starts_with(&format!("(On {o} ")) && !g.starts_with(&format!("(In {o} ")));
+        self.step(
+            format!("pick up the {} from {from}", n(o)),
+            format!("pick({o})"),
+        );
+    }
+
+    /// One activity chosen at random among those that still apply; false when none does.
+    fn activity(&mut self, rng: &mut ChaCha8Rng, hidden: Option<&str>) -> bool {
+        let s = self.scene;
+        let mut options: Vec<&'static str> = Vec::new();
+        let movers = self.free_objects(s.graspable, hidden);
+        if !movers.is_empty() {
+            if !s.containers.is_empty() {
+                options.extend(["pack", "pack"]);
+            }
+            if s.stack_bases.iter().any(|b| !self.taken.contains(b)) {
+                options.push("serve");
+            }
+            if s.spots.iter().any(|(r, _)| !self.taken.contains(r)) {
+                options.extend(["tidy", "inspect"]);
+            }
+            if !s.drawers.is_empty() {
+                options.push("store");
+            }
+            if s.door.is_some() {
+                options.push("heat");
+            }
+        }
+        if s.stove.is_some() && !self.cooked && !self.free_objects(s.cookware, hidden).is_empty() {
+            options.push("cook");
+        }
+        if !self.free_objects(s.pourers, hidden).is_empty()
+            && s.pour_targets.iter().any(|t| self.free.get(t) != Some(&false))
+            && s.spots.iter().any(|(r, _)| !self.taken.contains(r))
+        {
+            options.push("pour");
+        }
+        if s.slide.is_some() && self.slid < 2 {
+            options.push("slide");
+        }
+        options.retain(|o| !actions_of(o).iter().any(|a| self.skip.contains(a)));
+        // Tasks keep to a theme: the first two activity kinds are preferred afterwards, as a
+        // household activity repeats its motions (RoboCerebra: about 3.5 action categories per task).
+        let themed: Vec<&'static str> = options
+            .iter()
+            .copied()
+            .filter(|o| self.theme.contains(o))
+            .collect();
+        let from = if self.theme.len() >= 2 && !themed.is_empty() && unit(rng) < 0.8 {
+            &themed
+        } else {
+            &options
+        };
+        let Some(&act) = pick_one(rng, from) else {
+            return false;
+        };
+        if self.theme.len() < 2 && !self.theme.contains(&act) {
+            self.theme.push(act);
+        }
+        let table = format!("the {}", self.table);
+        match act {
+            "pack" => {
+                let o = *pick_one(rng, &movers).unwrap_or(&movers[0]);
+                let (c, cp) = *pick_one(rng, s.containers).unwrap_or(&s.containers[0]);
+                self.pick(o, &table);
+                self.step(
+                    format!("place the {} into {cp}", n(o)),
+                    format!("place_in({o}, {c})"),
+                );
+                self.goal.push(format!("(In {o} {c})"));
+                self.phrases.push(format!("put the {} in {cp}", n(o)));
+                self.free.insert(o, false);
+            }
+            "serve" => {
+                let o = *pick_one(rng, &movers).unwrap_or(&movers[0]);
+                let bases: Vec<&'static str> = s
+                    .stack_bases
+                    .iter()
+                    .copied()
+                    .filter(|b| !self.taken.contains(b) && *b != o)
+                    .collect();
+                let Some(&b) = pick_one(rng, &bases) else {
+                    return true;
+                };
+                self.pick(o, &table);
+                self.step(
+                    format!("stack the {} on the {}", n(o), n(b)),
+                    format!("stack({o}, {b})"),
+                );
+                self.goal.push(format!("(On {o} {b})"));
+                self.phrases.push(format!("serve the {} on the {}", n(o), n(b)));
+                self.taken.push(b);
+                self.free.insert(o, false);
+            }
+            "tidy" | "inspect" => {
+                let o = *pick_one(rng, &movers).unwrap_or(&movers[0]);
+                let spots: Vec<(&'static str, &'static str)> = s
+                    .spots
+                    .iter()
+                    .copied()
+                    .filter(|(r, _)| !self.taken.contains(r))
+                    .collect();
+                let (r, rp) = spots[(rng.next_u64() % spots.len() as u64) as usize];
+                self.pick(o, &table);
+                if act == "inspect" {
+                    self.step(
+                        format!("lift the {} up to look at it", n(o)),
+                        format!("lift({o})"),
+                    );
+                    self.phrases
+                        .push(format!("check the {} and leave it at {rp}", n(o)));
+                } else {
+                    self.phrases.push(format!("move the {} to {rp}", n(o)));
+                }
+                self.step(
+                    format!("place the {} on {rp}", n(o)),
+                    format!("place_on({o}, {r})"),
+                );
+                self.goal.push(format!("(On {o} {r})"));
+                self.taken.push(r);
+            }
+            "store" => {
+                // Small flat objects fit a drawer best.
+                let flat = self.free_objects(s.hideable, hidden);
+                let pool = if flat.is_empty() { &movers } else { &flat };
+                let o = *pick_one(rng, pool).unwrap_or(&pool[0]);
+                let (d, dp) = *pick_one(rng, s.drawers).unwrap_or(&s.drawers[0]);
+                self.store(o, d, dp, &table);
+            }
+            "heat" => {
+                let o = *pick_one(rng, &movers).unwrap_or(&movers[0]);
+                let Some((door, region, dp)) = s.door else {
+                    return false;
+                };
+                self.step(format!("open {dp}"), format!("open({door})"));
+                self.pick(o, &table);
+                self.step(
+                    format!("place the {} into {dp}", n(o)),
+                    format!("place_in({o}, {region})"),
+                );
+                self.step(format!("close {dp}"), format!("close({door})"));
+                self.goal.push(format!("(In {o} {region})"));
+                self.goal.push(format!("(Close {door})"));
+                self.phrases
+                    .push(format!("heat the {} in {dp} and close it", n(o)));
+                self.free.insert(o, false);
+            }
+            "cook" => {
+                let Some((stove, cook)) = s.stove else {
+                    return false;
+                };
+                let pots = self.free_objects(s.cookware, hidden);
+                let p = *pick_one(rng, &pots).unwrap_or(&pots[0]);
+                if !self.stove_on {
+                    self.step("turn on the flat stove".into(), format!("turn_on({stove})"));
+                    self.stove_on = true;
+                }
+                self.pick(p, &table);
+                self.step(
+                    format!("place the {} on the cook region of the {}", n(p), n(stove)),
+                    format!("place_on({p}, {cook})"),
+                );
+                self.goal.push(format!("(On {p} {cook})"));
+                if unit(rng) < 0.5 && !self.skip.contains(&ActionType::TurnOff) {
+                    self.step("turn off the flat stove".into(), format!("turn_off({stove})"));
+                    self.goal.push(format!("(TurnOff {stove})"));
+                    self.phrases
+                        .push(format!("warm the {} on the stove and switch it off", n(p)));
+                    self.stove_on = false;
+                } else {
+                    self.goal.push(format!("(TurnOn {stove})"));
+                    self.phrases
+                        .push(format!("turn on the stove and put the {} on it", n(p)));
+                }
+                self.cooked = true;
+                self.free.insert(p, false);
+            }
+            "pour" => {
+                let ps = self.free_objects(s.pourers, hidden);
+                let p = *pick_one(rng, &ps).unwrap_or(&ps[0]);
+                let ts: Vec<&'static str> = s
+                    .pour_targets
+                    .iter()
+                    .copied()
+                    .filter(|t| *t != p && self.free.get(t) != Some(&false))
+                    .collect();
+                let Some(&t) = pick_one(rng, &ts) else {
+                    return true;
+                };
+                let spots: Vec<(&'static str, &'static str)> = s
+                    .spots
+                    .iter()
+                    .copied()
+                    .filter(|(r, _)| !self.taken.contains(r))
+                    .collect();
+                let (r, rp) = spots[(rng.next_u64() % spots.len() as u64) as usize];
+                self.pick(p, &table);
+                self.step(
+                    format!("pour from the {} into the {}", n(p), n(t)),
+                    format!("pour({p}, {t})"),
+                );
+                self.step(
+                    format!("place the {} on {rp}", n(p)),
+                    format!("place_on({p}, {r})"),
+                );
+                self.goal.push(format!("(On {p} {r})"));
+                self.phrases.push(format!(
+                    "pour from the {} into the {} and set it down at {rp}",
+                    n(p),
+                    n(t)
+                ));
+                self.taken.push(r);
+            }
+            "slide" => {
+                let Some((o, far, near)) = s.slide else {
+                    return false;
+                };
+                if self.slid == 0 {
+                    self.step(
+                        format!("push the {} away across the {}", n(o), self.table),
+                        format!("push({o}, {far})"),
+                    );
+                    self.phrases.push(format!("push the {} away", n(o)));
+                } else {
+                    self.step(
+                        format!("pull the {} back towards the robot", n(o)),
+                        format!("pull({o}, {near})"),
+                    );
+                    self.phrases.push(format!("pull the {} back", n(o)));
+                }
+                self.slid += 1;
+                self.goal.retain(|g| !g.starts_with(&format!("(On {o} ")));
+                self.goal
+                    .push(format!("(On {o} {})", if self.slid == 1 { far } else { near }));
+                self.free.insert(o, true);
+            }
+            _ => return false,
+        }
+        self.activities.push(act);
+        true
+    }
+
+    fn store(&mut self, o: &str, d: &str, dp: &str, from: &str) {
+        self.step(format!("open {dp}"), format!("open({d})"));
+        self.pick(o, from);
+        self.step(
+            format!("place the {} into {dp}", n(o)),
+            format!("place_in({o}, {d})"),
+        );
+        self.step(format!("close {dp}"), format!("close({d})"));
+        self.goal.push(format!("(In {o} {d})"));
+        self.goal.push(format!("(Close {d})"));
+        self.phrases
+            .push(format!("put the {} away in {dp} and close it", n(o)));
+        if let Some(k) = self.free.keys().find(|k| **k == o).copied() {
+            self.free.insert(k, false);
+        }
+        self.activities.push("store");
+    }
+
+    /// The search-and-retrieve steps for an object hidden in `part`: open (explore), pick, put it
+    /// somewhere in view, close.
+    fn retrieve(&mut self, rng: &mut ChaCha8Rng, h: &'static str, part: &str, pp: &str, explore: bool) {
+        let why = if explore {
+            format!("open {pp} to look for the {}", n(h))
+        } else {
+            format!("open {pp} again, where the {} is", n(h))
+        };
+        self.steps.push((why, format!("open({part})"), explore));
+        self.pick(h, pp);
+        let s = self.scene;
+        let spots: Vec<(&'static str, &'static str)> = s
+            .spots
+            .iter()
+            .copied()
+            .filter(|(r, _)| !self.taken.contains(r))
+            .collect();
+        let bases: Vec<&'static str> = s
+            .stack_bases
+            .iter()
+            .copied()
+            .filter(|b| !self.taken.contains(b))
+            .collect();
+        let verb = if explore { "find" } else { "take out" };
+        if !s.containers.is_empty() && unit(rng) < 0.5 {
+            let (c, cp) = s.containers[0];
+            self.step(
+                format!("place the {} into {cp}", n(h)),
+                format!("place_in({h}, {c})"),
+            );
+            self.goal.push(format!("(In {h} {c})"));
+            self.phrases
+                .push(format!("{verb} the {} and put it in {cp}", n(h)));
+        } else if let Some(&b) = pick_one(rng, &bases) {
+            self.step(
+                format!("stack the {} on the {}", n(h), n(b)),
+                format!("stack({h}, {b})"),
+            );
+            self.goal.push(format!("(On {h} {b})"));
+            self.phrases
+                .push(format!("{verb} the {} and put it on the {}", n(h), n(b)));
+            self.taken.push(b);
+        } else if let Some(&(r, rp)) = pick_one(rng, &spots) {
+            self.step(
+                format!("place the {} on {rp}", n(h)),
+                format!("place_on({h}, {r})"),
+            );
+            self.goal.push(format!("(On {h} {r})"));
+            self.phrases
+                .push(format!("{verb} the {} and put it at {rp}", n(h)));
+            self.taken.push(r);
+        }
+        let close = if part == s.door.map(|d| d.0).unwrap_or("") {
+            format!("close {pp}")
+        } else {
+            format!("close {pp}")
+        };
+        self.step(close, format!("close({part})"));
+        self.goal.push(format!("(Close {part})"));
+        self.free.insert(h, false);
+    }
+}
+
+/// Joins instruction phrases: "a, b, then c".
+fn join(phrases: &[String]) -> String {
+    match phrases {
+        [] => String::new(),
+        [a] => a.clone(),
+        [rest @ .., last] => format!("{}, then {last}", rest.join(", ")),
+    }
+}
+
+/// The closed parts of a scene and their phrases (drawers, then the door).
+fn closed_parts(s: &GenScene) -> Vec<(&'static str, &'static str)> {
+    let mut v: Vec<(&'static str, &'static str)> = s.drawers.to_vec();
+    if let Some((d, _, p)) = s.door {
+        v.push((d, p));
+    }
+    v
+}
+
+/// The places worth searching: every drawer of the scene.
+fn search_targets(s: &GenScene) -> Vec<&'static str> {
+    let mut v: Vec<&'static str> = s.drawers.iter().map(|(p, _)| *p).collect();
+    for (p, _) in s.hiding {
+        if !v.contains(p) {
+            v.push(p);
+        }
+    }
+    v
+}
+
+/// The region a part encloses (objects hidden "in" it are placed there).
+fn enclosed_region(s: &GenScene, part: &str) -> String {
+    match s.door {
+        Some((d, r, _)) if d == part => r.to_string(),
+        _ => part.to_string(),
+    }
+}
+
+/// Candidate `index` of type `t` for `seed`, on `scene` (or a scene drawn from those the type can
+/// use), with no activity that uses an action type in `skip`.
+pub fn candidate(
+    seed: u64,
+    t: TaskType,
+    scene: Option<&'static GenScene>,
+    index: u64,
+    skip: &[ActionType],
+) -> Candidate {
+    let mut rng = rng_for(seed, t, index);
+    let pool = scenes_for(t);
+    let s: &'static GenScene = match scene {
+        Some(s) => s,
+        None => pool[(rng.next_u64() % pool.len() as u64) as usize],
+    };
+    let len = target_len(&mut rng);
+    let mut b = Board::new(s, skip);
+    let mut place: Vec<(String, String)> = Vec::new();
+    let mut mem = cerebra_world::MemoryNotes::default();
+    let parts = closed_parts(s);
+    // The hidden object and its container, for the memory types and Mix.
+    let hidden: Option<(&'static str, &'static str, &'static str)> =
+        if needs_container(t) && !parts.is_empty() {
+            let h = *pick_one(&mut rng, s.hideable).unwrap_or(&s.hideable[0]);
+            let (p, pp) = *pick_one(&mut rng, &parts).unwrap_or(&parts[0]);
+            place.push((h.to_string(), enclosed_region(s, p)));
+            Some((h, p, pp))
+        } else {
+            None
+        };
+    let hid = hidden.map(|h| h.0);
+    match (t, hidden) {
+        (TaskType::MemoryExploration, Some((h, p, pp))) => {
+            // Search first, then whatever else the task asks.
+            b.retrieve(&mut rng, h, p, pp, true);
+            b.activities.push("search");
+            while b.steps.len() < len && b.activity(&mut rng, hid) {}
+            mem = memory(&[h], &search_targets(s), &[]);
+        }
+        (TaskType::MemoryExecution, Some((h, p, pp))) => {
+            // The robot opens the container for another reason and sees the object, closes it,
+            // does something else, and comes back for it.
+            let mut others = b.free_objects(s.hideable, Some(h));
+            if others.is_empty() {
+                others = b.free_objects(s.graspable, Some(h));
+            }
+            let o = *pick_one(&mut rng, &others).unwrap_or(&others[0]);
+            if p == s.door.map(|d| d.0).unwrap_or("") {
+                let region = enclosed_region(s, p);
+                b.step(format!("open {pp}"), format!("open({p})"));
+                b.pick(o, &format!("the {}", b.table));
+                b.step(
+                    format!("place the {} into {pp}", n(o)),
+                    format!("place_in({o}, {region})"),
+                );
+                b.step(format!("close {pp}"), format!("close({p})"));
+                b.goal.push(format!("(In {o} {region})"));
+                b.phrases.push(format!("heat the {} in {pp} and close it", n(o)));
+                b.free.insert(o, false);
+                b.activities.push("heat");
+            } else {
+                let table = format!("the {}", b.table);
+                b.store(o, p, pp, &table);
+            }
+            let budget = len.saturating_sub(b.steps.len() + 4).max(2);
+            let start = b.steps.len();
+            while b.steps.len() - start < budget && b.activity(&mut rng, hid) {}
+            b.retrieve(&mut rng, h, p, pp, false);
+            b.activities.push("recall");
+            mem = memory(&[h], &[], &[]);
+        }
+        (TaskType::Mix, Some((h, p, pp))) => {
+            while b.steps.len() + 4 < len && b.activity(&mut rng, hid) {}
+            if b.steps.is_empty() {
+                b.activity(&mut rng, hid);
+            }
+            b.retrieve(&mut rng, h, p, pp, true);
+            b.activities.push("search");
+            mem = memory(&[h], &search_targets(s), &[]);
+        }
+        _ => {
+            while b.steps.len() < len && b.activity(&mut rng, None) {}
+        }
+    }
+    // Goals that later steps undo (a stove turned on, then off) keep only their last state.
+    let mut goal: Vec<String> = Vec::new();
+    for g in b.goal.iter().rev() {
+        if !goal.contains(g) {
+            goal.push(g.clone());
+        }
+    }
+    goal.reverse();
+    let id = format!("{}_{}_s{seed}_{index:04}", prefix(t), s.key);
+    let disturbances = match t {
+        TaskType::RandomDisturbance => paper_rd(1),
+        TaskType::Mix => paper_rd(2),
+        _ => vec![],
+    };
+    let draft = Draft {
+        id: id.clone(),
+        task_type: t,
+        scene: s.def,
+        instruction: join(&b.phrases),
+        place,
+        extra: vec![],
+        goal,
+        steps: b.steps,
+        disturbances,
+        memory: mem,
+        mismatch: t.is_mismatch().then_some(Mismatch::StepsDone { count: 1 }),
+    };
+    Candidate {
+        id,
+        seed,
+        index,
+        scene: s.key,
+        activities: b.activities,
+        draft,
+    }
+}

@@ -1,0 +1,28 @@
+//! Task generation: RoboCerebra's pipeline from sampled objects to verified long-horizon tasks.
+//!
+//! # Overview
+//! - [`objects`]: objects sampled from a scene with their structured representation (category,
+//!   affordances from the asset class table, spatial context).
+//! - [`embedded`]: the generator that needs no model: seeded procedural composition of household
+//!   activities over a scene's roles ([`scenes`]), with the variants of every task type.
+//! - [`llm`]: the cascaded generation through an OpenAI-compatible chat-completions server, five
+//!   versioned prompt stages (task and steps, their verification, primitive actions, affordances,
+//!   format verification) whose answer is compiled by the same rules.
+//! - [`verify`]: rule-based compilation into BDDL, steps and goals, the symbolic verification loop
+//!   and verification by execution (the GT plan under the scripted System 1 in physics).
+//! - [`pipeline`]: a generation run: task folders, the rejection log, resumable verdicts.
+//! - [`stats`]: suite statistics (steps per task, action types, categories per task).
+//!
+//! Same seed, same tasks: every candidate is drawn from its own seeded stream, and a run keeps the
+//! first accepted candidates of each type in index order whatever the number of workers.
+
+pub mod embedded;
+pub mod llm;
+pub mod objects;
+pub mod pipeline;
+pub mod scenes;
+pub mod stats;
+pub mod verify;
+
+/// The version of the prompt templates under `prompts/`.
+pub const PROMPT_VERSION: &str = "v1";

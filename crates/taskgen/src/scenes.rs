@@ -1,0 +1,425 @@
+//! The scenes tasks are generated on: RoboCerebra's three problem classes (coffee table, kitchen,
+//! study) and two LIBERO layouts (the kitchen with a microwave, the living room with a basket), each
+//! a [`SceneDef`] plus the roles its objects and fixtures can play in an activity.
+
+use cerebra_bench::starter::SceneDef;
+
+/// A scene with the roles the generator composes activities from. Every name is an instance, part
+/// or region key of the scene's BDDL.
+#[derive(Debug)]
+pub struct GenScene {
+    /// Short key (`coffee`), used in task ids and `--scene`.
+    pub key: &'static str,
+    /// The layout.
+    pub def: &'static SceneDef,
+    /// Small objects to pick up and move.
+    pub graspable: &'static [&'static str],
+    /// Containers on the table: (region or object to `place_in`, phrase).
+    pub containers: &'static [(&'static str, &'static str)],
+    /// Movable objects others can be stacked on.
+    pub stack_bases: &'static [&'static str],
+    /// Free table regions to `place_on`: (region key, phrase).
+    pub spots: &'static [(&'static str, &'static str)],
+    /// Drawers: (part, phrase).
+    pub drawers: &'static [(&'static str, &'static str)],
+    /// Small flat objects that fit a drawer without blocking it: the hidden objects of the memory
+    /// types.
+    pub hideable: &'static [&'static str],
+    /// Drawers an object may be hidden in (found, then picked out of) for the memory types: those
+    /// the scripted System 1 reaches into reliably.
+    pub hiding: &'static [(&'static str, &'static str)],
+    /// A hinged door with the region it encloses: (part, region, phrase).
+    pub door: Option<(&'static str, &'static str, &'static str)>,
+    /// A stove: (switch instance, cook region).
+    pub stove: Option<(&'static str, &'static str)>,
+    /// Objects that go on the stove.
+    pub cookware: &'static [&'static str],
+    /// Objects to pour from.
+    pub pourers: &'static [&'static str],
+    /// Pour targets (objects).
+    pub pour_targets: &'static [&'static str],
+    /// An object slid on the table: (object, far region, near region).
+    pub slide: Option<(&'static str, &'static str, &'static str)>,
+}
+
+/// RoboCerebra's coffee table: groceries, a basket, a plate and a bowl.
+pub const COFFEE: SceneDef = SceneDef {
+    problem: "LIBERO_Coffee_Table_Manipulation",
+    workspace: "coffee_table",
+    table: &[
+        ("basket_init_region", [-0.01, 0.24, 0.01, 0.26]),
+        ("plate_init_region", [0.095, -0.225, 0.145, -0.175]),
+        ("alphabet_soup_init_region", [-0.125, -0.025, -0.075, 0.025]),
+        ("tomato_sauce_init_region", [-0.075, 0.075, -0.025, 0.125]),
+        ("cream_cheese_init_region", [0.175, -0.025, 0.225, 0.025]),
+        ("butter_init_region", [-0.225, 0.095, -0.175, 0.145]),
+        ("akita_black_bowl_init_region", [-0.175, -0.225, -0.125, -0.175]),
+        ("front_region", [0.125, -0.05, 0.175, 0.0]),
+        ("left_region", [-0.05, -0.15, 0.0, -0.1]),
+        ("far_region", [0.175, 0.125, 0.225, 0.175]),
+        ("near_region", [-0.025, 0.125, 0.025, 0.175]),
+    ],
+    sites: &[("contain_region", "basket_1")],
+    fixtures: &[("coffee_table", "coffee_table")],
+    objects: &[
+        ("basket_1", "basket"),
+        ("plate_1", "plate"),
+        ("alphabet_soup_1", "alphabet_soup"),
+        ("tomato_sauce_1", "tomato_sauce"),
+        ("cream_cheese_1", "cream_cheese"),
+        ("butter_1", "butter"),
+        ("akita_black_bowl_1", "akita_black_bowl"),
+    ],
+    place: &[
+        ("basket_1", "coffee_table_basket_init_region"),
+        ("plate_1", "coffee_table_plate_init_region"),
+        ("alphabet_soup_1", "coffee_table_alphabet_soup_init_region"),
+        ("tomato_sauce_1", "coffee_table_tomato_sauce_init_region"),
+        ("cream_cheese_1", "coffee_table_cream_cheese_init_region"),
+        ("butter_1", "coffee_table_butter_init_region"),
+        (
+            "akita_black_bowl_1",
+            "coffee_table_akita_black_bowl_init_region",
+        ),
+    ],
+};
+
+/// RoboCerebra's kitchen: a wooden cabinet, a stove, a moka pot, groceries, a bowl and a plate.
+pub const KITCHEN: SceneDef = SceneDef {
+    problem: "LIBERO_Kitchen_Tabletop_Manipulation",
+    workspace: "kitchen_table",
+    table: &[
+        ("wooden_cabinet_init_region", [-0.01, -0.31, 0.01, -0.29]),
+        ("flat_stove_init_region", [-0.21, 0.29, -0.19, 0.31]),
+        ("akita_black_bowl_init_region", [0.195, 0.225, 0.245, 0.275]),
+        ("plate_init_region", [-0.025, 0.145, 0.025, 0.195]),
+        ("butter_init_region", [-0.175, 0.075, -0.125, 0.125]),
+        (
+            "chocolate_pudding_init_region",
+            [0.225, -0.145, 0.275, -0.095],
+        ),
+        ("ketchup_init_region", [0.075, 0.325, 0.125, 0.375]),
+        ("moka_pot_init_region", [0.115, 0.045, 0.165, 0.095]),
+        ("front_region", [0.125, -0.05, 0.175, 0.0]),
+        ("left_region", [-0.05, -0.1, 0.0, -0.05]),
+    ],
+    sites: &[
+        ("top_side", "wooden_cabinet_1"),
+        ("top_region", "wooden_cabinet_1"),
+        ("middle_region", "wooden_cabinet_1"),
+        ("bottom_region", "wooden_cabinet_1"),
+        ("cook_region", "flat_stove_1"),
+    ],
+    fixtures: &[
+        ("kitchen_table", "kitchen_table"),
+        ("wooden_cabinet_1", "wooden_cabinet"),
+        ("flat_stove_1", "flat_stove"),
+    ],
+    objects: &[
+        ("akita_black_bowl_1", "akita_black_bowl"),
+        ("plate_1", "plate"),
+        ("butter_1", "butter"),
+        ("chocolate_pudding_1", "chocolate_pudding"),
+        ("ketchup_1", "ketchup"),
+        ("moka_pot_1", "moka_pot"),
+    ],
+    place: &[
+        (
+            "wooden_cabinet_1",
+            "kitchen_table_wooden_cabinet_init_region",
+        ),
+        ("flat_stove_1", "kitchen_table_flat_stove_init_region"),
+        (
+            "akita_black_bowl_1",
+            "kitchen_table_akita_black_bowl_init_region",
+        ),
+        ("plate_1", "kitchen_table_plate_init_region"),
+        ("butter_1", "kitchen_table_butter_init_region"),
+        (
+            "chocolate_pudding_1",
+            "kitchen_table_chocolate_pudding_init_region",
+        ),
+        ("ketchup_1", "kitchen_table_ketchup_init_region"),
+        ("moka_pot_1", "kitchen_table_moka_pot_init_region"),
+    ],
+};
+
+/// RoboCerebra's study: mugs, a plate, cream cheese, a basket and a wooden cabinet.
+pub const STUDY: SceneDef = SceneDef {
+    problem: "LIBERO_Study_Tabletop_Manipulation",
+    workspace: "study_table",
+    table: &[
+        ("wooden_cabinet_init_region", [-0.01, -0.31, 0.01, -0.29]),
+        ("basket_init_region", [-0.01, 0.24, 0.01, 0.26]),
+        ("porcelain_mug_init_region", [-0.025, -0.025, 0.025, 0.025]),
+        ("red_coffee_mug_init_region", [0.175, 0.125, 0.225, 0.175]),
+        ("white_yellow_mug_init_region", [-0.175, 0.075, -0.125, 0.125]),
+        ("plate_init_region", [0.145, -0.125, 0.195, -0.075]),
+        ("cream_cheese_init_region", [-0.175, -0.125, -0.125, -0.075]),
+        ("front_region", [0.125, 0.0, 0.175, 0.05]),
+        ("left_region", [0.0, -0.15, 0.05, -0.1]),
+    ],
+    sites: &[
+        ("contain_region", "basket_1"),
+        ("top_side", "wooden_cabinet_1"),
+        ("top_region", "wooden_cabinet_1"),
+        ("middle_region", "wooden_cabinet_1"),
+        ("bottom_region", "wooden_cabinet_1"),
+    ],
+    fixtures: &[
+        ("study_table", "study_table"),
+        ("wooden_cabinet_1", "wooden_cabinet"),
+    ],
+    objects: &[
+        ("basket_1", "basket"),
+        ("porcelain_mug_1", "porcelain_mug"),
+        ("red_coffee_mug_1", "red_coffee_mug"),
+        ("white_yellow_mug_1", "white_yellow_mug"),
+        ("plate_1", "plate"),
+        ("cream_cheese_1", "cream_cheese"),
+    ],
+    place: &[
+        ("wooden_cabinet_1", "study_table_wooden_cabinet_init_region"),
+        ("basket_1", "study_table_basket_init_region"),
+        ("porcelain_mug_1", "study_table_porcelain_mug_init_region"),
+        ("red_coffee_mug_1", "study_table_red_coffee_mug_init_region"),
+        (
+            "white_yellow_mug_1",
+            "study_table_white_yellow_mug_init_region",
+        ),
+        ("plate_1", "study_table_plate_init_region"),
+        ("cream_cheese_1", "study_table_cream_cheese_init_region"),
+    ],
+};
+
+/// LIBERO's kitchen with a microwave and a white cabinet.
+pub const KITCHEN_MICROWAVE: SceneDef = SceneDef {
+    problem: "LIBERO_Kitchen_Tabletop_Manipulation",
+    workspace: "kitchen_table",
+    table: &[
+        ("microwave_init_region", [-0.01, 0.34, 0.01, 0.36]),
+        ("white_cabinet_init_region", [-0.01, -0.31, 0.01, -0.29]),
+        ("akita_black_bowl_init_region", [0.175, 0.075, 0.225, 0.125]),
+        ("plate_init_region", [0.195, -0.125, 0.245, -0.075]),
+        ("porcelain_mug_init_region", [-0.225, 0.095, -0.175, 0.145]),
+        (
+            "red_coffee_mug_init_region",
+            [-0.245, -0.075, -0.195, -0.025],
+        ),
+        ("cream_cheese_init_region", [0.195, 0.245, 0.245, 0.295]),
+        ("front_region", [0.125, -0.05, 0.175, 0.0]),
+        ("left_region", [-0.05, -0.15, 0.0, -0.1]),
+    ],
+    sites: &[
+        ("heating_region", "microwave_1"),
+        ("top_side", "microwave_1"),
+        ("top_side", "white_cabinet_1"),
+        ("top_region", "white_cabinet_1"),
+        ("middle_region", "white_cabinet_1"),
+        ("bottom_region", "white_cabinet_1"),
+    ],
+    fixtures: &[
+        ("kitchen_table", "kitchen_table"),
+        ("microwave_1", "microwave"),
+        ("white_cabinet_1", "white_cabinet"),
+    ],
+    objects: &[
+        ("akita_black_bowl_1", "akita_black_bowl"),
+        ("plate_1", "plate"),
+        ("porcelain_mug_1", "porcelain_mug"),
+        ("red_coffee_mug_1", "red_coffee_mug"),
+        ("cream_cheese_1", "cream_cheese"),
+    ],
+    place: &[
+        ("microwave_1", "kitchen_table_microwave_init_region"),
+        ("white_cabinet_1", "kitchen_table_white_cabinet_init_region"),
+        (
+            "akita_black_bowl_1",
+            "kitchen_table_akita_black_bowl_init_region",
+        ),
+        ("plate_1", "kitchen_table_plate_init_region"),
+        ("porcelain_mug_1", "kitchen_table_porcelain_mug_init_region"),
+        (
+            "red_coffee_mug_1",
+            "kitchen_table_red_coffee_mug_init_region",
+        ),
+        ("cream_cheese_1", "kitchen_table_cream_cheese_init_region"),
+    ],
+};
+
+/// LIBERO's living room with a basket and groceries.
+pub const LIVING_ROOM: SceneDef = SceneDef {
+    problem: "LIBERO_Living_Room_Tabletop_Manipulation",
+    workspace: "living_room_table",
+    table: &[
+        ("basket_init_region", [-0.01, 0.24, 0.01, 0.26]),
+        ("alphabet_soup_init_region", [-0.125, -0.025, -0.075, 0.025]),
+        ("tomato_sauce_init_region", [-0.075, 0.075, -0.025, 0.125]),
+        ("milk_init_region", [0.175, -0.145, 0.225, -0.095]),
+        ("orange_juice_init_region", [0.075, 0.025, 0.125, 0.075]),
+        ("butter_init_region", [-0.225, 0.095, -0.175, 0.145]),
+        ("plate_init_region", [-0.175, -0.225, -0.125, -0.175]),
+        ("front_region", [0.125, -0.05, 0.175, 0.0]),
+        ("left_region", [0.0, -0.2, 0.05, -0.15]),
+        ("far_region", [0.025, -0.125, 0.075, -0.075]),
+        ("near_region", [-0.125, -0.125, -0.075, -0.075]),
+    ],
+    sites: &[("contain_region", "basket_1")],
+    fixtures: &[("living_room_table", "living_room_table")],
+    objects: &[
+        ("alphabet_soup_1", "alphabet_soup"),
+        ("tomato_sauce_1", "tomato_sauce"),
+        ("milk_1", "milk"),
+        ("orange_juice_1", "orange_juice"),
+        ("butter_1", "butter"),
+        ("basket_1", "basket"),
+        ("plate_1", "plate"),
+    ],
+    place: &[
+        ("basket_1", "living_room_table_basket_init_region"),
+        (
+            "alphabet_soup_1",
+            "living_room_table_alphabet_soup_init_region",
+        ),
+        (
+            "tomato_sauce_1",
+            "living_room_table_tomato_sauce_init_region",
+        ),
+        ("milk_1", "living_room_table_milk_init_region"),
+        (
+            "orange_juice_1",
+            "living_room_table_orange_juice_init_region",
+        ),
+        ("butter_1", "living_room_table_butter_init_region"),
+        ("plate_1", "living_room_table_plate_init_region"),
+    ],
+};
+
+/// Every scene, RoboCerebra's three first.
+pub const SCENES: [GenScene; 5] = [
+    GenScene {
+        key: "coffee",
+        def: &COFFEE,
+        graspable: &["alphabet_soup_1", "tomato_sauce_1", "cream_cheese_1", "butter_1"],
+        containers: &[("basket_1_contain_region", "the basket")],
+        stack_bases: &["plate_1"],
+        spots: &[
+            ("coffee_table_front_region", "the front of the coffee table"),
+            ("coffee_table_left_region", "the left side of the coffee table"),
+        ],
+        drawers: &[],
+        hideable: &[],
+        hiding: &[],
+        door: None,
+        stove: None,
+        cookware: &[],
+        pourers: &["tomato_sauce_1"],
+        pour_targets: &["akita_black_bowl_1"],
+        slide: Some((
+            "akita_black_bowl_1",
+            "coffee_table_far_region",
+            "coffee_table_near_region",
+        )),
+    },
+    GenScene {
+        key: "kitchen",
+        def: &KITCHEN,
+        graspable: &["butter_1", "ketchup_1"],
+        containers: &[],
+        stack_bases: &["plate_1"],
+        spots: &[
+            ("kitchen_table_front_region", "the front of the kitchen table"),
+            ("kitchen_table_left_region", "the left side of the kitchen table"),
+            ("wooden_cabinet_1_top_side", "the top of the wooden cabinet"),
+        ],
+        drawers: &[
+            ("wooden_cabinet_1_top_region", "the top drawer of the wooden cabinet"),
+            ("wooden_cabinet_1_middle_region", "the middle drawer of the wooden cabinet"),
+        ],
+        hideable: &["chocolate_pudding_1", "butter_1"],
+        hiding: &[
+            ("wooden_cabinet_1_top_region", "the top drawer of the wooden cabinet"),
+            ("wooden_cabinet_1_middle_region", "the middle drawer of the wooden cabinet"),
+        ],
+        door: None,
+        stove: Some(("flat_stove_1", "flat_stove_1_cook_region")),
+        cookware: &["moka_pot_1"],
+        pourers: &["ketchup_1"],
+        pour_targets: &["akita_black_bowl_1"],
+        slide: None,
+    },
+    GenScene {
+        key: "study",
+        def: &STUDY,
+        graspable: &["porcelain_mug_1", "red_coffee_mug_1", "white_yellow_mug_1", "cream_cheese_1"],
+        containers: &[("basket_1_contain_region", "the basket")],
+        stack_bases: &["plate_1"],
+        spots: &[
+            ("study_table_front_region", "the front of the study table"),
+            ("study_table_left_region", "the left side of the study table"),
+            ("wooden_cabinet_1_top_side", "the top of the wooden cabinet"),
+        ],
+        // The scripted System 1 finds this cabinet's drawers blocked from the study's robot
+        // position: the cabinet serves as a surface only.
+        drawers: &[],
+        hideable: &[],
+        hiding: &[],
+        door: None,
+        stove: None,
+        cookware: &[],
+        pourers: &["white_yellow_mug_1"],
+        pour_targets: &["porcelain_mug_1"],
+        slide: None,
+    },
+    GenScene {
+        key: "kitchen_microwave",
+        def: &KITCHEN_MICROWAVE,
+        graspable: &["porcelain_mug_1", "red_coffee_mug_1", "cream_cheese_1", "akita_black_bowl_1"],
+        containers: &[],
+        stack_bases: &["plate_1"],
+        spots: &[
+            ("kitchen_table_front_region", "the front of the kitchen table"),
+            ("kitchen_table_left_region", "the left side of the kitchen table"),
+        ],
+        drawers: &[("white_cabinet_1_top_region", "the top drawer of the white cabinet")],
+        hideable: &[],
+        hiding: &[],
+        // The scripted System 1 does not open this microwave's door reliably ("blocked"): the
+        // door stays out of the activities until it does.
+        door: None,
+        stove: None,
+        cookware: &[],
+        pourers: &["red_coffee_mug_1"],
+        pour_targets: &["akita_black_bowl_1"],
+        slide: None,
+    },
+    GenScene {
+        key: "living_room",
+        def: &LIVING_ROOM,
+        graspable: &["alphabet_soup_1", "tomato_sauce_1", "butter_1", "orange_juice_1"],
+        containers: &[("basket_1_contain_region", "the basket")],
+        stack_bases: &["plate_1"],
+        spots: &[
+            ("living_room_table_front_region", "the front of the living room table"),
+            ("living_room_table_left_region", "the left side of the living room table"),
+        ],
+        drawers: &[],
+        hideable: &[],
+        hiding: &[],
+        door: None,
+        stove: None,
+        cookware: &[],
+        pourers: &["orange_juice_1", "milk_1"],
+        pour_targets: &["plate_1"],
+        slide: Some((
+            "plate_1",
+            "living_room_table_far_region",
+            "living_room_table_near_region",
+        )),
+    },
+];
+
+/// The scene with key `key`.
+pub fn scene(key: &str) -> Option<&'static GenScene> {
+    SCENES.iter().find(|s| s.key == key)
+}
