@@ -41,12 +41,15 @@ fn succeed(cmd: &mut Command) -> Vec<u8> {
     out.stdout
 }
 
+/// `cerebra eval` on the quick starter suite unless `args` name tasks.
 fn eval(args: &[&str]) -> Value {
-    let out = succeed(
-        bin()
-            .args(["eval", "--no-progress", "--output-format", "json"])
-            .args(args),
-    );
+    let mut c = bin();
+    c.args(["eval", "--no-progress", "--output-format", "json"])
+        .args(args);
+    if !args.contains(&"--tasks") {
+        c.args(["--tasks", "suite/starter"]);
+    }
+    let out = succeed(&mut c);
     serde_json::from_slice(&out).unwrap()
 }
 
@@ -82,6 +85,8 @@ fn killed_and_rerun_equals_uninterrupted() {
         "3",
         "--threads",
         "2",
+        "--tasks",
+        "suite/starter",
     ];
     let mut child = bin()
         .args([

@@ -185,13 +185,29 @@ impl<'s> Board<'s> {
         let s = self.scene;
         let mut options: Vec<&'static str> = Vec::new();
         let movers = self.free_objects(s.graspable, hidden);
+        let ok = |list: &[&'static str]| -> Vec<&'static str> {
+            if list.is_empty() {
+                movers.clone()
+            } else {
+                movers.iter().copied().filter(|o| list.contains(o)).collect()
+            }
+        };
+        let packers = ok(s.pack_ok);
+        // Stacking takes the reliable stackers, a hidden object's retrieval excepted.
+        let stackers: Vec<&'static str> = self
+            .free_objects(s.stack_ok, hidden)
+            .into_iter()
+            .filter(|o| self.free.get(o) == Some(&true) && s.graspable.iter().chain(s.hideable).any(|g| g == o))
+            .collect();
         if !movers.is_empty() {
-            if !s.containers.is_empty() {
+            if !s.containers.is_empty() && !packers.is_empty() {
                 options.extend(["pack", "pack"]);
             }
-            if s.stack_bases.iter().any(|b| !self.taken.contains(b)) {
-                options.push("serve");
-            }
+        }
+        if !stackers.is_empty() && s.stack_bases.iter().any(|b| !self.taken.contains(b)) {
+            options.push("serve");
+        }
+        if !movers.is_empty() {
             if s.spots.iter().any(|(r, _)| !self.taken.contains(r)) {
                 options.extend(["tidy", "inspect"]);
             }
@@ -236,7 +252,7 @@ impl<'s> Board<'s> {
         let table = format!("the {}", self.table);
         match act {
             "pack" => {
-                let o = *pick_one(rng, &movers).unwrap_or(&movers[0]);
+                let o = *pick_one(rng, &packers).unwrap_or(&packers[0]);
                 let (c, cp) = *pick_one(rng, s.containers).unwrap_or(&s.containers[0]);
                 self.pick(o, &table);
                 self.step(
@@ -248,7 +264,7 @@ impl<'s> Board<'s> {
                 self.free.insert(o, false);
             }
             "serve" => {
-                let o = *pick_one(rng, &movers).unwrap_or(&movers[0]);
+                let o = *pick_one(rng, &stackers).unwrap_or(&stackers[0]);
                 let bases: Vec<&'static str> = s
                     .stack_bases
                     .iter()
@@ -297,7 +313,11 @@ impl<'s> Board<'s> {
             }
             "store" => {
                 // Small flat objects fit a drawer best.
-                let flat = self.free_objects(s.hideable, hidden);
+                let flat: Vec<&'static str> = self
+                    .free_objects(s.hideable, hidden)
+                    .into_iter()
+                    .filter(|o| s.graspable.contains(o))
+                    .collect();
                 let pool = if flat.is_empty() { &movers } else { &flat };
                 let o = *pick_one(rng, pool).unwrap_or(&pool[0]);
                 let (d, dp) = *pick_one(rng, s.drawers).unwrap_or(&s.drawers[0]);
@@ -576,7 +596,11 @@ pub fn candidate(
         (TaskType::MemoryExecution, Some((h, p, pp))) => {
             // The robot opens the container for another reason and sees the object, closes it,
             // does something else, and comes back for it.
-            let mut others = b.free_objects(s.hideable, Some(h));
+            let mut others: Vec<&'static str> = b
+                .free_objects(s.hideable, Some(h))
+                .into_iter()
+                .filter(|o| s.graspable.contains(o))
+                .collect();
             if others.is_empty() {
                 others = b.free_objects(s.graspable, Some(h));
             }

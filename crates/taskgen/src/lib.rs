@@ -21,6 +21,7 @@ pub mod llm;
 pub mod objects;
 pub mod pipeline;
 pub mod scenes;
+pub mod scripted_model;
 pub mod stats;
 pub mod verify;
 

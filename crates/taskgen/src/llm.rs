@@ -161,6 +161,22 @@ fn strings(v: &Value, key: &str) -> Option<Vec<String>> {
 }
 
 impl Cascade {
+    /// The candidate's stream, scene and id.
+    fn draw(&self, t: TaskType, index: u64) -> (ChaCha8Rng, &'static GenScene, String) {
+        let mut rng = ChaCha8Rng::seed_from_u64(
+            self.cfg.seed.wrapping_mul(0x9e37_79b9_7f4a_7c15)
+                ^ ((TaskType::ALL.iter().position(|x| *x == t).unwrap_or(0) as u64) << 32)
+                ^ index,
+        );
+        let pool = scenes_for(t);
+        let s: &'static GenScene = match self.cfg.scene {
+            Some(s) => s,
+            None => pool[(rng.next_u64() % pool.len() as u64) as usize],
+        };
+        let id = format!("{}_{}_llm_s{}_{index:04}", prefix(t), s.key, self.cfg.seed);
+        (rng, s, id)
+    }
+
     fn ask(&self, stage: Stage, prompt: String) -> Result<Value, Rejection> {
         let mut client =
             ChatClient::new(self.llm.clone()).map_err(|e| Rejection::new(stage, e.to_string()))?;
@@ -181,18 +197,13 @@ impl Source for Cascade {
         crate::PROMPT_VERSION.into()
     }
 
+    fn label(&self, t: TaskType, index: u64) -> (String, &'static str) {
+        let (_, s, id) = self.draw(t, index);
+        (id, s.key)
+    }
+
     fn propose(&self, t: TaskType, index: u64) -> Result<Candidate, Rejection> {
-        let mut rng = ChaCha8Rng::seed_from_u64(
-            self.cfg.seed.wrapping_mul(0x9e37_79b9_7f4a_7c15)
-                ^ ((TaskType::ALL.iter().position(|x| *x == t).unwrap_or(0) as u64) << 32)
-                ^ index,
-        );
-        let pool = scenes_for(t);
-        let s: &'static GenScene = match self.cfg.scene {
-            Some(s) => s,
-            None => pool[(rng.next_u64() % pool.len() as u64) as usize],
-        };
-        let id = format!("{}_{}_llm_s{}_{index:04}", prefix(t), s.key, self.cfg.seed);
+        let (mut rng, s, id) = self.draw(t, index);
         let objects: Vec<ObjectRep> = sample(s, 4, |n| (rng.next_u64() % n.max(1) as u64) as usize);
         let objects_json = serde_json::to_string_pretty(&objects).unwrap_or_default();
         let length = 4 + (rng.next_u64() % 9) as usize;

@@ -28,6 +28,9 @@ pub trait Source: Sync {
     /// # Errors
     /// A [`Rejection`] at one of the LLM stages.
     fn propose(&self, t: TaskType, index: u64) -> Result<Candidate, Rejection>;
+    /// The id and scene key candidate `index` of type `t` gets, known before it is proposed (so
+    /// that a rejection at the first stages names them).
+    fn label(&self, t: TaskType, index: u64) -> (String, &'static str);
 }
 
 /// The embedded procedural generator as a source.
@@ -55,6 +58,10 @@ impl Source for Embedded {
     }
     fn propose(&self, t: TaskType, index: u64) -> Result<Candidate, Rejection> {
         Ok(embedded::candidate(self.seed, t, self.scene, index, &self.skip))
+    }
+    fn label(&self, t: TaskType, index: u64) -> (String, &'static str) {
+        let c = embedded::candidate(self.seed, t, self.scene, index, &self.skip);
+        (c.id, c.scene)
     }
 }
 
@@ -102,7 +109,7 @@ pub struct Verdict {
     pub index: u64,
     /// Task type.
     pub task_type: TaskType,
-    /// Scene key (empty when the LLM stages rejected it before a scene was fixed).
+    /// Scene key.
     pub scene: String,
     /// Accepted by every stage asked for.
     pub accepted: bool,
@@ -188,12 +195,13 @@ fn judge(
     t: TaskType,
     index: u64,
 ) -> (Verdict, Option<(Candidate, Task)>) {
+    let (id, scene) = source.label(t, index);
     let mut v = Verdict {
-        candidate: format!("{}_s{}_{index:04}", embedded::prefix(t), cfg.seed),
+        candidate: id,
         seed: cfg.seed,
         index,
         task_type: t,
-        scene: String::new(),
+        scene: scene.to_string(),
         accepted: false,
         stage: None,
         reason: None,

@@ -14,6 +14,10 @@ pub struct GenScene {
     pub def: &'static SceneDef,
     /// Small objects to pick up and move.
     pub graspable: &'static [&'static str],
+    /// The graspable objects that go into the containers reliably (all of them when empty).
+    pub pack_ok: &'static [&'static str],
+    /// The graspable objects that stack on the stack bases reliably (all of them when empty).
+    pub stack_ok: &'static [&'static str],
     /// Containers on the table: (region or object to `place_in`, phrase).
     pub containers: &'static [(&'static str, &'static str)],
     /// Movable objects others can be stacked on.
@@ -301,6 +305,8 @@ pub const SCENES: [GenScene; 5] = [
         key: "coffee",
         def: &COFFEE,
         graspable: &["alphabet_soup_1", "tomato_sauce_1", "cream_cheese_1", "butter_1"],
+        pack_ok: &["alphabet_soup_1", "tomato_sauce_1", "butter_1", "cream_cheese_1"],
+        stack_ok: &["butter_1", "cream_cheese_1"],
         containers: &[("basket_1_contain_region", "the basket")],
         stack_bases: &["plate_1"],
         spots: &[
@@ -325,6 +331,8 @@ pub const SCENES: [GenScene; 5] = [
         key: "kitchen",
         def: &KITCHEN,
         graspable: &["butter_1", "ketchup_1"],
+        pack_ok: &[],
+        stack_ok: &["butter_1"],
         containers: &[],
         stack_bases: &["plate_1"],
         spots: &[
@@ -352,6 +360,8 @@ pub const SCENES: [GenScene; 5] = [
         key: "study",
         def: &STUDY,
         graspable: &["porcelain_mug_1", "red_coffee_mug_1", "white_yellow_mug_1", "cream_cheese_1"],
+        pack_ok: &["cream_cheese_1"],
+        stack_ok: &["cream_cheese_1"],
         containers: &[("basket_1_contain_region", "the basket")],
         stack_bases: &["plate_1"],
         spots: &[
@@ -375,6 +385,8 @@ pub const SCENES: [GenScene; 5] = [
         key: "kitchen_microwave",
         def: &KITCHEN_MICROWAVE,
         graspable: &["porcelain_mug_1", "red_coffee_mug_1", "cream_cheese_1", "akita_black_bowl_1"],
+        pack_ok: &[],
+        stack_ok: &["cream_cheese_1"],
         containers: &[],
         stack_bases: &["plate_1"],
         spots: &[
@@ -397,6 +409,8 @@ pub const SCENES: [GenScene; 5] = [
         key: "living_room",
         def: &LIVING_ROOM,
         graspable: &["alphabet_soup_1", "tomato_sauce_1", "butter_1", "orange_juice_1"],
+        pack_ok: &["alphabet_soup_1", "tomato_sauce_1", "butter_1"],
+        stack_ok: &["butter_1"],
         containers: &[("basket_1_contain_region", "the basket")],
         stack_bases: &["plate_1"],
         spots: &[

@@ -282,8 +282,9 @@ pub struct Args {
     /// Planner.
     #[arg(long, value_enum, default_value = "symbolic")]
     pub planner: PlannerArg,
-    /// Task folders, case folders, or folders containing them (default: suite/starter if present,
-    /// else the built-in starter suite).
+    /// Task folders, case folders, or folders containing them (default: suite/robocerebra/test,
+    /// the 60 generated test tasks, if present; else suite/starter, else the built-in starter
+    /// suite). `--tasks suite/starter` is the quick 18-task suite.
     #[arg(long, num_args = 1..)]
     pub tasks: Vec<PathBuf>,
     /// Only these task types (e.g. Ideal, Memory_Exploration, rd).
@@ -406,6 +407,9 @@ impl ResultsArgs {
     }
 }
 
+/// The default suite of `cerebra eval`: the 60 generated RoboCerebra-scale test tasks.
+pub const DEFAULT_SUITE: &str = "suite/robocerebra/test";
+
 /// Tasks that failed to load: folder name → (type, error).
 pub type LoadErrors = BTreeMap<String, (TaskType, String)>;
 
@@ -418,10 +422,14 @@ pub fn load_tasks(dirs: &[PathBuf], types: &[String]) -> anyhow::Result<(Vec<Tas
     let keep = |t: TaskType| wanted.is_empty() || wanted.contains(&t);
     let mut tasks = Vec::new();
     let mut errors = BTreeMap::new();
-    let dirs: Vec<PathBuf> = if dirs.is_empty() && Path::new("suite/starter").is_dir() {
+    let dirs: Vec<PathBuf> = if !dirs.is_empty() {
+        dirs.to_vec()
+    } else if Path::new(DEFAULT_SUITE).is_dir() {
+        vec![PathBuf::from(DEFAULT_SUITE)]
+    } else if Path::new("suite/starter").is_dir() {
         vec![PathBuf::from("suite/starter")]
     } else {
-        dirs.to_vec()
+        Vec::new()
     };
     if dirs.is_empty() {
         tasks = cerebra_bench::starter::starter_tasks()?;

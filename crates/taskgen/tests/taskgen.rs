@@ -1,0 +1,301 @@
+//! The generation pipeline: determinism, the compile rules, rejection at every stage (the LLM
+//! cascade against a local server speaking the chat-completions wire protocol), resumable runs,
+//! and one verification by execution in physics.
+
+use std::collections::BTreeSet;
+use std::path::PathBuf;
+
+use cerebra_bench::starter::{Draft, compile};
+use cerebra_planners::mock_server::{MockServer, Reply};
+use cerebra_taskgen::embedded::candidate;
+use cerebra_taskgen::llm::{Cascade, CascadeConfig};
+use cerebra_taskgen::pipeline::{self, Embedded, GenConfig, Quiet, VerifyLevel};
+use cerebra_taskgen::scenes::{self, LIVING_ROOM};
+use cerebra_taskgen::scripted_model;
+use cerebra_taskgen::stats::SuiteStats;
+use cerebra_taskgen::verify::{self, Stage};
+use cerebra_world::{ActionType, MemoryNotes, TaskType};
+use serde_json::Value;
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("cerebra-taskgen-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn spec_json(d: &Draft) -> String {
+    let t = compile(d).expect("compiles");
+    serde_json::to_string(&t.spec).unwrap() + &t.bddl
+}
+
+#[test]
+fn same_seed_same_tasks_and_other_seeds_differ() {
+    let mut same = 0;
+    for t in TaskType::ALL {
+        for i in 0..5 {
+            let a = candidate(7, t, None, i, &[]);
+            let b = candidate(7, t, None, i, &[]);
+            assert_eq!(spec_json(&a.draft), spec_json(&b.draft), "{}", a.id);
+            let c = candidate(8, t, None, i, &[]);
+            same += usize::from(spec_json(&a.draft) == spec_json(&c.draft).replace("_s8_", "_s7_"));
+        }
+    }
+    assert!(same < 10, "{same} of 30 candidates did not change with the seed");
+}
+
+#[test]
+fn generated_candidates_pass_the_symbolic_loop_and_cover_the_paper_statistics() {
+    let mut tasks = Vec::new();
+    let mut rejected = 0;
+    for t in TaskType::ALL {
+        for i in 0..25 {
+            let c = candidate(11, t, None, i, &[]);
+            let task = verify::compile_checked(&c.draft, None).expect("the generator's drafts compile");
+            match verify::verify_symbolic(&task) {
+                Ok(()) => tasks.push(task),
+                Err(_) => rejected += 1,
+            }
+            if t.is_memory() {
+                assert!(!c.draft.memory.hidden_objects.is_empty(), "{}", c.id);
+            }
+        }
+    }
+    assert!(rejected * 10 < 150, "{rejected} of 150 rejected symbolically");
+    let s = SuiteStats::of(&tasks);
+    for a in ActionType::ALL {
+        assert!(s.action_counts[a.name()] > 0, "no {} step in {s:?}", a.name());
+    }
+    assert!((7.0..=12.0).contains(&s.mean_steps), "mean steps {}", s.mean_steps);
+    assert!(s.min_steps >= 2 && s.max_steps >= 14, "{s:?}");
+    assert_eq!(s.per_problem.len(), 4, "the four problem classes: {:?}", s.per_problem);
+}
+
+#[test]
+fn skipped_action_types_never_appear() {
+    let skip = [ActionType::Pour, ActionType::Push, ActionType::Pull, ActionType::Lift];
+    for t in TaskType::ALL {
+        for i in 0..20 {
+            let c = candidate(3, t, None, i, &skip);
+            for (_, k, _) in &c.draft.steps {
+                let k = cerebra_world::Skill::parse(k).unwrap();
+                assert!(!skip.contains(&k.action), "{}: {k}", c.id);
+            }
+        }
+    }
+}
+
+fn draft(steps: &[(&str, &str)], goal: &[&str]) -> Draft {
+    Draft {
+        id: "t".into(),
+        task_type: TaskType::Ideal,
+        scene: &LIVING_ROOM,
+        instruction: "pack the soup".into(),
+        place: vec![],
+        extra: vec![],
+        goal: goal.iter().map(|g| g.to_string()).collect(),
+        steps: steps
+            .iter()
+            .map(|(i, k)| (i.to_string(), k.to_string(), false))
+            .collect(),
+        disturbances: vec![],
+        memory: MemoryNotes::default(),
+        mismatch: None,
+    }
+}
+
+#[test]
+fn compile_rules_and_their_rejections() {
+    let ok = draft(
+        &[
+            ("pick up the soup", "pick(alphabet_soup_1)"),
+            ("put it in the basket", "place_in(alphabet_soup_1, basket_1_contain_region)"),
+        ],
+        &["(In alphabet_soup_1 basket_1_contain_region)"],
+    );
+    let t = verify::compile_checked(&ok, None).unwrap();
+    assert_eq!(t.spec.steps.len(), 2);
+    assert_eq!(t.spec.anchors.len(), 2);
+    assert_eq!(t.spec.steps[1].goals[0].object, "alphabet_soup_1");
+    assert_eq!(t.spec.steps[1].related_objects, vec!["alphabet_soup_1".to_string()]);
+    assert!(t.bddl.contains("(In alphabet_soup_1 basket_1_contain_region)"));
+    verify::verify_symbolic(&t).unwrap();
+
+    let one = draft(&[("pick up the soup", "pick(alphabet_soup_1)")], &["(Open x)"]);
+    assert_eq!(verify::compile_checked(&one, None).unwrap_err().stage, Stage::Compile);
+    let no_goal = draft(
+        &[("a", "pick(alphabet_soup_1)"), ("b", "place_on(alphabet_soup_1, plate_1)")],
+        &[],
+    );
+    assert!(verify::compile_checked(&no_goal, None).unwrap_err().reason.contains("goal"));
+    let bad_call = draft(
+        &[("a", "grab(alphabet_soup_1)"), ("b", "place_on(alphabet_soup_1, plate_1)")],
+        &["(On alphabet_soup_1 plate_1)"],
+    );
+    assert_eq!(verify::compile_checked(&bad_call, None).unwrap_err().stage, Stage::Compile);
+
+    // Preconditions across steps: placing before picking fails the symbolic loop.
+    let order = draft(
+        &[
+            ("put it in the basket", "place_in(alphabet_soup_1, basket_1_contain_region)"),
+            ("pick up the soup", "pick(alphabet_soup_1)"),
+        ],
+        &["(In alphabet_soup_1 basket_1_contain_region)"],
+    );
+    let t = verify::compile_checked(&order, None).unwrap();
+    let r = verify::verify_symbolic(&t).unwrap_err();
+    assert_eq!(r.stage, Stage::Symbolic);
+    assert!(r.reason.contains("step 1"), "{}", r.reason);
+    // Postconditions: a BDDL goal the plan does not reach.
+    let goal = draft(
+        &[
+            ("pick up the soup", "pick(alphabet_soup_1)"),
+            ("put it in the basket", "place_in(alphabet_soup_1, basket_1_contain_region)"),
+        ],
+        &["(On butter_1 plate_1)"],
+    );
+    let t = verify::compile_checked(&goal, None).unwrap();
+    let r = verify::verify_symbolic(&t).unwrap_err();
+    assert!(r.reason.contains("(on butter_1 plate_1)") || r.reason.contains("On butter_1"), "{}", r.reason);
+    // A hidden object in plain sight.
+    let mut seen = draft(
+        &[
+            ("pick up the soup", "pick(alphabet_soup_1)"),
+            ("put it in the basket", "place_in(alphabet_soup_1, basket_1_contain_region)"),
+        ],
+        &["(In alphabet_soup_1 basket_1_contain_region)"],
+    );
+    seen.memory.hidden_objects = vec!["butter_1".into()];
+    let t = verify::compile_checked(&seen, None).unwrap();
+    assert!(verify::verify_symbolic(&t).unwrap_err().reason.contains("in sight"));
+}
+
+fn scripted_server() -> MockServer {
+    MockServer::start(|r| {
+        let prompt = scripted_model::prompt_of(&r.json());
+        Reply::chat(&scripted_model::answer(&prompt), 10, 10)
+    })
+    .expect("a local port")
+}
+
+#[test]
+fn the_llm_cascade_rejects_flawed_candidates_at_every_stage() {
+    let server = scripted_server();
+    let out = scratch("llm");
+    let cascade = Cascade::new(CascadeConfig {
+        base_url: server.url(),
+        model: "scripted".into(),
+        api_key: Some("sk-test-never-logged".into()),
+        timeout_ms: 5000,
+        seed: 5,
+        scene: None,
+    })
+    .unwrap();
+    let cfg = GenConfig {
+        seed: 5,
+        count: 4,
+        out: out.clone(),
+        types: vec![TaskType::Ideal, TaskType::MemoryExploration],
+        verify: VerifyLevel::Symbolic,
+        workers: 2,
+        step_budget: 600,
+        max_candidates: 8,
+        home: None,
+    };
+    let s = pipeline::run(&cascade, &cfg, None, &Quiet).unwrap();
+    // Indices 0 and 7 of each type are the scripted model's sound answers.
+    assert_eq!(s.written, 4, "{s:?}");
+    // Five requests per candidate that reaches stage 5; the stages ask in order.
+    let log = server.log();
+    let bodies: Vec<Value> = log.iter().map(|r| r.json()).collect();
+    assert!(bodies.iter().all(|b| b["model"] == "scripted"));
+    assert!(log.iter().all(|r| r.header("authorization") == Some("Bearer sk-test-never-logged")));
+    let text = std::fs::read_to_string(pipeline::rejections_path(&out)).unwrap();
+    let stages: BTreeSet<String> = text
+        .lines()
+        .map(|l| serde_json::from_str::<Value>(l).unwrap()["stage"].as_str().unwrap().to_string())
+        .collect();
+    for want in [
+        "task_steps",
+        "steps_verification",
+        "primitive_actions",
+        "affordances",
+        "format_verification",
+        "symbolic",
+    ] {
+        assert!(stages.contains(want), "no rejection at {want}: {text}");
+    }
+    assert!(!text.contains("sk-test"), "the key is never logged");
+    // The accepted tasks record the prompt version and load as tasks.
+    let found = cerebra_world::discover(&out);
+    assert_eq!(found.len(), 4);
+    for d in found {
+        let g: Value = serde_json::from_str(&std::fs::read_to_string(d.join("gen.json")).unwrap()).unwrap();
+        assert_eq!(g["prompt_version"], "v1");
+        let t = cerebra_world::load_any(&d).unwrap();
+        assert!(t.check().is_empty());
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn an_interrupted_run_resumes_without_judging_again() {
+    let out = scratch("resume");
+    let src = Embedded {
+        seed: 4,
+        scene: None,
+        skip: vec![],
+    };
+    let mut cfg = GenConfig {
+        seed: 4,
+        count: 6,
+        out: out.clone(),
+        types: vec![],
+        verify: VerifyLevel::Symbolic,
+        workers: 1,
+        step_budget: 600,
+        max_candidates: 50,
+        home: None,
+    };
+    let first = pipeline::run(&src, &cfg, None, &Quiet).unwrap();
+    assert_eq!(first.written, 6);
+    let listing = |d: &PathBuf| {
+        let mut v: Vec<String> = cerebra_world::discover(d)
+            .iter()
+            .map(|p| std::fs::read_to_string(p.join("task.json")).unwrap())
+            .collect();
+        v.sort();
+        v
+    };
+    let before = listing(&out);
+    // A larger count judges only the new candidates.
+    cfg.count = 12;
+    let second = pipeline::run(&src, &cfg, None, &Quiet).unwrap();
+    assert_eq!(second.written, 12);
+    assert!(second.resumed >= first.judged, "{second:?}");
+    assert!(second.judged < 12 + 6, "{second:?}");
+    let after = listing(&out);
+    assert!(before.iter().all(|t| after.contains(t)));
+    // The same run again judges nothing.
+    let third = pipeline::run(&src, &cfg, None, &Quiet).unwrap();
+    assert_eq!(third.judged, 0);
+    assert_eq!(listing(&out), after);
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn verification_by_execution_runs_the_gt_plan_in_physics() {
+    let home = cerebra_assets::Install::discover().expect("a cache root").root().to_path_buf();
+    let ok = draft(
+        &[
+            ("pick up the alphabet soup", "pick(alphabet_soup_1)"),
+            ("place it into the basket", "place_in(alphabet_soup_1, basket_1_contain_region)"),
+        ],
+        &["(In alphabet_soup_1 basket_1_contain_region)"],
+    );
+    let t = verify::compile_checked(&ok, None).unwrap();
+    let v = verify::verify_physical(&t, &home, 600).expect("the scripted System 1 packs the soup");
+    assert!(v.passed());
+    assert_eq!(v.ticks.len(), 2);
+    assert!(v.ticks.iter().all(|&n| n > 0 && n <= 600), "{:?}", v.ticks);
+    assert!(scenes::scene("living_room").is_some());
+}
