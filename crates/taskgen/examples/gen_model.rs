@@ -18,7 +18,11 @@ fn main() {
         let stage = prompt.lines().next().unwrap_or("").to_string();
         eprintln!("request {}: {stage}", r.index);
         let content = answer(&prompt);
-        Reply::chat(&content, (prompt.len() / 4) as u64, (content.len() / 4) as u64)
+        Reply::chat(
+            &content,
+            (prompt.len() / 4) as u64,
+            (content.len() / 4) as u64,
+        )
     });
     let server = match started {
         Ok(s) => s,

@@ -53,6 +53,7 @@ pub fn prefix(t: TaskType) -> &'static str {
 pub fn scenes_for(t: TaskType) -> Vec<&'static GenScene> {
     SCENES
         .iter()
+        .filter(|s| s.drawn)
         .filter(|s| !needs_container(t) || (!s.hiding.is_empty() && !s.hideable.is_empty()))
         .collect()
 }
@@ -120,6 +121,7 @@ pub fn actions_of(activity: &str) -> &'static [ActionType] {
         "inspect" => &[Pick, Lift, PlaceOn],
         "store" | "heat" => &[Open, Pick, PlaceIn, Close],
         "cook" => &[TurnOn, Pick, PlaceOn],
+        "preheat" => &[TurnOn],
         "pour" => &[Pick, Pour, PlaceOn],
         "slide" => &[Push, Pull],
         _ => &[],
@@ -172,8 +174,9 @@ impl<'s> Board<'s> {
 
     fn pick(&mut self, o: &str, from: &str) {
         // A moved object's earlier final condition no longer holds.
-        self.goal
-            .retain(|g| !g.starts_with(&format!("(On {o} ")) && !g.starts_with(&format!("(In {o} ")));
+        self.goal.retain(|g| {
+            !g.starts_with(&format!("(On {o} ")) && !g.starts_with(&format!("(In {o} "))
+        });
         self.step(
             format!("pick up the {} from {from}", n(o)),
             format!("pick({o})"),
@@ -189,7 +192,11 @@ impl<'s> Board<'s> {
             if list.is_empty() {
                 movers.clone()
             } else {
-                movers.iter().copied().filter(|o| list.contains(o)).collect()
+                movers
+                    .iter()
+                    .copied()
+                    .filter(|o| list.contains(o))
+                    .collect()
             }
         };
         let packers = ok(s.pack_ok);
@@ -197,12 +204,13 @@ impl<'s> Board<'s> {
         let stackers: Vec<&'static str> = self
             .free_objects(s.stack_ok, hidden)
             .into_iter()
-            .filter(|o| self.free.get(o) == Some(&true) && s.graspable.iter().chain(s.hideable).any(|g| g == o))
+            .filter(|o| {
+                self.free.get(o) == Some(&true)
+                    && s.graspable.iter().chain(s.hideable).any(|g| g == o)
+            })
             .collect();
-        if !movers.is_empty() {
-            if !s.containers.is_empty() && !packers.is_empty() {
-                options.extend(["pack", "pack"]);
-            }
+        if !movers.is_empty() && !s.containers.is_empty() && !packers.is_empty() {
+            options.extend(["pack", "pack"]);
         }
         if !stackers.is_empty() && s.stack_bases.iter().any(|b| !self.taken.contains(b)) {
             options.push("serve");
@@ -218,11 +226,17 @@ impl<'s> Board<'s> {
                 options.push("heat");
             }
         }
-        if s.stove.is_some() && !self.cooked && !self.free_objects(s.cookware, hidden).is_empty() {
-            options.push("cook");
+        if s.stove.is_some() && !self.cooked {
+            options.push(if self.free_objects(s.cookware, hidden).is_empty() {
+                "preheat"
+            } else {
+                "cook"
+            });
         }
         if !self.free_objects(s.pourers, hidden).is_empty()
-            && s.pour_targets.iter().any(|t| self.free.get(t) != Some(&false))
+            && s.pour_targets
+                .iter()
+                .any(|t| self.free.get(t) != Some(&false))
             && s.spots.iter().any(|(r, _)| !self.taken.contains(r))
         {
             options.push("pour");
@@ -280,7 +294,8 @@ impl<'s> Board<'s> {
                     format!("stack({o}, {b})"),
                 );
                 self.goal.push(format!("(On {o} {b})"));
-                self.phrases.push(format!("serve the {} on the {}", n(o), n(b)));
+                self.phrases
+                    .push(format!("serve the {} on the {}", n(o), n(b)));
                 self.taken.push(b);
                 self.free.insert(o, false);
             }
@@ -358,7 +373,10 @@ impl<'s> Board<'s> {
                 );
                 self.goal.push(format!("(On {p} {cook})"));
                 if unit(rng) < 0.5 && !self.skip.contains(&ActionType::TurnOff) {
-                    self.step("turn off the flat stove".into(), format!("turn_off({stove})"));
+                    self.step(
+                        "turn off the flat stove".into(),
+                        format!("turn_off({stove})"),
+                    );
                     self.goal.push(format!("(TurnOff {stove})"));
                     self.phrases
                         .push(format!("warm the {} on the stove and switch it off", n(p)));
@@ -370,6 +388,26 @@ impl<'s> Board<'s> {
                 }
                 self.cooked = true;
                 self.free.insert(p, false);
+            }
+            "preheat" => {
+                let Some((stove, _)) = s.stove else {
+                    return false;
+                };
+                self.step("turn on the flat stove".into(), format!("turn_on({stove})"));
+                if unit(rng) < 0.5 && !self.skip.contains(&ActionType::TurnOff) {
+                    self.step(
+                        "turn off the flat stove".into(),
+                        format!("turn_off({stove})"),
+                    );
+                    self.goal.push(format!("(TurnOff {stove})"));
+                    self.phrases
+                        .push("switch the stove on to warm it up, then off again".into());
+                } else {
+                    self.goal.push(format!("(TurnOn {stove})"));
+                    self.phrases.push("turn on the stove".into());
+                    self.stove_on = true;
+                }
+                self.cooked = true;
             }
             "pour" => {
                 let ps = self.free_objects(s.pourers, hidden);
@@ -426,8 +464,10 @@ impl<'s> Board<'s> {
                 }
                 self.slid += 1;
                 self.goal.retain(|g| !g.starts_with(&format!("(On {o} ")));
-                self.goal
-                    .push(format!("(On {o} {})", if self.slid == 1 { far } else { near }));
+                self.goal.push(format!(
+                    "(On {o} {})",
+                    if self.slid == 1 { far } else { near }
+                ));
                 self.free.insert(o, true);
             }
             _ => return false,
@@ -456,7 +496,14 @@ impl<'s> Board<'s> {
 
     /// The search-and-retrieve steps for an object hidden in `part`: open (explore), pick, put it
     /// somewhere in view, close.
-    fn retrieve(&mut self, rng: &mut ChaCha8Rng, h: &'static str, part: &str, pp: &str, explore: bool) {
+    fn retrieve(
+        &mut self,
+        rng: &mut ChaCha8Rng,
+        h: &'static str,
+        part: &str,
+        pp: &str,
+        explore: bool,
+    ) {
         let why = if explore {
             format!("open {pp} to look for the {}", n(h))
         } else {
@@ -506,12 +553,7 @@ impl<'s> Board<'s> {
                 .push(format!("{verb} the {} and put it at {rp}", n(h)));
             self.taken.push(r);
         }
-        let close = if part == s.door.map(|d| d.0).unwrap_or("") {
-            format!("close {pp}")
-        } else {
-            format!("close {pp}")
-        };
-        self.step(close, format!("close({part})"));
+        self.step(format!("close {pp}"), format!("close({part})"));
         self.goal.push(format!("(Close {part})"));
         self.free.insert(h, false);
     }
@@ -604,8 +646,17 @@ pub fn candidate(
             if others.is_empty() {
                 others = b.free_objects(s.graspable, Some(h));
             }
-            let o = *pick_one(&mut rng, &others).unwrap_or(&others[0]);
-            if p == s.door.map(|d| d.0).unwrap_or("") {
+            if others.is_empty() {
+                // Nothing else to put away: the robot looks into the drawer and closes it.
+                b.step(
+                    format!("open {pp} to check what is inside"),
+                    format!("open({p})"),
+                );
+                b.step(format!("close {pp}"), format!("close({p})"));
+                b.phrases.push(format!("check what is in {pp}"));
+                b.activities.push("check");
+            } else if p == s.door.map(|d| d.0).unwrap_or("") {
+                let o = *pick_one(&mut rng, &others).unwrap_or(&others[0]);
                 let region = enclosed_region(s, p);
                 b.step(format!("open {pp}"), format!("open({p})"));
                 b.pick(o, &format!("the {}", b.table));
@@ -615,10 +666,12 @@ pub fn candidate(
                 );
                 b.step(format!("close {pp}"), format!("close({p})"));
                 b.goal.push(format!("(In {o} {region})"));
-                b.phrases.push(format!("heat the {} in {pp} and close it", n(o)));
+                b.phrases
+                    .push(format!("heat the {} in {pp} and close it", n(o)));
                 b.free.insert(o, false);
                 b.activities.push("heat");
             } else {
+                let o = *pick_one(&mut rng, &others).unwrap_or(&others[0]);
                 let table = format!("the {}", b.table);
                 b.store(o, p, pp, &table);
             }
@@ -638,9 +691,7 @@ pub fn candidate(
             b.activities.push("search");
             mem = memory(&[h], &search_targets(s), &[]);
         }
-        _ => {
-            while b.steps.len() < len && b.activity(&mut rng, None) {}
-        }
+        _ => while b.steps.len() < len && b.activity(&mut rng, None) {},
     }
     // Goals that later steps undo (a stove turned on, then off) keep only their last state.
     let mut goal: Vec<String> = Vec::new();

@@ -39,7 +39,10 @@ pub const PROMPTS: [(&str, &str); 5] = [
         "primitive_actions",
         include_str!("../prompts/v1/3_primitive_actions.txt"),
     ),
-    ("affordances", include_str!("../prompts/v1/4_affordances.txt")),
+    (
+        "affordances",
+        include_str!("../prompts/v1/4_affordances.txt"),
+    ),
     (
         "format_verification",
         include_str!("../prompts/v1/5_format_verification.txt"),
@@ -212,7 +215,10 @@ impl Source for Cascade {
         let scene = cerebra_world::Scene::parse(&probe)
             .map_err(|e| Rejection::new(Stage::Compile, format!("scene {}: {e}", s.key)))?;
         let info = SceneInfo::new(&scene);
-        let cand = format!("{id} (seed {}, type {t}, index {index}, scene {})", self.cfg.seed, s.key);
+        let cand = format!(
+            "{id} (seed {}, type {t}, index {index}, scene {})",
+            self.cfg.seed, s.key
+        );
 
         // 1. Task and steps.
         let p = fill(
@@ -231,7 +237,10 @@ impl Source for Cascade {
         let task = v["task"].as_str().unwrap_or("").trim().to_string();
         let mut steps = strings(&v, "steps").unwrap_or_default();
         if task.is_empty() {
-            return Err(Rejection::new(Stage::TaskSteps, "no \"task\" in the answer"));
+            return Err(Rejection::new(
+                Stage::TaskSteps,
+                "no \"task\" in the answer",
+            ));
         }
         if steps.len() < 2 {
             return Err(Rejection::new(
@@ -305,8 +314,9 @@ impl Source for Cascade {
         }
         let mut skills = Vec::new();
         for (i, c) in calls.iter().enumerate() {
-            let k = check_skill(c, &info)
-                .map_err(|e| Rejection::new(Stage::PrimitiveActions, format!("step {}: {e}", i + 1)))?;
+            let k = check_skill(c, &info).map_err(|e| {
+                Rejection::new(Stage::PrimitiveActions, format!("step {}: {e}", i + 1))
+            })?;
             skills.push(k);
         }
 
@@ -317,14 +327,21 @@ impl Source for Cascade {
                 ("candidate", cand.clone()),
                 (
                     "actions",
-                    skills.iter().map(|k| k.to_string()).collect::<Vec<_>>().join("\n"),
+                    skills
+                        .iter()
+                        .map(|k| k.to_string())
+                        .collect::<Vec<_>>()
+                        .join("\n"),
                 ),
                 ("objects", objects_json.clone()),
             ],
         );
         let v = self.ask(Stage::Affordances, p)?;
         let Some(claimed) = v["affordances"].as_object() else {
-            return Err(Rejection::new(Stage::Affordances, "no \"affordances\" object in the answer"));
+            return Err(Rejection::new(
+                Stage::Affordances,
+                "no \"affordances\" object in the answer",
+            ));
         };
         for (inst, list) in claimed {
             let Some(cat) = info.categories.get(inst) else {
@@ -333,9 +350,14 @@ impl Source for Cascade {
                     format!("'{inst}' is not in the scene"),
                 ));
             };
-            for a in list.as_array().into_iter().flatten().filter_map(Value::as_str) {
-                let ok = affordance(a)
-                    .is_some_and(|a| ClassInfo::of(cat).is_some_and(|c| c.affords(a)));
+            for a in list
+                .as_array()
+                .into_iter()
+                .flatten()
+                .filter_map(Value::as_str)
+            {
+                let ok =
+                    affordance(a).is_some_and(|a| ClassInfo::of(cat).is_some_and(|c| c.affords(a)));
                 if !ok {
                     return Err(Rejection::new(
                         Stage::Affordances,
@@ -381,29 +403,42 @@ impl Source for Cascade {
         );
         let v = self.ask(Stage::FormatVerification, p)?;
         let bad = |m: String| Rejection::new(Stage::FormatVerification, m);
-        let instruction = v["instruction"].as_str().unwrap_or(&task).trim().to_string();
-        let goal = strings(&v, "goal").ok_or_else(|| bad("no \"goal\" list in the answer".into()))?;
+        let instruction = v["instruction"]
+            .as_str()
+            .unwrap_or(&task)
+            .trim()
+            .to_string();
+        let goal =
+            strings(&v, "goal").ok_or_else(|| bad("no \"goal\" list in the answer".into()))?;
         if goal.is_empty() {
             return Err(bad("an empty goal".into()));
         }
         for g in &goal {
             let inner = g.trim().strip_prefix('(').and_then(|x| x.strip_suffix(')'));
-            let words: Vec<&str> = inner.map(|x| x.split_whitespace().collect()).unwrap_or_default();
+            let words: Vec<&str> = inner
+                .map(|x| x.split_whitespace().collect())
+                .unwrap_or_default();
             let p = Predicate::from_words(&words).map_err(|e| bad(format!("goal '{g}': {e}")))?;
             if let Some(a) = p.args().iter().find(|a| !info.knows(a)) {
-                return Err(bad(format!("goal '{g}' names '{a}', which the scene lacks")));
+                return Err(bad(format!(
+                    "goal '{g}' names '{a}', which the scene lacks"
+                )));
             }
         }
         let mut place = Vec::new();
         let mut hidden = Vec::new();
         for h in v["hidden"].as_array().into_iter().flatten() {
             let (Some(o), Some(c)) = (h["object"].as_str(), h["container"].as_str()) else {
-                return Err(bad(format!("hidden entry {h} lacks \"object\" or \"container\"")));
+                return Err(bad(format!(
+                    "hidden entry {h} lacks \"object\" or \"container\""
+                )));
             };
             if !info.is_object(o) {
-                return Err(bad(format!("hidden object '{o}' is not a movable object of the scene")));
+                return Err(bad(format!(
+                    "hidden object '{o}' is not a movable object of the scene"
+                )));
             }
-            if !info.regions.get(c).is_some_and(|r| r.enclosed_by.is_some()) {
+            if info.regions.get(c).is_none_or(|r| r.enclosed_by.is_none()) {
                 return Err(bad(format!("'{c}' is not a region a closed part encloses")));
             }
             place.push((o.to_string(), c.to_string()));
@@ -422,7 +457,10 @@ impl Source for Cascade {
                 let explore = matches!(t, TaskType::MemoryExploration | TaskType::Mix)
                     && !explored
                     && k.action == ActionType::Open
-                    && place.iter().any(|(_, c)| info.regions.get(c).and_then(|r| r.enclosed_by.as_deref()) == Some(k.args[0].as_str()));
+                    && place.iter().any(|(_, c)| {
+                        info.regions.get(c).and_then(|r| r.enclosed_by.as_deref())
+                            == Some(k.args[0].as_str())
+                    });
                 explored |= explore;
                 (s.clone(), k.to_string(), explore)
             })
@@ -432,7 +470,11 @@ impl Source for Cascade {
             let targets: Vec<&str> = s.drawers.iter().map(|(p, _)| *p).collect();
             memory(
                 &hidden_refs,
-                if t == TaskType::MemoryExecution { &[] } else { &targets },
+                if t == TaskType::MemoryExecution {
+                    &[]
+                } else {
+                    &targets
+                },
                 &[],
             )
         } else {

@@ -57,7 +57,9 @@ impl Source for Embedded {
         "none".into()
     }
     fn propose(&self, t: TaskType, index: u64) -> Result<Candidate, Rejection> {
-        Ok(embedded::candidate(self.seed, t, self.scene, index, &self.skip))
+        Ok(embedded::candidate(
+            self.seed, t, self.scene, index, &self.skip,
+        ))
     }
     fn label(&self, t: TaskType, index: u64) -> (String, &'static str) {
         let c = embedded::candidate(self.seed, t, self.scene, index, &self.skip);
@@ -187,6 +189,9 @@ fn read_progress(path: &Path) -> BTreeMap<String, Verdict> {
     m
 }
 
+/// A verdict with the candidate and its compiled task when accepted.
+type Judged = (Verdict, Option<(Candidate, Task)>);
+
 /// Judges one candidate: propose, compile, symbolic loop, physics.
 fn judge(
     source: &dyn Source,
@@ -194,7 +199,7 @@ fn judge(
     vocab: Option<&dyn cerebra_bddl::Vocabulary>,
     t: TaskType,
     index: u64,
-) -> (Verdict, Option<(Candidate, Task)>) {
+) -> Judged {
     let (id, scene) = source.label(t, index);
     let mut v = Verdict {
         candidate: id,
@@ -232,7 +237,10 @@ fn judge(
         let Some(home) = &cfg.home else {
             return reject(
                 v,
-                Rejection::new(Stage::Physical, "no cache root with MuJoCo and LIBERO's assets"),
+                Rejection::new(
+                    Stage::Physical,
+                    "no cache root with MuJoCo and LIBERO's assets",
+                ),
             );
         };
         match verify::verify_physical(&task, home, cfg.step_budget) {
@@ -297,7 +305,13 @@ pub fn run(
     let quota: Vec<usize> = (0..types.len())
         .map(|i| cfg.count / types.len() + usize::from(i < cfg.count % types.len()))
         .collect();
-    let already = |t: TaskType, id: &str| cfg.out.join(t.dir_name()).join(id).join("task.json").is_file();
+    let already = |t: TaskType, id: &str| {
+        cfg.out
+            .join(t.dir_name())
+            .join(id)
+            .join("task.json")
+            .is_file()
+    };
     let done_before: usize = types
         .iter()
         .zip(&quota)
@@ -320,12 +334,30 @@ pub fn run(
         stats: SuiteStats::default(),
     };
     let mut written: Vec<Task> = Vec::new();
-    let vocab_plain: Option<&dyn cerebra_bddl::Vocabulary> = vocab.map(|v| v as &dyn cerebra_bddl::Vocabulary);
-    for (t, q) in types.iter().copied().zip(quota) {
-        let mut accepted = 0usize;
-        let mut index = 0u64;
-        while accepted < q && index < cfg.max_candidates {
-            let batch: Vec<u64> = (index..(index + cfg.workers.max(1) as u64).min(cfg.max_candidates)).collect();
+    let vocab_plain: Option<&dyn cerebra_bddl::Vocabulary> =
+        vocab.map(|v| v as &dyn cerebra_bddl::Vocabulary);
+    // The types take turns, one batch each, so that an interrupted run has tasks of every type.
+    let mut state: Vec<(TaskType, usize, usize, u64)> = types
+        .iter()
+        .copied()
+        .zip(quota)
+        .map(|(t, q)| (t, q, 0usize, 0u64))
+        .collect();
+    while let Some(k) = state
+        .iter()
+        .position(|(_, q, a, i)| a < q && *i < cfg.max_candidates)
+    {
+        // The open type with the fewest candidates judged goes next.
+        let k = state
+            .iter()
+            .enumerate()
+            .filter(|(_, (_, q, a, i))| a < q && *i < cfg.max_candidates)
+            .min_by_key(|(j, (_, _, _, i))| (*i, *j))
+            .map_or(k, |(j, _)| j);
+        let (t, q, mut accepted, mut index) = state[k];
+        {
+            let batch: Vec<u64> =
+                (index..(index + cfg.workers.max(1) as u64).min(cfg.max_candidates)).collect();
             index += batch.len() as u64;
             // Judge the batch's new candidates in parallel; read the rest back.
             let todo: Vec<u64> = batch
@@ -333,20 +365,27 @@ pub fn run(
                 .copied()
                 .filter(|i| !known.values().any(|v| v.task_type == t && v.index == *i))
                 .collect();
-            let fresh: Mutex<BTreeMap<u64, (Verdict, Option<(Candidate, Task)>)>> =
-                Mutex::new(BTreeMap::new());
+            let fresh: Mutex<BTreeMap<u64, Judged>> = Mutex::new(BTreeMap::new());
             std::thread::scope(|s| {
                 for &i in &todo {
                     let fresh = &fresh;
                     s.spawn(move || {
-                        let r = judge(source, cfg, vocab.map(|v| v as &dyn cerebra_bddl::Vocabulary), t, i);
+                        let r = judge(
+                            source,
+                            cfg,
+                            vocab.map(|v| v as &dyn cerebra_bddl::Vocabulary),
+                            t,
+                            i,
+                        );
                         if let Ok(mut f) = fresh.lock() {
                             f.insert(i, r);
                         }
                     });
                 }
             });
-            let mut fresh = fresh.into_inner().map_err(|_| "a verification worker panicked".to_string())?;
+            let mut fresh = fresh
+                .into_inner()
+                .map_err(|_| "a verification worker panicked".to_string())?;
             for i in batch {
                 let (v, made) = match fresh.remove(&i) {
                     Some(r) => {
@@ -372,22 +411,30 @@ pub fn run(
                         r
                     }
                     None => {
-                        let Some(v) = known.values().find(|v| v.task_type == t && v.index == i).cloned() else {
+                        let Some(v) = known
+                            .values()
+                            .find(|v| v.task_type == t && v.index == i)
+                            .cloned()
+                        else {
                             continue;
                         };
                         // An accepted verdict read back: rebuild the task (deterministic) to write it.
                         let made = if v.accepted {
-                            source
-                                .propose(t, i)
-                                .ok()
-                                .and_then(|c| verify::compile_checked(&c.draft, vocab_plain).ok().map(|k| (c, k)))
+                            source.propose(t, i).ok().and_then(|c| {
+                                verify::compile_checked(&c.draft, vocab_plain)
+                                    .ok()
+                                    .map(|k| (c, k))
+                            })
                         } else {
                             None
                         };
                         (v, made)
                     }
                 };
-                let e = summary.acceptance.entry(t.dir_name().to_string()).or_insert((0, 0));
+                let e = summary
+                    .acceptance
+                    .entry(t.dir_name().to_string())
+                    .or_insert((0, 0));
                 e.1 += 1;
                 if let Some(s) = v.stage {
                     *summary.rejections.entry(s.name().to_string()).or_insert(0) += 1;
@@ -415,6 +462,9 @@ pub fn run(
                 f.flush().map_err(|e| io(&prog_path, e))?;
             }
         }
+        state[k] = (t, q, accepted, index);
+    }
+    for (t, q, accepted, _) in &state {
         if accepted < q {
             summary.short.push(format!("{t}: {accepted} of {q}"));
         }
@@ -436,4 +486,74 @@ pub fn run(
     .map_err(|e| e.to_string())?;
     std::fs::write(&p, text + "\n").map_err(|e| io(&p, e))?;
     Ok(summary)
+}
+
+/// Writes `<root>/manifest.json` for a suite whose splits are the folders of `root` that a run
+/// wrote (`gen.json`): the suite version, and per split its generator, prompt version, seed,
+/// verification, counts and statistics (recomputed from the task folders on disk).
+///
+/// # Errors
+/// I/O or JSON errors naming the file.
+pub fn write_manifest(root: &Path, version: &str) -> Result<Value, String> {
+    let io = |p: &Path, e: String| format!("{}: {e}", p.display());
+    let mut splits = serde_json::Map::new();
+    let mut entries: Vec<PathBuf> = std::fs::read_dir(root)
+        .map_err(|e| io(root, e.to_string()))?
+        .filter_map(Result::ok)
+        .map(|e| e.path())
+        .filter(|p| p.join("gen.json").is_file())
+        .collect();
+    entries.sort();
+    for dir in entries {
+        let p = dir.join("gen.json");
+        let text = std::fs::read_to_string(&p).map_err(|e| io(&p, e.to_string()))?;
+        let g: Value = serde_json::from_str(&text).map_err(|e| io(&p, e.to_string()))?;
+        let mut tasks = Vec::new();
+        for d in cerebra_world::discover(&dir) {
+            tasks.push(cerebra_world::Task::load(&d).map_err(|e| e.to_string())?);
+        }
+        let physical = tasks
+            .iter()
+            .filter(|t| {
+                std::fs::read_to_string(
+                    dir.join(t.spec.task_type.dir_name())
+                        .join(&t.spec.id)
+                        .join("gen.json"),
+                )
+                .ok()
+                .and_then(|s| serde_json::from_str::<Value>(&s).ok())
+                .is_some_and(|v| !v["verified"]["physical"].is_null())
+            })
+            .count();
+        let name = dir
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        splits.insert(
+            name,
+            json!({
+                "generator": g["generator"],
+                "prompt_version": g["prompt_version"],
+                "seed": g["seed"],
+                "verify": g["verify"],
+                "step_budget": g["step_budget"],
+                "count": tasks.len(),
+                "physically_verified": physical,
+                "stats": SuiteStats::of(&tasks),
+            }),
+        );
+    }
+    let m = json!({
+        "schema": "cerebra.suite/1",
+        "name": "robocerebra",
+        "version": version,
+        "generator": embedded::GENERATOR,
+        "prompt_version": crate::PROMPT_VERSION,
+        "layout": "<split>/<TaskType>/<id>/{scene.bddl,task.json,gen.json}",
+        "splits": splits,
+    });
+    let p = root.join("manifest.json");
+    let text = serde_json::to_string_pretty(&m).map_err(|e| e.to_string())?;
+    std::fs::write(&p, text + "\n").map_err(|e| io(&p, e.to_string()))?;
+    Ok(m)
 }

@@ -10,6 +10,9 @@ use cerebra_bench::starter::SceneDef;
 pub struct GenScene {
     /// Short key (`coffee`), used in task ids and `--scene`.
     pub key: &'static str,
+    /// Drawn when no scene is named (the kitchen with the microwave is used only when named: the
+    /// scripted System 1 rarely completes its activities).
+    pub drawn: bool,
     /// The layout.
     pub def: &'static SceneDef,
     /// Small objects to pick up and move.
@@ -57,7 +60,10 @@ pub const COFFEE: SceneDef = SceneDef {
         ("tomato_sauce_init_region", [-0.075, 0.075, -0.025, 0.125]),
         ("cream_cheese_init_region", [0.175, -0.025, 0.225, 0.025]),
         ("butter_init_region", [-0.225, 0.095, -0.175, 0.145]),
-        ("akita_black_bowl_init_region", [-0.175, -0.225, -0.125, -0.175]),
+        (
+            "akita_black_bowl_init_region",
+            [-0.175, -0.225, -0.125, -0.175],
+        ),
         ("front_region", [0.125, -0.05, 0.175, 0.0]),
         ("left_region", [-0.05, -0.15, 0.0, -0.1]),
         ("far_region", [0.175, 0.125, 0.225, 0.175]),
@@ -148,7 +154,7 @@ pub const KITCHEN: SceneDef = SceneDef {
     ],
 };
 
-/// RoboCerebra's study: mugs, a plate, cream cheese, a basket and a wooden cabinet.
+/// RoboCerebra's study: mugs, a plate, two cans, a basket and a wooden cabinet.
 pub const STUDY: SceneDef = SceneDef {
     problem: "LIBERO_Study_Tabletop_Manipulation",
     workspace: "study_table",
@@ -157,9 +163,16 @@ pub const STUDY: SceneDef = SceneDef {
         ("basket_init_region", [-0.01, 0.24, 0.01, 0.26]),
         ("porcelain_mug_init_region", [-0.025, -0.025, 0.025, 0.025]),
         ("red_coffee_mug_init_region", [0.175, 0.125, 0.225, 0.175]),
-        ("white_yellow_mug_init_region", [-0.175, 0.075, -0.125, 0.125]),
+        (
+            "white_yellow_mug_init_region",
+            [-0.175, 0.075, -0.125, 0.125],
+        ),
         ("plate_init_region", [0.145, -0.125, 0.195, -0.075]),
-        ("cream_cheese_init_region", [-0.175, -0.125, -0.125, -0.075]),
+        (
+            "alphabet_soup_init_region",
+            [-0.175, -0.125, -0.125, -0.075],
+        ),
+        ("tomato_sauce_init_region", [-0.05, 0.1, 0.0, 0.15]),
         ("front_region", [0.125, 0.0, 0.175, 0.05]),
         ("left_region", [0.0, -0.15, 0.05, -0.1]),
     ],
@@ -180,7 +193,8 @@ pub const STUDY: SceneDef = SceneDef {
         ("red_coffee_mug_1", "red_coffee_mug"),
         ("white_yellow_mug_1", "white_yellow_mug"),
         ("plate_1", "plate"),
-        ("cream_cheese_1", "cream_cheese"),
+        ("alphabet_soup_1", "alphabet_soup"),
+        ("tomato_sauce_1", "tomato_sauce"),
     ],
     place: &[
         ("wooden_cabinet_1", "study_table_wooden_cabinet_init_region"),
@@ -192,7 +206,8 @@ pub const STUDY: SceneDef = SceneDef {
             "study_table_white_yellow_mug_init_region",
         ),
         ("plate_1", "study_table_plate_init_region"),
-        ("cream_cheese_1", "study_table_cream_cheese_init_region"),
+        ("alphabet_soup_1", "study_table_alphabet_soup_init_region"),
+        ("tomato_sauce_1", "study_table_tomato_sauce_init_region"),
     ],
 };
 
@@ -303,15 +318,19 @@ pub const LIVING_ROOM: SceneDef = SceneDef {
 pub const SCENES: [GenScene; 5] = [
     GenScene {
         key: "coffee",
+        drawn: true,
         def: &COFFEE,
-        graspable: &["alphabet_soup_1", "tomato_sauce_1", "cream_cheese_1", "butter_1"],
-        pack_ok: &["alphabet_soup_1", "tomato_sauce_1", "butter_1", "cream_cheese_1"],
-        stack_ok: &["butter_1", "cream_cheese_1"],
+        graspable: &["alphabet_soup_1", "tomato_sauce_1", "cream_cheese_1"],
+        pack_ok: &["alphabet_soup_1", "tomato_sauce_1", "cream_cheese_1"],
+        stack_ok: &["cream_cheese_1", "alphabet_soup_1"],
         containers: &[("basket_1_contain_region", "the basket")],
         stack_bases: &["plate_1"],
         spots: &[
             ("coffee_table_front_region", "the front of the coffee table"),
-            ("coffee_table_left_region", "the left side of the coffee table"),
+            (
+                "coffee_table_left_region",
+                "the left side of the coffee table",
+            ),
         ],
         drawers: &[],
         hideable: &[],
@@ -329,44 +348,64 @@ pub const SCENES: [GenScene; 5] = [
     },
     GenScene {
         key: "kitchen",
+        drawn: true,
         def: &KITCHEN,
-        graspable: &["butter_1", "ketchup_1"],
+        graspable: &["butter_1"],
         pack_ok: &[],
         stack_ok: &["butter_1"],
         containers: &[],
         stack_bases: &["plate_1"],
         spots: &[
-            ("kitchen_table_front_region", "the front of the kitchen table"),
-            ("kitchen_table_left_region", "the left side of the kitchen table"),
+            (
+                "kitchen_table_front_region",
+                "the front of the kitchen table",
+            ),
+            (
+                "kitchen_table_left_region",
+                "the left side of the kitchen table",
+            ),
             ("wooden_cabinet_1_top_side", "the top of the wooden cabinet"),
         ],
         drawers: &[
-            ("wooden_cabinet_1_top_region", "the top drawer of the wooden cabinet"),
-            ("wooden_cabinet_1_middle_region", "the middle drawer of the wooden cabinet"),
+            (
+                "wooden_cabinet_1_top_region",
+                "the top drawer of the wooden cabinet",
+            ),
+            (
+                "wooden_cabinet_1_middle_region",
+                "the middle drawer of the wooden cabinet",
+            ),
         ],
-        hideable: &["chocolate_pudding_1", "butter_1"],
-        hiding: &[
-            ("wooden_cabinet_1_top_region", "the top drawer of the wooden cabinet"),
-            ("wooden_cabinet_1_middle_region", "the middle drawer of the wooden cabinet"),
-        ],
+        // Picks out of the middle drawer find no reachable grasp; the top drawer works.
+        hideable: &["chocolate_pudding_1"],
+        hiding: &[(
+            "wooden_cabinet_1_top_region",
+            "the top drawer of the wooden cabinet",
+        )],
         door: None,
         stove: Some(("flat_stove_1", "flat_stove_1_cook_region")),
-        cookware: &["moka_pot_1"],
+        // The scripted System 1 misses the cook region with the moka pot more often than not:
+        // the stove is switched on and off without it.
+        cookware: &[],
         pourers: &["ketchup_1"],
         pour_targets: &["akita_black_bowl_1"],
         slide: None,
     },
     GenScene {
         key: "study",
+        drawn: true,
         def: &STUDY,
-        graspable: &["porcelain_mug_1", "red_coffee_mug_1", "white_yellow_mug_1", "cream_cheese_1"],
-        pack_ok: &["cream_cheese_1"],
-        stack_ok: &["cream_cheese_1"],
+        graspable: &["alphabet_soup_1", "tomato_sauce_1", "porcelain_mug_1"],
+        pack_ok: &["alphabet_soup_1", "tomato_sauce_1"],
+        stack_ok: &["alphabet_soup_1"],
         containers: &[("basket_1_contain_region", "the basket")],
         stack_bases: &["plate_1"],
         spots: &[
             ("study_table_front_region", "the front of the study table"),
-            ("study_table_left_region", "the left side of the study table"),
+            (
+                "study_table_left_region",
+                "the left side of the study table",
+            ),
             ("wooden_cabinet_1_top_side", "the top of the wooden cabinet"),
         ],
         // The scripted System 1 finds this cabinet's drawers blocked from the study's robot
@@ -383,17 +422,27 @@ pub const SCENES: [GenScene; 5] = [
     },
     GenScene {
         key: "kitchen_microwave",
+        drawn: false,
         def: &KITCHEN_MICROWAVE,
-        graspable: &["porcelain_mug_1", "red_coffee_mug_1", "cream_cheese_1", "akita_black_bowl_1"],
+        graspable: &["porcelain_mug_1", "red_coffee_mug_1", "akita_black_bowl_1"],
         pack_ok: &[],
-        stack_ok: &["cream_cheese_1"],
+        stack_ok: &["porcelain_mug_1"],
         containers: &[],
         stack_bases: &["plate_1"],
         spots: &[
-            ("kitchen_table_front_region", "the front of the kitchen table"),
-            ("kitchen_table_left_region", "the left side of the kitchen table"),
+            (
+                "kitchen_table_front_region",
+                "the front of the kitchen table",
+            ),
+            (
+                "kitchen_table_left_region",
+                "the left side of the kitchen table",
+            ),
         ],
-        drawers: &[("white_cabinet_1_top_region", "the top drawer of the white cabinet")],
+        drawers: &[(
+            "white_cabinet_1_top_region",
+            "the top drawer of the white cabinet",
+        )],
         hideable: &[],
         hiding: &[],
         // The scripted System 1 does not open this microwave's door reliably ("blocked"): the
@@ -407,15 +456,22 @@ pub const SCENES: [GenScene; 5] = [
     },
     GenScene {
         key: "living_room",
+        drawn: true,
         def: &LIVING_ROOM,
-        graspable: &["alphabet_soup_1", "tomato_sauce_1", "butter_1", "orange_juice_1"],
-        pack_ok: &["alphabet_soup_1", "tomato_sauce_1", "butter_1"],
-        stack_ok: &["butter_1"],
+        graspable: &["alphabet_soup_1", "tomato_sauce_1", "orange_juice_1"],
+        pack_ok: &["alphabet_soup_1", "tomato_sauce_1"],
+        stack_ok: &["alphabet_soup_1"],
         containers: &[("basket_1_contain_region", "the basket")],
         stack_bases: &["plate_1"],
         spots: &[
-            ("living_room_table_front_region", "the front of the living room table"),
-            ("living_room_table_left_region", "the left side of the living room table"),
+            (
+                "living_room_table_front_region",
+                "the front of the living room table",
+            ),
+            (
+                "living_room_table_left_region",
+                "the left side of the living room table",
+            ),
         ],
         drawers: &[],
         hideable: &[],

@@ -73,7 +73,11 @@ impl SuiteStats {
     pub fn markdown(&self) -> String {
         let mut out = format!(
             "| tasks | mean steps | min | max | categories per task |\n|---:|---:|---:|---:|---:|\n| {} | {:.2} | {} | {} | {:.2} |\n\n",
-            self.count, self.mean_steps, self.min_steps, self.max_steps, self.mean_categories_per_task
+            self.count,
+            self.mean_steps,
+            self.min_steps,
+            self.max_steps,
+            self.mean_categories_per_task
         );
         out.push_str("| action | steps |\n|---|---:|\n");
         for (a, n) in &self.action_counts {

@@ -11,7 +11,9 @@ use cerebra_world::Task;
 
 /// Where a candidate was rejected, in pipeline order. The LLM stages come first; the embedded
 /// generator starts at [`Stage::Compile`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum Stage {
     /// Stage 1 of the LLM cascade: task and steps generation.
@@ -78,7 +80,10 @@ pub fn compile_checked(
 ) -> Result<Task, Rejection> {
     let bad = |m: String| Rejection::new(Stage::Compile, m);
     if draft.steps.len() < 2 {
-        return Err(bad(format!("{} step(s); a task has at least 2", draft.steps.len())));
+        return Err(bad(format!(
+            "{} step(s); a task has at least 2",
+            draft.steps.len()
+        )));
     }
     if draft.goal.is_empty() {
         return Err(bad("empty goal".into()));
@@ -111,7 +116,9 @@ pub fn verify_symbolic(task: &Task) -> Result<(), Rejection> {
     };
     for p in task.final_goal() {
         if !end.eval(&task.info, &p) {
-            return Err(bad(format!("the task's goal {p} does not hold after the last step")));
+            return Err(bad(format!(
+                "the task's goal {p} does not hold after the last step"
+            )));
         }
     }
     let start = task.start_state();
@@ -128,7 +135,11 @@ pub fn verify_symbolic(task: &Task) -> Result<(), Rejection> {
 ///
 /// # Errors
 /// A [`Stage::Physical`] rejection with the step that failed and why, or why the scene did not load.
-pub fn verify_physical(task: &Task, home: &Path, budget: usize) -> Result<GtVerification, Rejection> {
+pub fn verify_physical(
+    task: &Task,
+    home: &Path,
+    budget: usize,
+) -> Result<GtVerification, Rejection> {
     let scene = compose(task, home).map_err(|e| Rejection::new(Stage::Physical, e.message))?;
     let v = verify_gt(task, scene, PhysicalBackend::scripted(task), budget);
     match &v.failure {

@@ -40,7 +40,10 @@ fn same_seed_same_tasks_and_other_seeds_differ() {
             same += usize::from(spec_json(&a.draft) == spec_json(&c.draft).replace("_s8_", "_s7_"));
         }
     }
-    assert!(same < 10, "{same} of 30 candidates did not change with the seed");
+    assert!(
+        same < 10,
+        "{same} of 30 candidates did not change with the seed"
+    );
 }
 
 #[test]
@@ -50,7 +53,8 @@ fn generated_candidates_pass_the_symbolic_loop_and_cover_the_paper_statistics() 
     for t in TaskType::ALL {
         for i in 0..25 {
             let c = candidate(11, t, None, i, &[]);
-            let task = verify::compile_checked(&c.draft, None).expect("the generator's drafts compile");
+            let task =
+                verify::compile_checked(&c.draft, None).expect("the generator's drafts compile");
             match verify::verify_symbolic(&task) {
                 Ok(()) => tasks.push(task),
                 Err(_) => rejected += 1,
@@ -60,19 +64,40 @@ fn generated_candidates_pass_the_symbolic_loop_and_cover_the_paper_statistics() 
             }
         }
     }
-    assert!(rejected * 10 < 150, "{rejected} of 150 rejected symbolically");
+    assert!(
+        rejected * 10 < 150,
+        "{rejected} of 150 rejected symbolically"
+    );
     let s = SuiteStats::of(&tasks);
     for a in ActionType::ALL {
-        assert!(s.action_counts[a.name()] > 0, "no {} step in {s:?}", a.name());
+        assert!(
+            s.action_counts[a.name()] > 0,
+            "no {} step in {s:?}",
+            a.name()
+        );
     }
-    assert!((7.0..=12.0).contains(&s.mean_steps), "mean steps {}", s.mean_steps);
+    assert!(
+        (7.0..=12.0).contains(&s.mean_steps),
+        "mean steps {}",
+        s.mean_steps
+    );
     assert!(s.min_steps >= 2 && s.max_steps >= 14, "{s:?}");
-    assert_eq!(s.per_problem.len(), 4, "the four problem classes: {:?}", s.per_problem);
+    assert_eq!(
+        s.per_problem.len(),
+        4,
+        "the four problem classes: {:?}",
+        s.per_problem
+    );
 }
 
 #[test]
 fn skipped_action_types_never_appear() {
-    let skip = [ActionType::Pour, ActionType::Push, ActionType::Pull, ActionType::Lift];
+    let skip = [
+        ActionType::Pour,
+        ActionType::Push,
+        ActionType::Pull,
+        ActionType::Lift,
+    ];
     for t in TaskType::ALL {
         for i in 0..20 {
             let c = candidate(3, t, None, i, &skip);
@@ -108,7 +133,10 @@ fn compile_rules_and_their_rejections() {
     let ok = draft(
         &[
             ("pick up the soup", "pick(alphabet_soup_1)"),
-            ("put it in the basket", "place_in(alphabet_soup_1, basket_1_contain_region)"),
+            (
+                "put it in the basket",
+                "place_in(alphabet_soup_1, basket_1_contain_region)",
+            ),
         ],
         &["(In alphabet_soup_1 basket_1_contain_region)"],
     );
@@ -116,27 +144,56 @@ fn compile_rules_and_their_rejections() {
     assert_eq!(t.spec.steps.len(), 2);
     assert_eq!(t.spec.anchors.len(), 2);
     assert_eq!(t.spec.steps[1].goals[0].object, "alphabet_soup_1");
-    assert_eq!(t.spec.steps[1].related_objects, vec!["alphabet_soup_1".to_string()]);
-    assert!(t.bddl.contains("(In alphabet_soup_1 basket_1_contain_region)"));
+    assert_eq!(
+        t.spec.steps[1].related_objects,
+        vec!["alphabet_soup_1".to_string()]
+    );
+    assert!(
+        t.bddl
+            .contains("(In alphabet_soup_1 basket_1_contain_region)")
+    );
     verify::verify_symbolic(&t).unwrap();
 
-    let one = draft(&[("pick up the soup", "pick(alphabet_soup_1)")], &["(Open x)"]);
-    assert_eq!(verify::compile_checked(&one, None).unwrap_err().stage, Stage::Compile);
+    let one = draft(
+        &[("pick up the soup", "pick(alphabet_soup_1)")],
+        &["(Open x)"],
+    );
+    assert_eq!(
+        verify::compile_checked(&one, None).unwrap_err().stage,
+        Stage::Compile
+    );
     let no_goal = draft(
-        &[("a", "pick(alphabet_soup_1)"), ("b", "place_on(alphabet_soup_1, plate_1)")],
+        &[
+            ("a", "pick(alphabet_soup_1)"),
+            ("b", "place_on(alphabet_soup_1, plate_1)"),
+        ],
         &[],
     );
-    assert!(verify::compile_checked(&no_goal, None).unwrap_err().reason.contains("goal"));
+    assert!(
+        verify::compile_checked(&no_goal, None)
+            .unwrap_err()
+            .reason
+            .contains("goal")
+    );
     let bad_call = draft(
-        &[("a", "grab(alphabet_soup_1)"), ("b", "place_on(alphabet_soup_1, plate_1)")],
+        &[
+            ("a", "grab(alphabet_soup_1)"),
+            ("b", "place_on(alphabet_soup_1, plate_1)"),
+        ],
         &["(On alphabet_soup_1 plate_1)"],
     );
-    assert_eq!(verify::compile_checked(&bad_call, None).unwrap_err().stage, Stage::Compile);
+    assert_eq!(
+        verify::compile_checked(&bad_call, None).unwrap_err().stage,
+        Stage::Compile
+    );
 
     // Preconditions across steps: placing before picking fails the symbolic loop.
     let order = draft(
         &[
-            ("put it in the basket", "place_in(alphabet_soup_1, basket_1_contain_region)"),
+            (
+                "put it in the basket",
+                "place_in(alphabet_soup_1, basket_1_contain_region)",
+            ),
             ("pick up the soup", "pick(alphabet_soup_1)"),
         ],
         &["(In alphabet_soup_1 basket_1_contain_region)"],
@@ -149,24 +206,39 @@ fn compile_rules_and_their_rejections() {
     let goal = draft(
         &[
             ("pick up the soup", "pick(alphabet_soup_1)"),
-            ("put it in the basket", "place_in(alphabet_soup_1, basket_1_contain_region)"),
+            (
+                "put it in the basket",
+                "place_in(alphabet_soup_1, basket_1_contain_region)",
+            ),
         ],
         &["(On butter_1 plate_1)"],
     );
     let t = verify::compile_checked(&goal, None).unwrap();
     let r = verify::verify_symbolic(&t).unwrap_err();
-    assert!(r.reason.contains("(on butter_1 plate_1)") || r.reason.contains("On butter_1"), "{}", r.reason);
+    assert!(
+        r.reason.contains("(on butter_1 plate_1)") || r.reason.contains("On butter_1"),
+        "{}",
+        r.reason
+    );
     // A hidden object in plain sight.
     let mut seen = draft(
         &[
             ("pick up the soup", "pick(alphabet_soup_1)"),
-            ("put it in the basket", "place_in(alphabet_soup_1, basket_1_contain_region)"),
+            (
+                "put it in the basket",
+                "place_in(alphabet_soup_1, basket_1_contain_region)",
+            ),
         ],
         &["(In alphabet_soup_1 basket_1_contain_region)"],
     );
     seen.memory.hidden_objects = vec!["butter_1".into()];
     let t = verify::compile_checked(&seen, None).unwrap();
-    assert!(verify::verify_symbolic(&t).unwrap_err().reason.contains("in sight"));
+    assert!(
+        verify::verify_symbolic(&t)
+            .unwrap_err()
+            .reason
+            .contains("in sight")
+    );
 }
 
 fn scripted_server() -> MockServer {
@@ -208,11 +280,19 @@ fn the_llm_cascade_rejects_flawed_candidates_at_every_stage() {
     let log = server.log();
     let bodies: Vec<Value> = log.iter().map(|r| r.json()).collect();
     assert!(bodies.iter().all(|b| b["model"] == "scripted"));
-    assert!(log.iter().all(|r| r.header("authorization") == Some("Bearer sk-test-never-logged")));
+    assert!(
+        log.iter()
+            .all(|r| r.header("authorization") == Some("Bearer sk-test-never-logged"))
+    );
     let text = std::fs::read_to_string(pipeline::rejections_path(&out)).unwrap();
     let stages: BTreeSet<String> = text
         .lines()
-        .map(|l| serde_json::from_str::<Value>(l).unwrap()["stage"].as_str().unwrap().to_string())
+        .map(|l| {
+            serde_json::from_str::<Value>(l).unwrap()["stage"]
+                .as_str()
+                .unwrap()
+                .to_string()
+        })
         .collect();
     for want in [
         "task_steps",
@@ -229,7 +309,8 @@ fn the_llm_cascade_rejects_flawed_candidates_at_every_stage() {
     let found = cerebra_world::discover(&out);
     assert_eq!(found.len(), 4);
     for d in found {
-        let g: Value = serde_json::from_str(&std::fs::read_to_string(d.join("gen.json")).unwrap()).unwrap();
+        let g: Value =
+            serde_json::from_str(&std::fs::read_to_string(d.join("gen.json")).unwrap()).unwrap();
         assert_eq!(g["prompt_version"], "v1");
         let t = cerebra_world::load_any(&d).unwrap();
         assert!(t.check().is_empty());
@@ -284,11 +365,17 @@ fn an_interrupted_run_resumes_without_judging_again() {
 
 #[test]
 fn verification_by_execution_runs_the_gt_plan_in_physics() {
-    let home = cerebra_assets::Install::discover().expect("a cache root").root().to_path_buf();
+    let home = cerebra_assets::Install::discover()
+        .expect("a cache root")
+        .root()
+        .to_path_buf();
     let ok = draft(
         &[
             ("pick up the alphabet soup", "pick(alphabet_soup_1)"),
-            ("place it into the basket", "place_in(alphabet_soup_1, basket_1_contain_region)"),
+            (
+                "place it into the basket",
+                "place_in(alphabet_soup_1, basket_1_contain_region)",
+            ),
         ],
         &["(In alphabet_soup_1 basket_1_contain_region)"],
     );

@@ -300,6 +300,10 @@ struct DescJson {
     related_objects: Vec<String>,
 }
 
+/// The longest instruction part of an exported BDDL file name (prefix and extension add at most 28
+/// bytes to it).
+const MAX_NAME: usize = 220;
+
 /// The BDDL file-name prefix RoboCerebra uses for a problem class.
 pub fn scene_prefix(problem: &str) -> &'static str {
     if problem.contains("coffee") {
@@ -331,6 +335,13 @@ pub fn export(task: &Task, dir: &Path) -> std::io::Result<PathBuf> {
         .filter(|s| !s.is_empty())
         .collect::<Vec<_>>()
         .join("_");
+    // File names are limited to 255 bytes: a long instruction is cut at a word boundary.
+    let name = if name.len() > MAX_NAME {
+        let cut = name[..MAX_NAME].rfind('_').unwrap_or(MAX_NAME);
+        name[..cut].to_string()
+    } else {
+        name
+    };
     let bddl = dir.join(format!(
         "{}{}.bddl",
         scene_prefix(&task.scene.problem),

@@ -2,7 +2,9 @@
 
 use std::path::PathBuf;
 
-use cerebra_taskgen::pipeline::{self, Embedded, GenConfig, GenProgress, Source, Verdict, VerifyLevel};
+use cerebra_taskgen::pipeline::{
+    self, Embedded, GenConfig, GenProgress, Source, Verdict, VerifyLevel,
+};
 use cerebra_world::TaskType;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
@@ -62,6 +64,13 @@ pub struct Args {
     /// LLM: API key (prefer the environment variable; it is never printed or stored).
     #[arg(long, env = "OPENAI_API_KEY", hide_env_values = true)]
     pub api_key: Option<String>,
+    /// Afterwards, rewrite the suite manifest (`<parent of --out>/manifest.json`) from every split
+    /// folder there; with `--count 0` only the manifest is written.
+    #[arg(long)]
+    pub manifest: bool,
+    /// The suite version recorded in the manifest.
+    #[arg(long, default_value = "1.0")]
+    pub suite_version: String,
     /// LLM: per-request timeout in milliseconds.
     #[arg(long, default_value_t = 60_000)]
     pub llm_timeout_ms: u64,
@@ -107,7 +116,10 @@ pub fn run(global: &Global, a: Args) -> anyhow::Result<Status> {
     let scene = match &a.scene {
         None => None,
         Some(k) => Some(cerebra_taskgen::scenes::scene(k).ok_or_else(|| {
-            let keys: Vec<&str> = cerebra_taskgen::scenes::SCENES.iter().map(|s| s.key).collect();
+            let keys: Vec<&str> = cerebra_taskgen::scenes::SCENES
+                .iter()
+                .map(|s| s.key)
+                .collect();
             anyhow::anyhow!("unknown scene '{k}' (known: {})", keys.join(", "))
         })?),
     };
@@ -154,16 +166,14 @@ pub fn run(global: &Global, a: Args) -> anyhow::Result<Status> {
     let source: &dyn Source = match &a.llm_url {
         None => &embedded,
         Some(url) => {
-            llm = cerebra_taskgen::llm::Cascade::new(
-                cerebra_taskgen::llm::CascadeConfig {
-                    base_url: url.clone(),
-                    model: a.model.clone(),
-                    api_key: a.api_key.clone(),
-                    timeout_ms: a.llm_timeout_ms,
-                    seed: a.seed,
-                    scene,
-                },
-            )
+            llm = cerebra_taskgen::llm::Cascade::new(cerebra_taskgen::llm::CascadeConfig {
+                base_url: url.clone(),
+                model: a.model.clone(),
+                api_key: a.api_key.clone(),
+                timeout_ms: a.llm_timeout_ms,
+                seed: a.seed,
+                scene,
+            })
             .map_err(anyhow::Error::msg)?;
             &llm
         }
@@ -175,11 +185,32 @@ pub fn run(global: &Global, a: Args) -> anyhow::Result<Status> {
     };
     let bar = ProgressBar::with_draw_target(Some(0), target);
     bar.set_style(
-        ProgressStyle::with_template("{spinner} [{elapsed_precise}] {bar:32} {pos}/{len} tasks  {msg}")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        ProgressStyle::with_template(
+            "{spinner} [{elapsed_precise}] {bar:32} {pos}/{len} tasks  {msg}",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     let bar = Bar(bar, std::sync::Mutex::new((0, 0)));
-    let vocab = catalog.as_ref().map(|c| c as &(dyn cerebra_bddl::Vocabulary + Sync));
+    let root = a
+        .out
+        .parent()
+        .map(std::path::Path::to_path_buf)
+        .unwrap_or_default();
+    if a.count == 0 {
+        if a.manifest {
+            let m =
+                pipeline::write_manifest(&root, &a.suite_version).map_err(anyhow::Error::msg)?;
+            print_stdout(&format!(
+                "wrote {} ({} split(s))\n",
+                root.join("manifest.json").display(),
+                m["splits"].as_object().map_or(0, |s| s.len())
+            ))?;
+        }
+        return Ok(Status::Success);
+    }
+    let vocab = catalog
+        .as_ref()
+        .map(|c| c as &(dyn cerebra_bddl::Vocabulary + Sync));
     let s = pipeline::run(source, &cfg, vocab, &bar).map_err(anyhow::Error::msg)?;
     let mut text = format!(
         "wrote {} task(s) into {} ({} candidate(s) judged, {} read back from gen-progress.jsonl)\n",
@@ -199,6 +230,17 @@ pub fn run(global: &Global, a: Args) -> anyhow::Result<Status> {
     }
     text.push('\n');
     text.push_str(&s.stats.markdown());
+    if a.manifest {
+        pipeline::write_manifest(&root, &a.suite_version).map_err(anyhow::Error::msg)?;
+        text.push_str(&format!(
+            "\nwrote {}\n",
+            root.join("manifest.json").display()
+        ));
+    }
     print_stdout(&text)?;
-    Ok(if s.short.is_empty() { Status::Success } else { Status::Failure })
+    Ok(if s.short.is_empty() {
+        Status::Success
+    } else {
+        Status::Failure
+    })
 }
