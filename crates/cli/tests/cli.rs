@@ -237,3 +237,51 @@ fn scene_probe_finds_the_cache_under_xdg_cache_home() {
     assert!((z - 0.875).abs() < 1e-9, "{z}");
     let _ = std::fs::remove_dir_all(&xdg);
 }
+
+#[test]
+fn gen_writes_verified_task_folders_and_resumes() {
+    let dir = scratch("gen");
+    let out = dir.join("suite");
+    let args = [
+        "gen",
+        "--seed",
+        "9",
+        "--count",
+        "6",
+        "--verify",
+        "symbolic",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    let o = cerebra(&args);
+    assert!(o.status.success(), "{}{}", stdout(&o), stderr(&o));
+    assert!(stdout(&o).contains("wrote 6 task(s)"), "{}", stdout(&o));
+    assert!(out.join("rejections.jsonl").is_file());
+    assert!(out.join("gen-progress.jsonl").is_file());
+    let run: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("gen.json")).unwrap()).unwrap();
+    assert_eq!(run["summary"]["stats"]["count"], 6);
+    let c = cerebra(&["task", "check", out.to_str().unwrap()]);
+    assert!(c.status.success(), "{}", stdout(&c));
+    assert!(
+        stdout(&c).contains("6 task(s), 0 with problems"),
+        "{}",
+        stdout(&c)
+    );
+    // The same command again judges nothing new.
+    let again = cerebra(&args);
+    assert!(again.status.success());
+    assert!(
+        stdout(&again).contains("(0 candidate(s) judged"),
+        "{}",
+        stdout(&again)
+    );
+    let bad = cerebra(&["gen", "--type", "nope", "--out", out.to_str().unwrap()]);
+    assert!(!bad.status.success());
+    assert!(
+        stderr(&bad).contains("unknown task type 'nope'"),
+        "{}",
+        stderr(&bad)
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
