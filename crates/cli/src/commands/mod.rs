@@ -6,6 +6,7 @@ pub mod bench;
 pub mod dataset;
 pub mod doctor;
 pub mod eval;
+pub mod r#gen;
 pub mod merge;
 pub mod physical_bench;
 pub mod scene;
