@@ -29,7 +29,9 @@ pub struct SceneDef {
     pub place: &'static [(&'static str, &'static str)],
 }
 
-const KITCHEN_CABINET: SceneDef = SceneDef {
+/// The starter's kitchen: a wooden cabinet, a stove, a moka pot, groceries, a bowl and a plate
+/// (the generator's kitchen shares it).
+pub const KITCHEN_CABINET: SceneDef = SceneDef {
     problem: "LIBERO_Kitchen_Tabletop_Manipulation",
     workspace: "kitchen_table",
     table: &[

@@ -29,8 +29,8 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 use cerebra_bench::backend::{
-    ANCHOR_SEED, Backend, Flow, PhysicalAnchors, PhysicalBackend, PhysicalOptions, RECORD_BUDGET,
-    SETTLE_STEPS, Subgoal, compose,
+    ANCHOR_SEED, PhysicalAnchors, PhysicalBackend, PhysicalOptions, RECORD_BUDGET, SETTLE_STEPS,
+    StepJudge, compose,
 };
 use cerebra_world::demo::{Demo, Table};
 use cerebra_world::{Predicate, Task};
@@ -276,30 +276,14 @@ pub fn run_attempt(
     if let Some(e) = broken {
         rec.error = Some(format!("settling: {e}"));
     }
+    let mut judge = StepJudge::new(task);
     for (s, step) in task.spec.steps.iter().enumerate() {
         if !success {
             break;
         }
         // The settle steps belong to the first step, which starts at frame 0.
         let start = if s == 0 { 0 } else { b.frames().len() };
-        let sub = Subgoal {
-            skill: Some(step.skill.clone()),
-            instruction: step.instruction.clone(),
-        };
-        let o = b.execute(&sub, budget, &mut |_, _| Flow::Continue);
-        let reason = match o.failure {
-            Some(f) => Some(f.reason),
-            None => {
-                let missing: Vec<String> = step
-                    .goals
-                    .iter()
-                    .filter(|g| !matches!(g.pred, Predicate::Pick(_) | Predicate::Pour(..)))
-                    .filter(|g| !b.peek_predicate(&g.pred))
-                    .map(|g| g.pred.to_string())
-                    .collect();
-                (!missing.is_empty()).then(|| format!("goals not reached: {}", missing.join(", ")))
-            }
-        };
+        let (_, reason) = b.run_gt_step(s, budget, &mut judge);
         success = reason.is_none();
         rec.steps.push(StepRecord {
             index: s,

@@ -2,10 +2,12 @@
 //!
 //! ```text
 //! <out>/meta/info.json                              codebase_version "v3.0", fps 20, features
-//! <out>/meta/stats.json                             min/max/mean/std/count of the vector features
+//! <out>/meta/stats.json                             min/max/mean/std/count of every feature
+//!                                                   (images: per channel, over sampled frames)
 //! <out>/meta/tasks.parquet                          task_index, indexed by the task string (pandas)
 //! <out>/meta/subtasks.parquet                       subtask_index, indexed by the step instruction
-//! <out>/meta/episodes/chunk-000/file-000.parquet    one row per episode (lengths, ranges, videos)
+//! <out>/meta/episodes/chunk-000/file-000.parquet    one row per episode (lengths, ranges, videos,
+//!                                                   `stats/<feature>/<stat>` of the episode)
 //! <out>/meta/cerebra_episodes.json                  per episode: variant, attempt, steps, predicates
 //! <out>/data/chunk-000/file-000.parquet             one row per frame
 //! <out>/videos/observation.images.<key>/chunk-000/file-000.mp4   all episodes, concatenated
@@ -49,6 +51,7 @@ use serde_json::{Value, json};
 
 use crate::DatasetError;
 use crate::collect::{PredicateValue, StepRecord, demo_path, finished};
+use crate::feature_stats::{self, Stats};
 use crate::render::{CAMERAS, FPS, video_path};
 
 /// The LeRobot format version written.
@@ -217,29 +220,6 @@ fn states8(
         out.push(v.iter().map(|x| *x as f32).collect());
     }
     Ok(out)
-}
-
-fn stats_of(rows: &[Vec<f64>]) -> Value {
-    let w = rows.first().map_or(0, Vec::len);
-    let n = rows.len().max(1) as f64;
-    let mut min = vec![f64::INFINITY; w];
-    let mut max = vec![f64::NEG_INFINITY; w];
-    let mut mean = vec![0.0; w];
-    for r in rows {
-        for (j, x) in r.iter().enumerate() {
-            min[j] = min[j].min(*x);
-            max[j] = max[j].max(*x);
-            mean[j] += x / n;
-        }
-    }
-    let mut var = vec![0.0; w];
-    for r in rows {
-        for (j, x) in r.iter().enumerate() {
-            var[j] += (x - mean[j]).powi(2) / n;
-        }
-    }
-    json!({"min": min, "max": max, "mean": mean,
-           "std": var.iter().map(|v| v.sqrt()).collect::<Vec<_>>(), "count": [rows.len()]})
 }
 
 fn concat_videos(inputs: &[PathBuf], out: &Path) -> Result<(), DatasetError> {
@@ -536,6 +516,57 @@ pub fn write(
             ep_cols.push(col);
         }
     }
+    // Statistics, per episode and over the dataset.
+    let as64 = |rows: &[Vec<f32>]| {
+        rows.iter()
+            .map(|r| r.iter().map(|x| f64::from(*x)).collect())
+            .collect::<Vec<Vec<f64>>>()
+    };
+    let col = |v: &[i64]| v.iter().map(|x| vec![*x as f64]).collect::<Vec<_>>();
+    let features: Vec<(&str, Vec<Vec<f64>>)> = vec![
+        ("observation.state", as64(&st8)),
+        ("action", as64(&act)),
+        ("observation.sim_state", sim),
+        (
+            "timestamp",
+            ts.iter().map(|x| vec![f64::from(*x)]).collect(),
+        ),
+        ("frame_index", col(&fi)),
+        ("episode_index", col(&ei)),
+        ("index", col(&gi)),
+        ("task_index", col(&ti)),
+        ("subtask_index", col(&si)),
+    ];
+    let mut stats = serde_json::Map::new();
+    for (name, rows) in &features {
+        let mut from = 0;
+        let per: Vec<Stats> = episodes
+            .iter()
+            .map(|e| {
+                let s = Stats::of_rows(&rows[from..from + e.info.length]);
+                from += e.info.length;
+                s
+            })
+            .collect();
+        for (f, c) in feature_stats::episode_columns(name, &per) {
+            ep_fields.push(f);
+            ep_cols.push(c);
+        }
+        stats.insert((*name).into(), Stats::of_rows(rows).json());
+    }
+    for (feat, (key, _)) in summary.videos.iter().zip(CAMERAS) {
+        let per = episodes
+            .iter()
+            .map(|e| feature_stats::video_stats(&video_path(&e.json, key), size, e.info.length))
+            .collect::<Result<Vec<Stats>, _>>()?;
+        for (f, c) in feature_stats::episode_columns(feat, &per) {
+            ep_fields.push(f);
+            ep_cols.push(c);
+        }
+        if let Some(all) = Stats::combine(&per) {
+            stats.insert(feat.clone(), all.json());
+        }
+    }
     ep_fields.push(Field::new(
         "meta/episodes/chunk_index",
         DataType::Int64,
@@ -606,24 +637,7 @@ pub fn write(
             .unwrap_or_default()
     };
     crate::write_atomic(&out.join("meta/info.json"), pretty(&info).as_bytes())?;
-    // stats.json
-    let as64 = |rows: &[Vec<f32>]| {
-        rows.iter()
-            .map(|r| r.iter().map(|x| f64::from(*x)).collect())
-            .collect::<Vec<Vec<f64>>>()
-    };
-    let col = |v: &[i64]| v.iter().map(|x| vec![*x as f64]).collect::<Vec<_>>();
-    let stats = json!({
-        "observation.state": stats_of(&as64(&st8)),
-        "action": stats_of(&as64(&act)),
-        "observation.sim_state": stats_of(&sim),
-        "timestamp": stats_of(&ts.iter().map(|x| vec![f64::from(*x)]).collect::<Vec<_>>()),
-        "frame_index": stats_of(&col(&fi)),
-        "episode_index": stats_of(&col(&ei)),
-        "index": stats_of(&col(&gi)),
-        "task_index": stats_of(&col(&ti)),
-        "subtask_index": stats_of(&col(&si)),
-    });
+    let stats = Value::Object(stats);
     crate::write_atomic(&out.join("meta/stats.json"), pretty(&stats).as_bytes())?;
     let infos: Vec<&EpisodeInfo> = episodes.iter().map(|e| &e.info).collect();
     crate::write_atomic(

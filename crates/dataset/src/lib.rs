@@ -9,7 +9,8 @@
 //!   evaluator's `demo_1` is the trajectory the `[start, end]` ranges describe) and the round
 //!   trip that reloads them and replays them in the physical backend;
 //! - [`render`]: `cerebra render` — agentview and wrist videos from the recorded states, sharded;
-//! - `lerobot` (feature `lerobot`): the LeRobot v3.0 dataset and its round trip;
+//! - `lerobot` (feature `lerobot`): the LeRobot v3.0 dataset and its round trip, with
+//!   `feature_stats` (per-episode and dataset statistics, images included);
 //! - [`progress_set`]: the System 2 progress set (step clips labelled complete or incomplete);
 //! - [`stats`] and [`plot`]: `cerebra stats` — steps per task, action-category frequencies,
 //!   categories per task and trajectory lengths, as tables and SVG/PNG plots.
@@ -18,6 +19,8 @@
 
 pub mod cases;
 pub mod collect;
+#[cfg(feature = "lerobot")]
+pub mod feature_stats;
 #[cfg(feature = "lerobot")]
 pub mod lerobot;
 pub mod plot;

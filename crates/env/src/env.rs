@@ -70,7 +70,8 @@ impl CompiledTask {
         Ok(CompiledTask { scene, model })
     }
 
-    /// Composes and compiles BDDL text; `name` (a file or task name) is used in error messages.
+    /// Composes and compiles BDDL text; `name` (the file it came from) names it in errors and
+    /// chooses the flavor, as for a file.
     pub fn from_bddl_text(
         text: &str,
         name: &str,

@@ -97,9 +97,18 @@ impl MonitorRules {
     }
 
     /// The rules of `class`, or, for a class the fork gives no goal.json monitor (LIBERO's stock
-    /// classes, which Cerebra's own tasks also use), the kitchen class's.
+    /// classes, which Cerebra's own tasks also use), the kitchen class's over the class's own
+    /// table region.
     pub fn for_class(class: ProblemClass) -> MonitorRules {
-        MonitorRules::of(class).unwrap_or(MonitorRules::KITCHEN)
+        MonitorRules::of(class).unwrap_or(MonitorRules {
+            table_region: match class {
+                ProblemClass::LivingRoom => "living_room_table_table_region",
+                ProblemClass::Tabletop => "main_table_table_region",
+                ProblemClass::Floor => "floor_table_region",
+                _ => MonitorRules::KITCHEN.table_region,
+            },
+            ..MonitorRules::KITCHEN
+        })
     }
 }
 
@@ -567,5 +576,15 @@ mod tests {
         assert_eq!(s.table_region, "study_table_table_region");
         assert!(MonitorRules::of(ProblemClass::LivingRoom).is_none());
         assert!(MonitorRules::of(ProblemClass::Tabletop).is_none());
+        // the fallback for LIBERO's classes is the kitchen's rules on the class's own table
+        for c in [
+            ProblemClass::LivingRoom,
+            ProblemClass::Tabletop,
+            ProblemClass::Floor,
+        ] {
+            let r = MonitorRules::for_class(c);
+            assert_eq!(r.table_region, format!("{}_table_region", c.workspace()));
+            assert_eq!(r.pour_quat_threshold, k.pour_quat_threshold);
+        }
     }
 }

@@ -113,14 +113,15 @@ impl ComposedScene {
         compose_as(spec, assets, flavor)
     }
 
-    /// Composes the scene of BDDL text; `name` (a file or task name) is used in error messages.
+    /// Composes the scene of BDDL text; `name` (the file it came from) is used in error messages
+    /// and, as for a file, chooses the flavor ([`Flavor::of_file`]).
     pub fn from_bddl_text(
         text: &str,
         name: &str,
         assets: &AssetPaths,
     ) -> Result<ComposedScene, SceneError> {
         let spec = ProblemSpec::parse(text, name)?;
-        compose(spec, assets)
+        compose_as(spec, assets, Flavor::of_file(Path::new(name)))
     }
 
     /// The MJCF text.

@@ -54,3 +54,25 @@ fn bottom_sites_and_texture() {
     );
     assert!(tex(&lib).ends_with("Marble062_COL_4K.png"), "{}", tex(&lib));
 }
+
+/// BDDL text is composed in the flavor its file name selects, as a file is: the same text named
+/// as RoboCerebraBench names its files gets the fork's classes, under `scene.bddl` LIBERO's.
+#[test]
+fn text_takes_the_flavor_of_its_file_name() {
+    let Some(rc) = scene(Flavor::RoboCerebra) else {
+        return;
+    };
+    let home = cerebra_assets::Install::discover()
+        .unwrap()
+        .root()
+        .to_path_buf();
+    let bddl = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../tools/reference/rc_bddl/COFFEE_TABLESCENE_rc_check.bddl");
+    let text = std::fs::read_to_string(&bddl).unwrap();
+    let assets = AssetPaths::under(&home);
+    let named = |name: &str| ComposedScene::from_bddl_text(&text, name, &assets).unwrap();
+    let as_rc = named("case/COFFEE_TABLESCENE_rc_check.bddl");
+    assert_eq!(as_rc.mjcf_text(), rc.mjcf_text());
+    let as_libero = named("task/scene.bddl");
+    assert_ne!(as_libero.mjcf_text(), rc.mjcf_text());
+}

@@ -15,9 +15,9 @@ use crate::scenes::{GenScene, SCENES};
 /// The generator's name and version, recorded in every task it writes.
 pub const GENERATOR: &str = "cerebra-taskgen embedded/1";
 
-/// The mean and spread of the target step count. RoboCerebra reports a mean of 9.1 steps; the
-/// target is lower because activities overshoot it by one or two steps.
-const LEN_MEAN: f64 = 8.0;
+/// The default mean and the spread of the target step count. RoboCerebra reports a mean of 9.1
+/// steps; the target is lower because activities overshoot it by one or two steps.
+pub const LEN_MEAN: f64 = 8.0;
 const LEN_SD: f64 = 3.6;
 
 /// A generated candidate before verification.
@@ -83,12 +83,12 @@ fn pick_one<'a, T>(rng: &mut ChaCha8Rng, v: &'a [T]) -> Option<&'a T> {
     }
 }
 
-/// A target step count: a rounded normal around [`LEN_MEAN`], 2 to 22.
-fn target_len(rng: &mut ChaCha8Rng) -> usize {
+/// A target step count: a rounded normal around `mean` ([`LEN_MEAN`] by default), 2 to 22.
+fn target_len(rng: &mut ChaCha8Rng, mean: f64) -> usize {
     let u1 = unit(rng).max(1e-12);
     let u2 = unit(rng);
     let z = (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos();
-    (LEN_MEAN + LEN_SD * z).round().clamp(2.0, 22.0) as usize
+    (mean + LEN_SD * z).round().clamp(2.0, 22.0) as usize
 }
 
 /// Where things are while a task is being composed.
@@ -161,6 +161,13 @@ impl<'s> Board<'s> {
         }
     }
 
+    /// Marks a spot used; the whole table takes any number of objects.
+    fn take_spot(&mut self, r: &'static str) {
+        if !r.ends_with("_table_region") {
+            self.taken.push(r);
+        }
+    }
+
     fn step(&mut self, instr: String, skill: String) {
         self.steps.push((instr, skill, false));
     }
@@ -217,7 +224,10 @@ impl<'s> Board<'s> {
         }
         if !movers.is_empty() {
             if s.spots.iter().any(|(r, _)| !self.taken.contains(r)) {
-                options.extend(["tidy", "inspect"]);
+                options.push("tidy");
+                if s.can_lift {
+                    options.push("inspect");
+                }
             }
             if !s.drawers.is_empty() {
                 options.push("store");
@@ -324,7 +334,7 @@ impl<'s> Board<'s> {
                     format!("place_on({o}, {r})"),
                 );
                 self.goal.push(format!("(On {o} {r})"));
-                self.taken.push(r);
+                self.take_spot(r);
             }
             "store" => {
                 // Small flat objects fit a drawer best.
@@ -443,7 +453,7 @@ impl<'s> Board<'s> {
                     n(p),
                     n(t)
                 ));
-                self.taken.push(r);
+                self.take_spot(r);
             }
             "slide" => {
                 let Some((o, far, near)) = s.slide else {
@@ -551,7 +561,7 @@ impl<'s> Board<'s> {
             self.goal.push(format!("(On {h} {r})"));
             self.phrases
                 .push(format!("{verb} the {} and put it at {rp}", n(h)));
-            self.taken.push(r);
+            self.take_spot(r);
         }
         self.step(format!("close {pp}"), format!("close({part})"));
         self.goal.push(format!("(Close {part})"));
@@ -604,6 +614,7 @@ pub fn candidate(
     scene: Option<&'static GenScene>,
     index: u64,
     skip: &[ActionType],
+    mean_steps: f64,
 ) -> Candidate {
     let mut rng = rng_for(seed, t, index);
     let pool = scenes_for(t);
@@ -611,7 +622,7 @@ pub fn candidate(
         Some(s) => s,
         None => pool[(rng.next_u64() % pool.len() as u64) as usize],
     };
-    let len = target_len(&mut rng);
+    let len = target_len(&mut rng, mean_steps);
     let mut b = Board::new(s, skip);
     let mut place: Vec<(String, String)> = Vec::new();
     let mut mem = cerebra_world::MemoryNotes::default();

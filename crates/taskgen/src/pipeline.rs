@@ -42,15 +42,24 @@ pub struct Embedded {
     pub scene: Option<&'static GenScene>,
     /// Action types left out of every activity.
     pub skip: Vec<cerebra_world::ActionType>,
+    /// The mean of the target step count ([`embedded::LEN_MEAN`] by default).
+    pub mean_steps: f64,
 }
 
 impl Source for Embedded {
     fn generator(&self) -> String {
-        if self.skip.is_empty() {
+        let mut notes = Vec::new();
+        if !self.skip.is_empty() {
+            let names: Vec<&str> = self.skip.iter().map(|a| a.name()).collect();
+            notes.push(format!("without {}", names.join(", ")));
+        }
+        if self.mean_steps != embedded::LEN_MEAN {
+            notes.push(format!("target mean {} steps", self.mean_steps));
+        }
+        if notes.is_empty() {
             embedded::GENERATOR.into()
         } else {
-            let names: Vec<&str> = self.skip.iter().map(|a| a.name()).collect();
-            format!("{} (without {})", embedded::GENERATOR, names.join(", "))
+            format!("{} ({})", embedded::GENERATOR, notes.join("; "))
         }
     }
     fn prompt_version(&self) -> String {
@@ -58,11 +67,16 @@ impl Source for Embedded {
     }
     fn propose(&self, t: TaskType, index: u64) -> Result<Candidate, Rejection> {
         Ok(embedded::candidate(
-            self.seed, t, self.scene, index, &self.skip,
+            self.seed,
+            t,
+            self.scene,
+            index,
+            &self.skip,
+            self.mean_steps,
         ))
     }
     fn label(&self, t: TaskType, index: u64) -> (String, &'static str) {
-        let c = embedded::candidate(self.seed, t, self.scene, index, &self.skip);
+        let c = embedded::candidate(self.seed, t, self.scene, index, &self.skip, self.mean_steps);
         (c.id, c.scene)
     }
 }

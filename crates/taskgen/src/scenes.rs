@@ -2,7 +2,11 @@
 //! study) and two LIBERO layouts (the kitchen with a microwave, the living room with a basket), each
 //! a [`SceneDef`] plus the roles its objects and fixtures can play in an activity.
 
-use cerebra_bench::starter::SceneDef;
+use cerebra_bench::starter::{KITCHEN_CABINET as STARTER_KITCHEN, SceneDef};
+
+/// The whole-table region every generated scene defines (`<table>_table_region`), the zone
+/// RoboCerebra's monitor tracks for a pick from the table: it covers every placement.
+const TABLE_REGION: (&str, [f64; 4]) = ("table_region", [-0.35, -0.5, 0.35, 0.5]);
 
 /// A scene with the roles the generator composes activities from. Every name is an instance, part
 /// or region key of the scene's BDDL.
@@ -47,6 +51,8 @@ pub struct GenScene {
     pub pour_targets: &'static [&'static str],
     /// An object slid on the table: (object, far region, near region).
     pub slide: Option<(&'static str, &'static str, &'static str)>,
+    /// Objects can be lifted to LIBERO's `up` height (1.0 m), which a low table puts out of reach.
+    pub can_lift: bool,
 }
 
 /// RoboCerebra's coffee table: groceries, a basket, a plate and a bowl.
@@ -54,6 +60,7 @@ pub const COFFEE: SceneDef = SceneDef {
     problem: "LIBERO_Coffee_Table_Manipulation",
     workspace: "coffee_table",
     table: &[
+        TABLE_REGION,
         ("basket_init_region", [-0.01, 0.24, 0.01, 0.26]),
         ("plate_init_region", [0.095, -0.225, 0.145, -0.175]),
         ("alphabet_soup_init_region", [-0.125, -0.025, -0.075, 0.025]),
@@ -96,9 +103,8 @@ pub const COFFEE: SceneDef = SceneDef {
 
 /// RoboCerebra's kitchen: a wooden cabinet, a stove, a moka pot, groceries, a bowl and a plate.
 pub const KITCHEN: SceneDef = SceneDef {
-    problem: "LIBERO_Kitchen_Tabletop_Manipulation",
-    workspace: "kitchen_table",
     table: &[
+        TABLE_REGION,
         ("wooden_cabinet_init_region", [-0.01, -0.31, 0.01, -0.29]),
         ("flat_stove_init_region", [-0.21, 0.29, -0.19, 0.31]),
         ("akita_black_bowl_init_region", [0.195, 0.225, 0.245, 0.275]),
@@ -113,45 +119,7 @@ pub const KITCHEN: SceneDef = SceneDef {
         ("front_region", [0.125, -0.05, 0.175, 0.0]),
         ("left_region", [-0.05, -0.1, 0.0, -0.05]),
     ],
-    sites: &[
-        ("top_side", "wooden_cabinet_1"),
-        ("top_region", "wooden_cabinet_1"),
-        ("middle_region", "wooden_cabinet_1"),
-        ("bottom_region", "wooden_cabinet_1"),
-        ("cook_region", "flat_stove_1"),
-    ],
-    fixtures: &[
-        ("kitchen_table", "kitchen_table"),
-        ("wooden_cabinet_1", "wooden_cabinet"),
-        ("flat_stove_1", "flat_stove"),
-    ],
-    objects: &[
-        ("akita_black_bowl_1", "akita_black_bowl"),
-        ("plate_1", "plate"),
-        ("butter_1", "butter"),
-        ("chocolate_pudding_1", "chocolate_pudding"),
-        ("ketchup_1", "ketchup"),
-        ("moka_pot_1", "moka_pot"),
-    ],
-    place: &[
-        (
-            "wooden_cabinet_1",
-            "kitchen_table_wooden_cabinet_init_region",
-        ),
-        ("flat_stove_1", "kitchen_table_flat_stove_init_region"),
-        (
-            "akita_black_bowl_1",
-            "kitchen_table_akita_black_bowl_init_region",
-        ),
-        ("plate_1", "kitchen_table_plate_init_region"),
-        ("butter_1", "kitchen_table_butter_init_region"),
-        (
-            "chocolate_pudding_1",
-            "kitchen_table_chocolate_pudding_init_region",
-        ),
-        ("ketchup_1", "kitchen_table_ketchup_init_region"),
-        ("moka_pot_1", "kitchen_table_moka_pot_init_region"),
-    ],
+    ..STARTER_KITCHEN
 };
 
 /// RoboCerebra's study: mugs, a plate, two cans, a basket and a wooden cabinet.
@@ -159,6 +127,7 @@ pub const STUDY: SceneDef = SceneDef {
     problem: "LIBERO_Study_Tabletop_Manipulation",
     workspace: "study_table",
     table: &[
+        TABLE_REGION,
         ("wooden_cabinet_init_region", [-0.01, -0.31, 0.01, -0.29]),
         ("basket_init_region", [-0.01, 0.24, 0.01, 0.26]),
         ("porcelain_mug_init_region", [-0.025, -0.025, 0.025, 0.025]),
@@ -216,6 +185,7 @@ pub const KITCHEN_MICROWAVE: SceneDef = SceneDef {
     problem: "LIBERO_Kitchen_Tabletop_Manipulation",
     workspace: "kitchen_table",
     table: &[
+        TABLE_REGION,
         ("microwave_init_region", [-0.01, 0.34, 0.01, 0.36]),
         ("white_cabinet_init_region", [-0.01, -0.31, 0.01, -0.29]),
         ("akita_black_bowl_init_region", [0.175, 0.075, 0.225, 0.125]),
@@ -271,6 +241,7 @@ pub const LIVING_ROOM: SceneDef = SceneDef {
     problem: "LIBERO_Living_Room_Tabletop_Manipulation",
     workspace: "living_room_table",
     table: &[
+        TABLE_REGION,
         ("basket_init_region", [-0.01, 0.24, 0.01, 0.26]),
         ("alphabet_soup_init_region", [-0.125, -0.025, -0.075, 0.025]),
         ("tomato_sauce_init_region", [-0.075, 0.075, -0.025, 0.125]),
@@ -325,13 +296,9 @@ pub const SCENES: [GenScene; 5] = [
         stack_ok: &["cream_cheese_1", "alphabet_soup_1"],
         containers: &[("basket_1_contain_region", "the basket")],
         stack_bases: &["plate_1"],
-        spots: &[
-            ("coffee_table_front_region", "the front of the coffee table"),
-            (
-                "coffee_table_left_region",
-                "the left side of the coffee table",
-            ),
-        ],
+        // RoboCerebra's fork puts every table zone but the whole-table one under the table, so
+        // only the whole table (and surfaces of objects) can be a goal there.
+        spots: &[("coffee_table_table_region", "the coffee table")],
         drawers: &[],
         hideable: &[],
         hiding: &[],
@@ -340,11 +307,9 @@ pub const SCENES: [GenScene; 5] = [
         cookware: &[],
         pourers: &["tomato_sauce_1"],
         pour_targets: &["akita_black_bowl_1"],
-        slide: Some((
-            "akita_black_bowl_1",
-            "coffee_table_far_region",
-            "coffee_table_near_region",
-        )),
+        // The push and pull regions would be under the table too.
+        slide: None,
+        can_lift: false,
     },
     GenScene {
         key: "kitchen",
@@ -355,15 +320,10 @@ pub const SCENES: [GenScene; 5] = [
         stack_ok: &["butter_1"],
         containers: &[],
         stack_bases: &["plate_1"],
+        // RoboCerebra's fork puts every table zone but the whole-table one under the table, so
+        // only the whole table (and surfaces of objects) can be a goal there.
         spots: &[
-            (
-                "kitchen_table_front_region",
-                "the front of the kitchen table",
-            ),
-            (
-                "kitchen_table_left_region",
-                "the left side of the kitchen table",
-            ),
+            ("kitchen_table_table_region", "the kitchen table"),
             ("wooden_cabinet_1_top_side", "the top of the wooden cabinet"),
         ],
         drawers: &[
@@ -387,25 +347,28 @@ pub const SCENES: [GenScene; 5] = [
         // The scripted System 1 misses the cook region with the moka pot more often than not:
         // the stove is switched on and off without it.
         cookware: &[],
-        pourers: &["ketchup_1"],
-        pour_targets: &["akita_black_bowl_1"],
+        // The ketchup lies higher than the fork's table zone reaches, so its pick is never
+        // credited: it is not poured.
+        pourers: &[],
+        pour_targets: &[],
         slide: None,
+        can_lift: true,
     },
     GenScene {
         key: "study",
         drawn: true,
         def: &STUDY,
-        graspable: &["alphabet_soup_1", "tomato_sauce_1", "porcelain_mug_1"],
-        pack_ok: &["alphabet_soup_1", "tomato_sauce_1"],
+        // The tomato sauce, dropped from the fork's 5 cm above the desk, ends up where the
+        // scripted System 1 finds no reachable grasp.
+        graspable: &["alphabet_soup_1", "porcelain_mug_1"],
+        pack_ok: &["alphabet_soup_1"],
         stack_ok: &["alphabet_soup_1"],
         containers: &[("basket_1_contain_region", "the basket")],
         stack_bases: &["plate_1"],
+        // RoboCerebra's fork puts every table zone but the whole-table one under the table, so
+        // only the whole table (and surfaces of objects) can be a goal there.
         spots: &[
-            ("study_table_front_region", "the front of the study table"),
-            (
-                "study_table_left_region",
-                "the left side of the study table",
-            ),
+            ("study_table_table_region", "the study table"),
             ("wooden_cabinet_1_top_side", "the top of the wooden cabinet"),
         ],
         // The scripted System 1 finds this cabinet's drawers blocked from the study's robot
@@ -419,6 +382,7 @@ pub const SCENES: [GenScene; 5] = [
         pourers: &["white_yellow_mug_1"],
         pour_targets: &["porcelain_mug_1"],
         slide: None,
+        can_lift: true,
     },
     GenScene {
         key: "kitchen_microwave",
@@ -453,14 +417,18 @@ pub const SCENES: [GenScene; 5] = [
         pourers: &["red_coffee_mug_1"],
         pour_targets: &["akita_black_bowl_1"],
         slide: None,
+        can_lift: true,
     },
     GenScene {
         key: "living_room",
         drawn: true,
         def: &LIVING_ROOM,
-        graspable: &["alphabet_soup_1", "tomato_sauce_1", "orange_juice_1"],
-        pack_ok: &["alphabet_soup_1", "tomato_sauce_1"],
-        stack_ok: &["alphabet_soup_1"],
+        // LIBERO's zones of this table lie at its top, low enough that the cans and cartons
+        // standing on it are outside them: the monitor never credits their pick. Flat things
+        // (the butter, the plate) are inside.
+        graspable: &["butter_1"],
+        pack_ok: &["butter_1"],
+        stack_ok: &["butter_1"],
         containers: &[("basket_1_contain_region", "the basket")],
         stack_bases: &["plate_1"],
         spots: &[
@@ -479,13 +447,14 @@ pub const SCENES: [GenScene; 5] = [
         door: None,
         stove: None,
         cookware: &[],
-        pourers: &["orange_juice_1", "milk_1"],
-        pour_targets: &["plate_1"],
+        pourers: &[],
+        pour_targets: &[],
         slide: Some((
             "plate_1",
             "living_room_table_far_region",
             "living_room_table_near_region",
         )),
+        can_lift: false,
     },
 ];
 

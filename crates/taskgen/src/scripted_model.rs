@@ -85,7 +85,7 @@ pub fn answer(prompt: &str) -> String {
     let Some(sc) = scene(&key) else {
         return json!({"error": format!("unknown scene {key}")}).to_string();
     };
-    let c = candidate(seed, t, Some(sc), index, &[]);
+    let c = candidate(seed, t, Some(sc), index, &[], crate::embedded::LEN_MEAN);
     let d = &c.draft;
     let flaw = flaw(index);
     let v = match stage {

@@ -69,6 +69,13 @@ impl Rejection {
     }
 }
 
+/// The problem classes RoboCerebra's fork redefines (coffee table, kitchen, study).
+const RC_CLASSES: [&str; 3] = [
+    "libero_coffee_table_manipulation",
+    "libero_kitchen_tabletop_manipulation",
+    "libero_study_tabletop_manipulation",
+];
+
 /// Compiles a draft and checks it by rule: at least two steps, a non-empty goal and instruction,
 /// every skill's arguments declared, and (given the asset catalog) LIBERO's BDDL rules.
 ///
@@ -91,7 +98,15 @@ pub fn compile_checked(
     if draft.instruction.trim().is_empty() {
         return Err(bad("empty instruction".into()));
     }
-    let task = compile(draft).map_err(|e| bad(e.to_string()))?;
+    let mut task = compile(draft).map_err(|e| bad(e.to_string()))?;
+    // A scene of one of RoboCerebra's classes is named as RoboCerebraBench names its BDDL files,
+    // so it is built with the fork's versions of the classes (cameras, table zones, offsets), as
+    // its exported case folder is.
+    let problem = draft.scene.problem.to_lowercase();
+    if RC_CLASSES.contains(&problem.as_str()) {
+        let prefix = cerebra_world::case_folder::scene_prefix(&problem);
+        task.spec.scene = format!("{prefix}{}.bddl", draft.id);
+    }
     if let Some(e) = task.check_bddl(vocabulary).into_iter().next() {
         return Err(bad(e.to_string()));
     }

@@ -5,12 +5,12 @@
 use std::collections::BTreeSet;
 use std::path::PathBuf;
 
-use cerebra_bench::starter::{Draft, compile};
+use cerebra_bench::starter::{Draft, SceneDef, compile};
 use cerebra_planners::mock_server::{MockServer, Reply};
-use cerebra_taskgen::embedded::candidate;
+use cerebra_taskgen::embedded::{LEN_MEAN, candidate};
 use cerebra_taskgen::llm::{Cascade, CascadeConfig};
 use cerebra_taskgen::pipeline::{self, Embedded, GenConfig, Quiet, VerifyLevel};
-use cerebra_taskgen::scenes::{self, LIVING_ROOM};
+use cerebra_taskgen::scenes::{COFFEE, LIVING_ROOM};
 use cerebra_taskgen::scripted_model;
 use cerebra_taskgen::stats::SuiteStats;
 use cerebra_taskgen::verify::{self, Stage};
@@ -33,10 +33,10 @@ fn same_seed_same_tasks_and_other_seeds_differ() {
     let mut same = 0;
     for t in TaskType::ALL {
         for i in 0..5 {
-            let a = candidate(7, t, None, i, &[]);
-            let b = candidate(7, t, None, i, &[]);
+            let a = candidate(7, t, None, i, &[], LEN_MEAN);
+            let b = candidate(7, t, None, i, &[], LEN_MEAN);
             assert_eq!(spec_json(&a.draft), spec_json(&b.draft), "{}", a.id);
-            let c = candidate(8, t, None, i, &[]);
+            let c = candidate(8, t, None, i, &[], LEN_MEAN);
             same += usize::from(spec_json(&a.draft) == spec_json(&c.draft).replace("_s8_", "_s7_"));
         }
     }
@@ -52,7 +52,7 @@ fn generated_candidates_pass_the_symbolic_loop_and_cover_the_paper_statistics() 
     let mut rejected = 0;
     for t in TaskType::ALL {
         for i in 0..25 {
-            let c = candidate(11, t, None, i, &[]);
+            let c = candidate(11, t, None, i, &[], LEN_MEAN);
             let task =
                 verify::compile_checked(&c.draft, None).expect("the generator's drafts compile");
             match verify::verify_symbolic(&task) {
@@ -100,7 +100,7 @@ fn skipped_action_types_never_appear() {
     ];
     for t in TaskType::ALL {
         for i in 0..20 {
-            let c = candidate(3, t, None, i, &skip);
+            let c = candidate(3, t, None, i, &skip, LEN_MEAN);
             for (_, k, _) in &c.draft.steps {
                 let k = cerebra_world::Skill::parse(k).unwrap();
                 assert!(!skip.contains(&k.action), "{}: {k}", c.id);
@@ -110,10 +110,14 @@ fn skipped_action_types_never_appear() {
 }
 
 fn draft(steps: &[(&str, &str)], goal: &[&str]) -> Draft {
+    draft_in(&COFFEE, steps, goal)
+}
+
+fn draft_in(scene: &'static SceneDef, steps: &[(&str, &str)], goal: &[&str]) -> Draft {
     Draft {
         id: "t".into(),
         task_type: TaskType::Ideal,
-        scene: &LIVING_ROOM,
+        scene,
         instruction: "pack the soup".into(),
         place: vec![],
         extra: vec![],
@@ -325,6 +329,7 @@ fn an_interrupted_run_resumes_without_judging_again() {
         seed: 4,
         scene: None,
         skip: vec![],
+        mean_steps: LEN_MEAN,
     };
     let mut cfg = GenConfig {
         seed: 4,
@@ -369,20 +374,35 @@ fn verification_by_execution_runs_the_gt_plan_in_physics() {
         .expect("a cache root")
         .root()
         .to_path_buf();
-    let ok = draft(
-        &[
-            ("pick up the alphabet soup", "pick(alphabet_soup_1)"),
-            (
-                "place it into the basket",
-                "place_in(alphabet_soup_1, basket_1_contain_region)",
-            ),
-        ],
-        &["(In alphabet_soup_1 basket_1_contain_region)"],
-    );
+    let steps = [
+        ("pick up the alphabet soup", "pick(alphabet_soup_1)"),
+        (
+            "place it into the basket",
+            "place_in(alphabet_soup_1, basket_1_contain_region)",
+        ),
+    ];
+    let goal = ["(In alphabet_soup_1 basket_1_contain_region)"];
+    let ok = draft(&steps, &goal);
     let t = verify::compile_checked(&ok, None).unwrap();
     let v = verify::verify_physical(&t, &home, 600).expect("the scripted System 1 packs the soup");
     assert!(v.passed());
     assert_eq!(v.ticks.len(), 2);
     assert!(v.ticks.iter().all(|&n| n > 0 && n <= 600), "{:?}", v.ticks);
-    assert!(scenes::scene("living_room").is_some());
+    assert!(
+        t.spec.scene.starts_with("COFFEE_TABLESCENE_"),
+        "{}",
+        t.spec.scene
+    );
+    // The same packing on the living-room table: the soup stands taller than LIBERO's zone of that
+    // table reaches, so the monitor the evaluation runs never credits its pick, and the
+    // verification rejects the task although the soup ends in the basket.
+    let unseen = draft_in(&LIVING_ROOM, &steps, &goal);
+    let t = verify::compile_checked(&unseen, None).unwrap();
+    let e = verify::verify_physical(&t, &home, 600).expect_err("an uncredited pick");
+    assert!(
+        e.reason
+            .contains("transitions not credited: (pick alphabet_soup_1)"),
+        "{}",
+        e.reason
+    );
 }

@@ -25,8 +25,8 @@ mod symbolic;
 
 pub use physical::{
     ANCHOR_SEED, GtVerification, MOVE_DY, PhysicalAnchors, PhysicalBackend, PhysicalOptions,
-    PhysicalState, RECORD_BUDGET, SETTLE_STEPS, anchor_key, anchors_for, compose, record_anchors,
-    verify_gt,
+    PhysicalState, RECORD_BUDGET, SETTLE_STEPS, StepJudge, anchor_key, anchors_for, compose,
+    record_anchors, verify_gt,
 };
 pub use symbolic::SymbolicBackend;
 

@@ -34,12 +34,13 @@ use cerebra_policies::{Policy, PolicyInput, PolicyStatus, ScriptedPolicy, StepCo
 use cerebra_sim::{ObjKind, RenderSettings, Renderer};
 use cerebra_skills::Settings;
 use cerebra_skills::geometry::{Gripper, collision_geoms};
-use cerebra_world::{Facts, Loc, Predicate, SceneEvent, Task, View, WorldState};
+use cerebra_world::{Facts, GoalItem, Loc, Monitor, Predicate, SceneEvent, Task, View, WorldState};
 use serde::{Deserialize, Serialize};
 
 use super::{
     Backend, BackendError, Failure, FailureKind, Flow, Outcome, SceneChange, Subgoal, Tick, World,
 };
+use crate::episode::TableRule;
 use crate::rollout::Rollout;
 
 /// The reset seed of recorded anchors (LIBERO's evaluators use `env.seed(0)`).
@@ -51,7 +52,7 @@ pub const SETTLE_STEPS: usize = 10;
 /// The Random Disturbance shift in metres (RC: base y ± 0.15).
 pub const MOVE_DY: f64 = 0.15;
 /// Bumped whenever recorded anchors would change (their format or the way they are recorded).
-const ANCHOR_FORMAT: u32 = 2;
+const ANCHOR_FORMAT: u32 = 3;
 
 /// A saved physical state: the reset seed (its fixture poses) and the flat MuJoCo state.
 #[derive(Debug, Clone, PartialEq)]
@@ -431,12 +432,16 @@ impl<'a> PhysicalBackend<'a> {
         self.task.info.table_region.as_deref() == Some(region)
     }
 
+    /// `in obj region`: a region site with RoboCerebra's margins (the whole-table region too when
+    /// the BDDL defines it, RC's table TargetZone), else the arena's table top for the whole-table
+    /// region, else LIBERO's predicate.
     fn inside(&self, obj: &str, region: &str) -> bool {
-        if self.is_table(region) {
+        if let Some(v) = self.in_site(obj, region) {
+            v
+        } else if self.is_table(region) {
             self.in_table(obj)
         } else {
-            self.in_site(obj, region)
-                .unwrap_or_else(|| self.atom(&["in".into(), obj.to_string(), region.to_string()]))
+            self.atom(&["in".into(), obj.to_string(), region.to_string()])
         }
     }
 
@@ -1057,7 +1062,8 @@ fn gt_run(
         out.stopped = Some(e.message);
         return (out, ticks);
     }
-    for (s, step) in task.spec.steps.iter().enumerate() {
+    let mut judge = StepJudge::new(task);
+    for s in 0..task.spec.steps.len() {
         match b.snapshot() {
             Ok(st) => out.states.push(st.flat),
             Err(e) => {
@@ -1068,36 +1074,80 @@ fn gt_run(
         if !all && s + 1 == task.spec.steps.len() {
             break;
         }
-        let sub = Subgoal {
-            skill: Some(step.skill.clone()),
-            instruction: step.instruction.clone(),
-        };
-        let o = b.execute(&sub, budget, &mut |_, _| Flow::Continue);
-        let why = match o.failure {
-            Some(f) => Some(f.reason),
-            None => {
-                let missing: Vec<String> = step
-                    .goals
-                    .iter()
-                    .filter(|g| !matches!(g.pred, Predicate::Pick(_) | Predicate::Pour(..)))
-                    .filter(|g| !b.peek_inner(&g.pred))
-                    .map(|g| g.pred.to_string())
-                    .collect();
-                (!missing.is_empty()).then(|| format!("goals not reached: {}", missing.join(", ")))
-            }
-        };
+        let (n, why) = b.run_gt_step(s, budget, &mut judge);
         if let Some(why) = why {
             out.stopped = Some(format!(
                 "the scripted GT run failed step {} ({}): {why}",
                 s + 1,
-                step.skill
+                task.spec.steps[s].skill
             ));
             out.stopped_by_system1 = true;
             return (out, ticks);
         }
-        ticks.push(o.ticks);
+        ticks.push(n);
     }
     (out, ticks)
+}
+
+/// The goal monitor of a GT run, as the evaluation runs it (the released table rule), so a run
+/// that passes is one the evaluation credits in full.
+#[derive(Debug, Clone)]
+pub struct StepJudge {
+    monitor: Monitor,
+    table: Option<String>,
+}
+
+impl StepJudge {
+    /// Every pointer at 0.
+    pub fn new(task: &Task) -> StepJudge {
+        StepJudge {
+            monitor: Monitor::new(task.goal_entries()),
+            table: TableRule::Released.region(task),
+        }
+    }
+
+    /// The transitions of `step` not yet credited.
+    fn missing(&self, step: usize) -> Vec<String> {
+        let done: Vec<&GoalItem> = self.monitor.completed_items().collect();
+        self.monitor
+            .entries()
+            .iter()
+            .flat_map(|e| &e.items)
+            .filter(|it| it.step == step && !done.iter().any(|d| std::ptr::eq(*d, *it)))
+            .map(|it| it.pred.to_string())
+            .collect()
+    }
+}
+
+impl PhysicalBackend<'_> {
+    /// Executes step `s` of the task's GT plan with System 1 within `budget` control steps,
+    /// checking `judge` once per control step as the evaluation's monitor does. Returns the control
+    /// steps taken and, unless System 1 finished and every transition of the step was credited,
+    /// why not (`pick` and `pour` are events: they count only if they fired during the run).
+    pub fn run_gt_step(
+        &mut self,
+        s: usize,
+        budget: usize,
+        judge: &mut StepJudge,
+    ) -> (usize, Option<String>) {
+        let step = &self.task.spec.steps[s];
+        let sub = Subgoal {
+            skill: Some(step.skill.clone()),
+            instruction: step.instruction.clone(),
+        };
+        let table = judge.table.clone();
+        let o = self.execute(&sub, budget, &mut |w, _| {
+            judge.monitor.check_facts(table.as_deref(), w);
+            Flow::Continue
+        });
+        if let Some(f) = o.failure {
+            return (o.ticks, Some(f.reason));
+        }
+        let missing = judge.missing(s);
+        let why = (!missing.is_empty())
+            .then(|| format!("transitions not credited: {}", missing.join(", ")));
+        (o.ticks, why)
+    }
 }
 
 /// The key of a task's cached anchors: its content digest, the harness version, a digest of

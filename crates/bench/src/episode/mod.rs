@@ -105,6 +105,17 @@ pub enum TableRule {
     Everywhere,
 }
 
+impl TableRule {
+    /// The whole-table region the monitor applies the rule to in `task` (`None`: nowhere).
+    pub fn region(self, task: &cerebra_world::Task) -> Option<String> {
+        let t = task.info.table_region.clone();
+        match self {
+            TableRule::Everywhere => t,
+            TableRule::Released => t.filter(|t| t == "coffee_table_table_region"),
+        }
+    }
+}
+
 /// How steps switch.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]

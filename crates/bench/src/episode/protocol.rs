@@ -12,7 +12,7 @@ use rand_chacha::rand_core::{Rng, SeedableRng};
 
 use super::record::{Culprit, EpisodeKey, EpisodeRecord};
 use super::videoqa::{PredicateLog, ask};
-use super::{EpisodeConfig, Protocol, Switching, TableRule};
+use super::{EpisodeConfig, Protocol, Switching};
 use crate::backend::{
     Backend, FailureKind, Flow, Outcome, SceneChange, Subgoal, SymbolicBackend, World,
 };
@@ -519,14 +519,7 @@ pub fn run_episode_on<B: Backend>(
             return r;
         }
     }
-    let table = match cfg.table_rule {
-        TableRule::Everywhere => task.info.table_region.clone(),
-        TableRule::Released => task
-            .info
-            .table_region
-            .clone()
-            .filter(|t| t == "coffee_table_table_region"),
-    };
+    let table = cfg.table_rule.region(task);
     let mut search_targets: BTreeSet<String> = task
         .spec
         .memory

@@ -47,8 +47,11 @@ pub struct Args {
     /// segment is 150).
     #[arg(long, default_value_t = 600)]
     pub step_budget: usize,
-    /// Leave these action types out of the embedded generator's activities (e.g. pour push pull,
-    /// which the scripted System 1 does not execute yet).
+    /// The embedded generator's target mean step count (activities overshoot it by one or two;
+    /// physics acceptance favours short tasks, so a physics-verified split may want it higher).
+    #[arg(long, default_value_t = cerebra_taskgen::embedded::LEN_MEAN)]
+    pub mean_steps: f64,
+    /// Leave these action types out of the embedded generator's activities.
     #[arg(long = "skip-actions", num_args = 1..)]
     pub skip_actions: Vec<String>,
     /// Candidates tried per type before giving up.
@@ -161,6 +164,7 @@ pub fn run(global: &Global, a: Args) -> anyhow::Result<Status> {
         seed: a.seed,
         scene,
         skip,
+        mean_steps: a.mean_steps,
     };
     let llm;
     let source: &dyn Source = match &a.llm_url {
