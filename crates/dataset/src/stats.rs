@@ -114,21 +114,17 @@ pub fn suite_stats(suite: &Path, variants: &[Variant]) -> Stats {
                 .next()
                 .filter(|s| *s == "test" || *s == "train")
                 .map(str::to_string);
-        let mut cats: Vec<ActionType> = Vec::new();
         for s in &v.task.spec.steps {
             *action_types
                 .entry(s.skill.action.name().into())
                 .or_default() += 1;
-            if !cats.contains(&s.skill.action) {
-                cats.push(s.skill.action);
-            }
         }
         per_task.push(TaskStat {
             id: v.id.clone(),
             split,
             task_type: v.task.spec.task_type.dir_name().into(),
             steps: v.task.spec.steps.len(),
-            categories: cats.len(),
+            categories: v.task.action_categories().len(),
         });
     }
     let n = per_task.len();

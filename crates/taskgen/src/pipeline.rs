@@ -4,6 +4,7 @@
 //! file so that an interrupted run resumes without redoing verified candidates.
 
 use std::collections::BTreeMap;
+use std::fs::File;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
@@ -206,11 +207,13 @@ fn read_progress(path: &Path) -> BTreeMap<String, Verdict> {
 /// A verdict with the candidate and its compiled task when accepted.
 type Judged = (Verdict, Option<(Candidate, Task)>);
 
-/// Judges one candidate: propose, compile, symbolic loop, physics.
+/// Judges one candidate: propose, compile, symbolic loop, duplicate of a task in `seen`
+/// (content key → id), physics.
 fn judge(
     source: &dyn Source,
     cfg: &GenConfig,
     vocab: Option<&dyn cerebra_bddl::Vocabulary>,
+    seen: &BTreeMap<String, String>,
     t: TaskType,
     index: u64,
 ) -> Judged {
@@ -247,6 +250,9 @@ fn judge(
     if let Err(r) = verify::verify_symbolic(&task) {
         return reject(v, r);
     }
+    if let Some(first) = seen.get(&verify::content_key(&task)) {
+        return reject(v, duplicate(first));
+    }
     if cfg.verify == VerifyLevel::Physical {
         let Some(home) = &cfg.home else {
             return reject(
@@ -264,6 +270,27 @@ fn judge(
     }
     v.accepted = true;
     (v, Some((c, task)))
+}
+
+/// Appends a rejected verdict to the rejection log.
+fn log_rejection(log: &Mutex<File>, path: &Path, v: &Verdict) -> Result<(), String> {
+    let row = json!({
+        "candidate": v.candidate,
+        "seed": v.seed,
+        "index": v.index,
+        "task_type": v.task_type,
+        "scene": v.scene,
+        "stage": v.stage.map(Stage::name),
+        "reason": v.reason,
+    });
+    if let Ok(mut f) = log.lock() {
+        writeln!(f, "{row}").map_err(|e| format!("{}: {e}", path.display()))?;
+    }
+    Ok(())
+}
+
+fn duplicate(first: &str) -> Rejection {
+    Rejection::new(Stage::Duplicate, format!("the same task as {first}"))
 }
 
 fn provenance(source: &dyn Source, c: &Candidate, v: &Verdict) -> Value {
@@ -348,6 +375,7 @@ pub fn run(
         stats: SuiteStats::default(),
     };
     let mut written: Vec<Task> = Vec::new();
+    let mut seen: BTreeMap<String, String> = BTreeMap::new();
     let vocab_plain: Option<&dyn cerebra_bddl::Vocabulary> =
         vocab.map(|v| v as &dyn cerebra_bddl::Vocabulary);
     // The types take turns, one batch each, so that an interrupted run has tasks of every type.
@@ -382,12 +410,13 @@ pub fn run(
             let fresh: Mutex<BTreeMap<u64, Judged>> = Mutex::new(BTreeMap::new());
             std::thread::scope(|s| {
                 for &i in &todo {
-                    let fresh = &fresh;
+                    let (fresh, seen) = (&fresh, &seen);
                     s.spawn(move || {
                         let r = judge(
                             source,
                             cfg,
                             vocab.map(|v| v as &dyn cerebra_bddl::Vocabulary),
+                            seen,
                             t,
                             i,
                         );
@@ -408,19 +437,8 @@ pub fn run(
                         if let Ok(mut f) = prog.lock() {
                             writeln!(f, "{line}").map_err(|e| io(&prog_path, e))?;
                         }
-                        if !r.0.accepted
-                            && let Ok(mut f) = rej.lock()
-                        {
-                            let row = json!({
-                                "candidate": r.0.candidate,
-                                "seed": r.0.seed,
-                                "index": r.0.index,
-                                "task_type": r.0.task_type,
-                                "scene": r.0.scene,
-                                "stage": r.0.stage.map(Stage::name),
-                                "reason": r.0.reason,
-                            });
-                            writeln!(f, "{row}").map_err(|e| io(&rej_path, e))?;
+                        if !r.0.accepted {
+                            log_rejection(&rej, &rej_path, &r.0)?;
                         }
                         r
                     }
@@ -445,6 +463,22 @@ pub fn run(
                         (v, made)
                     }
                 };
+                // A task of the same batch may repeat one accepted just before it.
+                let (v, made) = match made {
+                    Some((c, task)) if v.accepted => match seen.get(&verify::content_key(&task)) {
+                        Some(first) if *first != c.id => {
+                            let r = duplicate(first);
+                            let mut v = v;
+                            v.accepted = false;
+                            v.stage = Some(r.stage);
+                            v.reason = Some(r.reason);
+                            log_rejection(&rej, &rej_path, &v)?;
+                            (v, None)
+                        }
+                        _ => (v, Some((c, task))),
+                    },
+                    other => (v, other),
+                };
                 let e = summary
                     .acceptance
                     .entry(t.dir_name().to_string())
@@ -467,6 +501,7 @@ pub fn run(
                         std::fs::write(&p, text + "\n").map_err(|e| io(&p, e))?;
                         accepted += 1;
                         wrote = true;
+                        seen.insert(verify::content_key(&task), c.id.clone());
                         written.push(task);
                     }
                 }

@@ -315,9 +315,9 @@ pub const SCENES: [GenScene; 5] = [
         key: "kitchen",
         drawn: true,
         def: &KITCHEN,
-        graspable: &["butter_1"],
+        graspable: &["butter_1", "akita_black_bowl_1"],
         pack_ok: &[],
-        stack_ok: &["butter_1"],
+        stack_ok: &["butter_1", "akita_black_bowl_1"],
         containers: &[],
         stack_bases: &["plate_1"],
         // RoboCerebra's fork puts every table zone but the whole-table one under the table, so

@@ -1,7 +1,7 @@
 //! Suite statistics as RoboCerebra reports them: task count, steps per task, action-type counts and
 //! distinct action categories per task.
 
-use std::collections::{BTreeMap, BTreeSet};
+use std::collections::BTreeMap;
 
 use cerebra_world::{ActionType, Task};
 use serde::{Deserialize, Serialize};
@@ -55,14 +55,12 @@ impl SuiteStats {
                 .entry(t.spec.task_type.dir_name().to_string())
                 .or_insert(0) += 1;
             *s.per_problem.entry(t.scene.problem.clone()).or_insert(0) += 1;
-            let mut distinct = BTreeSet::new();
             for st in &t.spec.steps {
                 *s.action_counts
                     .entry(st.skill.action.name().to_string())
                     .or_insert(0) += 1;
-                distinct.insert(st.skill.action);
             }
-            cats += distinct.len();
+            cats += t.action_categories().len();
         }
         s.mean_steps = steps as f64 / tasks.len() as f64;
         s.mean_categories_per_task = cats as f64 / tasks.len() as f64;

@@ -30,6 +30,8 @@ pub enum Stage {
     Compile,
     /// The symbolic verification loop.
     Symbolic,
+    /// The same task (type, plan and scene) as one already accepted.
+    Duplicate,
     /// Verification by execution in physics.
     Physical,
 }
@@ -45,6 +47,7 @@ impl Stage {
             Stage::FormatVerification => "format_verification",
             Stage::Compile => "compile",
             Stage::Symbolic => "symbolic",
+            Stage::Duplicate => "duplicate",
             Stage::Physical => "physical",
         }
     }
@@ -111,6 +114,28 @@ pub fn compile_checked(
         return Err(bad(e.to_string()));
     }
     Ok(task)
+}
+
+/// What makes two tasks the same for a suite: the type, the plan's skills and the scene with its
+/// goal (the BDDL less its language line), whatever their ids and wording.
+pub fn content_key(task: &Task) -> String {
+    let skills: Vec<String> = task
+        .spec
+        .steps
+        .iter()
+        .map(|s| s.skill.to_string())
+        .collect();
+    let scene: Vec<&str> = task
+        .bddl
+        .lines()
+        .filter(|l| !l.trim_start().starts_with("(:language"))
+        .collect();
+    format!(
+        "{}|{}|{}",
+        task.spec.task_type.dir_name(),
+        skills.join(";"),
+        scene.join("\n")
+    )
 }
 
 /// The symbolic verification loop: [`Task::check`] (names, anchors, the canonical plan reaching

@@ -654,6 +654,18 @@ impl Task {
         s
     }
 
+    /// The distinct action categories of the GT plan's steps, in first-use order (the paper's
+    /// "action categories per task").
+    pub fn action_categories(&self) -> Vec<crate::ActionType> {
+        let mut out = Vec::new();
+        for s in &self.spec.steps {
+            if !out.contains(&s.skill.action) {
+                out.push(s.skill.action);
+            }
+        }
+        out
+    }
+
     /// The number of steps an Observation Mismatching start skips (0 unless `StepsDone`).
     pub fn steps_done_at_start(&self) -> usize {
         match &self.spec.mismatch {
