@@ -406,3 +406,74 @@ fn verification_by_execution_runs_the_gt_plan_in_physics() {
         e.reason
     );
 }
+
+/// A source that proposes every embedded candidate twice under two ids.
+struct Twice(Embedded);
+
+impl pipeline::Source for Twice {
+    fn generator(&self) -> String {
+        "twice".into()
+    }
+    fn prompt_version(&self) -> String {
+        "none".into()
+    }
+    fn propose(
+        &self,
+        t: TaskType,
+        index: u64,
+    ) -> Result<cerebra_taskgen::embedded::Candidate, verify::Rejection> {
+        let mut c = self.0.propose(t, index / 2)?;
+        c.id = format!("{}_{index}", c.id);
+        c.draft.id = c.id.clone();
+        c.index = index;
+        Ok(c)
+    }
+    fn label(&self, t: TaskType, index: u64) -> (String, &'static str) {
+        let (id, scene) = self.0.label(t, index / 2);
+        (format!("{id}_{index}"), scene)
+    }
+}
+
+#[test]
+fn a_candidate_repeating_an_accepted_task_is_rejected_as_a_duplicate() {
+    let out = scratch("duplicates");
+    let src = Twice(Embedded {
+        seed: 5,
+        scene: None,
+        skip: vec![],
+        mean_steps: LEN_MEAN,
+    });
+    for workers in [1, 2] {
+        let _ = std::fs::remove_dir_all(&out);
+        let cfg = GenConfig {
+            seed: 5,
+            count: 3,
+            out: out.clone(),
+            types: vec![TaskType::Ideal],
+            verify: VerifyLevel::Symbolic,
+            workers,
+            step_budget: 600,
+            max_candidates: 20,
+            home: None,
+        };
+        let s = pipeline::run(&src, &cfg, None, &Quiet).unwrap();
+        assert_eq!(s.written, 3, "{s:?}");
+        let tasks: Vec<String> = cerebra_world::discover(&out)
+            .iter()
+            .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
+            .collect();
+        // `<embedded id ending in its index>_<index>`: only the first of each pair is written.
+        let first_of_pair = |id: &str| {
+            let mut parts = id.rsplit('_');
+            let index: u64 = parts.next().unwrap().parse().unwrap();
+            let embedded: u64 = parts.next().unwrap().parse().unwrap();
+            index == 2 * embedded
+        };
+        assert!(tasks.iter().all(|id| first_of_pair(id)), "{tasks:?}");
+        let log = std::fs::read_to_string(out.join("rejections.jsonl")).unwrap();
+        let dups = log.lines().filter(|l| l.contains("\"duplicate\"")).count();
+        assert!(dups >= 2, "workers {workers}: {log}");
+        assert!(log.contains("the same task as ideal_"), "{log}");
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}
