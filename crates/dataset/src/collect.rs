@@ -276,7 +276,7 @@ pub fn run_attempt(
     if let Some(e) = broken {
         rec.error = Some(format!("settling: {e}"));
     }
-    let mut judge = StepJudge::new(task);
+    let mut judge = StepJudge::reached(task);
     for (s, step) in task.spec.steps.iter().enumerate() {
         if !success {
             break;

@@ -315,9 +315,10 @@ pub const SCENES: [GenScene; 5] = [
         key: "kitchen",
         drawn: true,
         def: &KITCHEN,
-        graspable: &["butter_1", "akita_black_bowl_1"],
+        // The scripted System 1 does not finish picking the bowl here within a segment.
+        graspable: &["butter_1"],
         pack_ok: &[],
-        stack_ok: &["butter_1", "akita_black_bowl_1"],
+        stack_ok: &["butter_1"],
         containers: &[],
         stack_bases: &["plate_1"],
         // RoboCerebra's fork puts every table zone but the whole-table one under the table, so
@@ -379,8 +380,9 @@ pub const SCENES: [GenScene; 5] = [
         door: None,
         stove: None,
         cookware: &[],
-        pourers: &["white_yellow_mug_1"],
-        pour_targets: &["porcelain_mug_1"],
+        // The mug tilts in the grasp, past the monitor's pick threshold: it is not poured.
+        pourers: &[],
+        pour_targets: &[],
         slide: None,
         can_lift: true,
     },
@@ -449,6 +451,9 @@ pub const SCENES: [GenScene; 5] = [
         cookware: &[],
         pourers: &[],
         pour_targets: &[],
+        // The only scene whose zones credit a slide; the scripted push stalls on this table before
+        // the plate reaches the far region, so physics-verified runs leave push and pull out
+        // (`--skip-actions push pull`).
         slide: Some((
             "plate_1",
             "living_room_table_far_region",

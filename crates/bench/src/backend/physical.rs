@@ -1013,8 +1013,9 @@ impl GtVerification {
     }
 }
 
-/// Runs the whole GT plan of `task` with `policy`, every step within `budget` control steps, and
-/// checks every step's goals (other than `pick`/`pour`, which are events) once it is done.
+/// Runs the whole GT plan of `task` with `policy`, every step within `budget` control steps, with
+/// the released goal monitor checked at every control step: each step must end with every one of
+/// its transitions credited ([`StepJudge::credited`]).
 pub fn verify_gt(
     task: &Task,
     scene: cerebra_env::CompiledTask,
@@ -1062,7 +1063,13 @@ fn gt_run(
         out.stopped = Some(e.message);
         return (out, ticks);
     }
-    let mut judge = StepJudge::new(task);
+    // Verification needs every transition credited; anchors need only System 1 to have done the
+    // step (whether the evaluation credits it is the evaluation's business).
+    let mut judge = if all {
+        StepJudge::credited(task)
+    } else {
+        StepJudge::reached(task)
+    };
     for s in 0..task.spec.steps.len() {
         match b.snapshot() {
             Ok(st) => out.states.push(st.flat),
@@ -1089,20 +1096,33 @@ fn gt_run(
     (out, ticks)
 }
 
-/// The goal monitor of a GT run, as the evaluation runs it (the released table rule), so a run
-/// that passes is one the evaluation credits in full.
+/// How a GT run judges a step: the goal monitor as the evaluation runs it (the released table
+/// rule), and whether every transition must be credited by it.
 #[derive(Debug, Clone)]
 pub struct StepJudge {
     monitor: Monitor,
     table: Option<String>,
+    credited: bool,
 }
 
 impl StepJudge {
-    /// Every pointer at 0.
-    pub fn new(task: &Task) -> StepJudge {
+    /// A step passes when the monitor credited every transition of it during the step, `pick`
+    /// and `pour` included (verification: a run that passes is one the evaluation credits in full).
+    pub fn credited(task: &Task) -> StepJudge {
         StepJudge {
             monitor: Monitor::new(task.goal_entries()),
             table: TableRule::Released.region(task),
+            credited: true,
+        }
+    }
+
+    /// A step passes when System 1 finished it and its state goals hold afterwards; `pick` and
+    /// `pour`, events the released monitor may not credit in every scene, are not required
+    /// (anchors, demonstrations).
+    pub fn reached(task: &Task) -> StepJudge {
+        StepJudge {
+            credited: false,
+            ..StepJudge::credited(task)
         }
     }
 
@@ -1121,9 +1141,8 @@ impl StepJudge {
 
 impl PhysicalBackend<'_> {
     /// Executes step `s` of the task's GT plan with System 1 within `budget` control steps,
-    /// checking `judge` once per control step as the evaluation's monitor does. Returns the control
-    /// steps taken and, unless System 1 finished and every transition of the step was credited,
-    /// why not (`pick` and `pour` are events: they count only if they fired during the run).
+    /// checking `judge`'s monitor once per control step as the evaluation does. Returns the
+    /// control steps taken and, unless the step passed as `judge` asks, why not.
     pub fn run_gt_step(
         &mut self,
         s: usize,
@@ -1143,9 +1162,20 @@ impl PhysicalBackend<'_> {
         if let Some(f) = o.failure {
             return (o.ticks, Some(f.reason));
         }
-        let missing = judge.missing(s);
-        let why = (!missing.is_empty())
-            .then(|| format!("transitions not credited: {}", missing.join(", ")));
+        let why = if judge.credited {
+            let missing = judge.missing(s);
+            (!missing.is_empty())
+                .then(|| format!("transitions not credited: {}", missing.join(", ")))
+        } else {
+            let missing: Vec<String> = step
+                .goals
+                .iter()
+                .filter(|g| !matches!(g.pred, Predicate::Pick(_) | Predicate::Pour(..)))
+                .filter(|g| !self.peek_inner(&g.pred))
+                .map(|g| g.pred.to_string())
+                .collect();
+            (!missing.is_empty()).then(|| format!("goals not reached: {}", missing.join(", ")))
+        };
         (o.ticks, why)
     }
 }
