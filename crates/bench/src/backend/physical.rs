@@ -52,7 +52,7 @@ pub const SETTLE_STEPS: usize = 10;
 /// The Random Disturbance shift in metres (RC: base y ± 0.15).
 pub const MOVE_DY: f64 = 0.15;
 /// Bumped whenever recorded anchors would change (their format or the way they are recorded).
-const ANCHOR_FORMAT: u32 = 3;
+const ANCHOR_FORMAT: u32 = 4;
 
 /// A saved physical state: the reset seed (its fixture poses) and the flat MuJoCo state.
 #[derive(Debug, Clone, PartialEq)]
