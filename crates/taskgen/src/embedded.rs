@@ -657,8 +657,10 @@ pub fn candidate(
             if others.is_empty() {
                 others = b.free_objects(s.graspable, Some(h));
             }
-            if others.is_empty() {
-                // Nothing else to put away: the robot looks into the drawer and closes it.
+            // Half the time (always when there is nothing else to put away) the robot only looks
+            // into the container and closes it, which leaves the table's objects for the work in
+            // between.
+            if others.is_empty() || unit(&mut rng) < 0.5 {
                 b.step(
                     format!("open {pp} to check what is inside"),
                     format!("open({p})"),
