@@ -57,6 +57,42 @@ def main(root):
         last = eps.iloc[-1]
         checks[f"{key}: to_timestamp of the last episode = frames / fps"] = abs(
             last[f"videos/{key}/to_timestamp"] - len(df) / info["fps"]) < 1e-6
+    # Statistics: meta/stats.json for every feature, and per episode the stats/<feature>/<stat>
+    # columns LeRobot's aggregation reads; vector features recomputed from the frames.
+    import numpy as np
+    stats = json.load(open(os.path.join(root, "meta", "stats.json")))
+    feats = [k for k in info["features"]]
+    checks["stats.json covers every feature"] = all(k in stats for k in feats)
+    checks["stats.json entries have min/max/mean/std/count"] = all(
+        all(s in stats[k] for s in ["min", "max", "mean", "std", "count"]) for k in feats if k in stats)
+    checks["episodes carry stats/<feature>/<stat> for every feature"] = all(
+        f"stats/{k}/{s}" in eps.columns for k in feats for s in ["min", "max", "mean", "std", "count"])
+    frames = table.select(["episode_index", "action", "observation.state"]).to_pandas()
+    ok_ep = True
+    for _, e in eps.iterrows():
+        sel = frames[frames["episode_index"] == e["episode_index"]]
+        for k in ["action", "observation.state"]:
+            x = np.stack(sel[k].to_numpy()).astype(np.float64)
+            ok_ep &= np.allclose(np.asarray(e[f"stats/{k}/mean"], dtype=np.float64), x.mean(0), atol=1e-6)
+            ok_ep &= np.allclose(np.asarray(e[f"stats/{k}/std"], dtype=np.float64), x.std(0), atol=1e-6)
+            ok_ep &= np.allclose(np.asarray(e[f"stats/{k}/min"], dtype=np.float64), x.min(0))
+            ok_ep &= int(np.asarray(e[f"stats/{k}/count"])[0]) == len(x)
+    checks["per-episode action and state statistics match their frames"] = bool(ok_ep)
+    a = np.stack(frames["action"].to_numpy()).astype(np.float64)
+    checks["dataset action statistics match the frames"] = bool(
+        np.allclose(np.asarray(stats["action"]["mean"]), a.mean(0), atol=1e-6)
+        and np.allclose(np.asarray(stats["action"]["std"]), a.std(0), atol=1e-6))
+    for key in videos:
+        m = np.asarray(stats[key]["mean"], dtype=np.float64)
+        checks[f"{key}: image statistics are per channel, shape (3, 1, 1), in [0, 1]"] = bool(
+            m.shape == (3, 1, 1) and (np.asarray(stats[key]["min"]) >= 0).all()
+            and (np.asarray(stats[key]["max"]) <= 1).all())
+        per = [np.array([np.asarray(c).reshape(-1) for c in e[f"stats/{key}/mean"]]).reshape(3)
+               for _, e in eps.iterrows()]
+        counts = [int(np.asarray(e[f"stats/{key}/count"])[0]) for _, e in eps.iterrows()]
+        pooled = sum(c * p for c, p in zip(counts, per)) / max(1, sum(counts))
+        checks[f"{key}: dataset image mean is the episodes' count-weighted mean"] = bool(
+            np.allclose(pooled, m.reshape(3), atol=1e-9))
     report = {
         "dataset": root,
         "pyarrow": pa.__version__,
