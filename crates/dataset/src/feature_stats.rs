@@ -93,8 +93,8 @@ impl Stats {
         let mut var = vec![0.0; w];
         for p in parts {
             let wt = p.count as f64 / nf;
-            for j in 0..w {
-                var[j] += wt * (p.std[j].powi(2) + (p.mean[j] - out.mean[j]).powi(2));
+            for (j, v) in var.iter_mut().enumerate() {
+                *v += wt * (p.std[j].powi(2) + (p.mean[j] - out.mean[j]).powi(2));
             }
         }
         out.std = var.iter().map(|v| v.sqrt()).collect();
