@@ -598,7 +598,7 @@ pub fn write_manifest(root: &Path, version: &str) -> Result<Value, String> {
         "version": version,
         "generator": embedded::GENERATOR,
         "prompt_version": crate::PROMPT_VERSION,
-        "layout": "<split>/<TaskType>/<id>/{scene.bddl,task.json,gen.json}",
+        "layout": "<split>/<TaskType>/<id>/{task.json,gen.json,<BDDL named by task.json: COFFEE_/KITCHEN_/STUDY_TABLESCENE_<id>.bddl on RoboCerebra's scenes, else scene.bddl>}",
         "splits": splits,
     });
     let p = root.join("manifest.json");
