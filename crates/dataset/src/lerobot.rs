@@ -287,6 +287,15 @@ pub fn write(
         let task = crate::cases::load_task(demos, &t.variant)?;
         let h5 = demo_path(&json);
         let demo = Demo::read(&h5).map_err(|e| err(&h5, e))?;
+        // Refuse before the costly state conversion of every demonstration.
+        if let Some(first) = episodes.first()
+            && demo.states.width != first.demo.states.width
+        {
+            return Err(err(
+                &json,
+                "episodes differ in state width (different scenes cannot share one data file)",
+            ));
+        }
         let s8 = states8(&task, home, &demo, &h5)?;
         episodes.push(Episode {
             info: EpisodeInfo {
@@ -338,12 +347,6 @@ pub fn write(
         vec![],
     );
     for e in &episodes {
-        if e.demo.states.width != width {
-            return Err(err(
-                &e.json,
-                "episodes differ in state width (different scenes cannot share one data file)",
-            ));
-        }
         let task_index = tasks.iter().position(|t| *t == e.task).unwrap_or(0) as i64;
         for f in 0..e.info.length {
             st8.push(e.states8[f].clone());

@@ -72,13 +72,6 @@ impl Rejection {
     }
 }
 
-/// The problem classes RoboCerebra's fork redefines (coffee table, kitchen, study).
-const RC_CLASSES: [&str; 3] = [
-    "libero_coffee_table_manipulation",
-    "libero_kitchen_tabletop_manipulation",
-    "libero_study_tabletop_manipulation",
-];
-
 /// Compiles a draft and checks it by rule: at least two steps, a non-empty goal and instruction,
 /// every skill's arguments declared, and (given the asset catalog) LIBERO's BDDL rules.
 ///
@@ -106,7 +99,9 @@ pub fn compile_checked(
     // so it is built with the fork's versions of the classes (cameras, table zones, offsets), as
     // its exported case folder is.
     let problem = draft.scene.problem.to_lowercase();
-    if RC_CLASSES.contains(&problem.as_str()) {
+    if cerebra_scene::ProblemClass::from_problem(&problem)
+        .is_ok_and(cerebra_scene::ProblemClass::has_robocerebra_version)
+    {
         let prefix = cerebra_world::case_folder::scene_prefix(&problem);
         task.spec.scene = format!("{prefix}{}.bddl", draft.id);
     }

@@ -1141,8 +1141,9 @@ impl StepJudge {
 
 impl PhysicalBackend<'_> {
     /// Executes step `s` of the task's GT plan with System 1 within `budget` control steps,
-    /// checking `judge`'s monitor once per control step as the evaluation does. Returns the
-    /// control steps taken and, unless the step passed as `judge` asks, why not.
+    /// checking `judge`'s monitor once per control step as the evaluation does (only where it
+    /// judges: [`StepJudge::credited`]). Returns the control steps taken and, unless the step
+    /// passed as `judge` asks, why not.
     pub fn run_gt_step(
         &mut self,
         s: usize,
@@ -1155,8 +1156,11 @@ impl PhysicalBackend<'_> {
             instruction: step.instruction.clone(),
         };
         let table = judge.table.clone();
+        let credited = judge.credited;
         let o = self.execute(&sub, budget, &mut |w, _| {
-            judge.monitor.check_facts(table.as_deref(), w);
+            if credited {
+                judge.monitor.check_facts(table.as_deref(), w);
+            }
             Flow::Continue
         });
         if let Some(f) = o.failure {
