@@ -574,12 +574,7 @@ fn same_plan(a: &Task, b: &Task) -> bool {
         for s in &mut spec.steps {
             s.instruction.clear();
         }
-        let scene: Vec<&str> = t
-            .bddl
-            .lines()
-            .filter(|l| !l.trim_start().starts_with("(:language"))
-            .collect();
-        (spec, scene.join("\n"))
+        (spec, t.bddl_without_language())
     };
     plan(a) == plan(b)
 }

@@ -1,6 +1,7 @@
 //! Demonstrations end to end: one starter variant collected in physics, resumed, written as a
 //! case folder and a LeRobot dataset, both reloaded and replayed to the recorded final
-//! predicates; the progress set built from it; and `cerebra stats` figures of a split suite.
+//! predicates; the progress set built from it; `cerebra stats` figures of a split suite; and
+//! attempts on the kitchen's cabinet top from a placement System 1 once failed.
 
 use std::path::{Path, PathBuf};
 
@@ -208,4 +209,29 @@ fn stats_count_splits_steps_and_action_categories() {
         assert_eq!(&bytes[1..4], b"PNG");
     }
     let _ = std::fs::remove_dir_all(&root);
+}
+
+#[test]
+fn the_cabinet_top_is_a_place_to_put_things() {
+    // Two training variants of suite 4 (the first four steps of one, the whole other), from a
+    // placement (reset seed 1) that System 1 failed: the pudding, taken from the top drawer, goes
+    // on the cabinet's top and the hand, over the cabinet, must come round the open drawer to
+    // push it shut (the straight way ran into the drawer); the butter goes on the cabinet's top
+    // while the pudding lies in the drawer under it (the pudding counted as standing on the top,
+    // so the butter was sent to a corner out of reach), and is lifted from there (the full lift
+    // took the arm to the top of its reach and twisted the hand for the steps after).
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/cabinet-top");
+    let variants = suite::load(&dir).expect("the tasks");
+    assert_eq!(variants.len(), 2);
+    for variant in &variants {
+        let (rec, _) = collect::run_attempt(variant, &home(), 1, 0, 600).expect("an attempt");
+        assert_eq!(rec.placement_seed, 1);
+        assert!(rec.success, "{}: {:?}", variant.id, rec.steps);
+        assert!(
+            rec.final_predicates.iter().all(|p| p.holds),
+            "{}: {:?}",
+            variant.id,
+            rec.final_predicates
+        );
+    }
 }

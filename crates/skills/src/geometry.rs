@@ -254,29 +254,68 @@ pub fn obstacle_geoms(task: &CompiledTask, sim: &Sim, skip: &[&str]) -> Vec<usiz
         .collect()
 }
 
+/// A box site (a region) in the world: centre, rotation (row-major, its axes the columns) and
+/// half sizes along its own axes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SiteBox {
+    /// Centre.
+    pub pos: [f64; 3],
+    /// Rotation.
+    pub xmat: [f64; 9],
+    /// Half sizes.
+    pub half: [f64; 3],
+}
+
+impl SiteBox {
+    /// The box of site `site`; `None` when it is unknown.
+    pub fn of(sim: &Sim, site: usize) -> Option<SiteBox> {
+        Some(SiteBox {
+            pos: sim.site_xpos(site)?,
+            xmat: sim.site_xmat(site)?,
+            half: sim.model().site_size(site)?,
+        })
+    }
+
+    /// The box of the site named `name`.
+    pub fn named(sim: &Sim, name: &str) -> Option<SiteBox> {
+        SiteBox::of(sim, sim.model().id(ObjKind::Site, name)?)
+    }
+
+    /// Half the box's height in the world (it may be rotated).
+    pub fn half_z(&self) -> f64 {
+        (0..3)
+            .map(|j| (self.xmat[6 + j] * self.half[j]).abs())
+            .sum()
+    }
+
+    /// `p` in the box's own frame, from its centre.
+    pub fn local(&self, p: [f64; 3]) -> [f64; 3] {
+        mat_t_vec(&self.xmat, sub(p, self.pos))
+    }
+
+    /// Whether `p` lies inside the box (its faces included).
+    pub fn contains(&self, p: [f64; 3]) -> bool {
+        let d = self.local(p);
+        (0..3).all(|j| d[j].abs() <= self.half[j])
+    }
+}
+
 /// Sets `obj` on the floor of the box region site `region` (a drawer's `*_region`), keeping
 /// its sampled xy: LIBERO's sampler drops an object from its `bottom_site` offset above the site,
 /// which for some objects (the chocolate pudding's −0.06) lies above the drawer's ceiling, so the
 /// object comes to rest on the cabinet, in view. Runs `mj_forward`; false when a name is unknown.
 pub fn seat_in_region(sim: &mut Sim, obj: &ObjectInfo, region: &str) -> bool {
     let m = sim.model();
-    let (Some(site), Some(joint)) = (
-        m.id(ObjKind::Site, region),
+    let (Some(bx), Some(joint)) = (
+        SiteBox::named(sim, region),
         m.id(ObjKind::Joint, &format!("{}_joint0", obj.name)),
     ) else {
         return false;
     };
-    let (Some(adr), Some(dof), Some(size)) =
-        (m.jnt_qposadr(joint), m.jnt_dofadr(joint), m.site_size(site))
-    else {
+    let (Some(adr), Some(dof)) = (m.jnt_qposadr(joint), m.jnt_dofadr(joint)) else {
         return false;
     };
-    let (Some(pos), Some(xmat)) = (sim.site_xpos(site), sim.site_xmat(site)) else {
-        return false;
-    };
-    // The box site's half height in the world (it may be rotated).
-    let half_z: f64 = (0..3).map(|j| xmat[6 + j].abs() * size[j]).sum();
-    let floor = pos[2] - half_z;
+    let floor = bx.pos[2] - bx.half_z();
     let b = world_bounds(sim, &collision_geoms(sim, obj));
     if b.is_empty() {
         return false;
@@ -293,15 +332,6 @@ pub fn seat_in_region(sim: &mut Sim, obj: &ObjectInfo, region: &str) -> bool {
 /// RoboCerebra's fork adds to its `In` (5 cm above a region, which counts an object resting on a
 /// cabinet as inside its top drawer). `None` when a name is unknown.
 pub fn strictly_in_region(sim: &Sim, obj: &ObjectInfo, region: &str) -> Option<bool> {
-    let m = sim.model();
-    let site = m.id(ObjKind::Site, region)?;
-    let size = m.site_size(site)?;
-    let (pos, xmat) = (sim.site_xpos(site)?, sim.site_xmat(site)?);
-    let p = sim.xpos(cerebra_env::body_of(sim, &obj.name)?)?;
-    let d = sub(p, pos);
-    // The site frame's axes are the columns of its rotation.
-    Some((0..3).all(|j| {
-        let along: f64 = (0..3).map(|i| xmat[3 * i + j] * d[i]).sum();
-        along.abs() <= size[j]
-    }))
+    let bx = SiteBox::named(sim, region)?;
+    Some(bx.contains(sim.xpos(cerebra_env::body_of(sim, &obj.name)?)?))
 }

@@ -16,8 +16,8 @@ use cerebra_world::{ActionType, Skill};
 use serde::{Deserialize, Serialize};
 
 use crate::geometry::{
-    Aabb, Gripper, collision_geoms, joint, joint_q, obstacle_geoms, planar_shape, surface_at,
-    world_bounds,
+    Aabb, Gripper, SiteBox, collision_geoms, joint, joint_q, obstacle_geoms, planar_shape,
+    surface_at, world_bounds,
 };
 use crate::math::{Mat3, add, column, mat_mul, norm, rot_z, scale, sub, unit, wrap, yaw_of};
 use crate::servo::{self, Target};
@@ -152,6 +152,15 @@ const OPEN: f64 = -1.0;
 const CLOSE: f64 = 1.0;
 /// Highest grip-site z the arm is sent to.
 const CEILING: f64 = 1.45;
+/// Highest grip-site z a lift goes to, unless that is less than 5 cm up.
+const LIFT_TOP: f64 = 1.30;
+
+/// The grip-site height a lift by `lift` from `z` goes to. From a high surface (a cabinet's
+/// top) the full lift would take the arm to the top of its reach, a posture it comes out of
+/// with the hand twisted; LIBERO's `up` (1 m) is met well below.
+fn lift_height(z: f64, lift: f64) -> f64 {
+    (z + lift).min(LIFT_TOP.max(z + 0.05))
+}
 
 /// A grasp: grip-site point and hand yaw.
 #[derive(Debug, Clone, Copy)]
@@ -180,6 +189,8 @@ pub struct SkillRunner {
     attempt: usize,
     grasps: Vec<Grasp>,
     start_z: f64,
+    /// How far the current lift rises.
+    rise: f64,
     /// Hand rotation used for the part being worked (drawers, knobs).
     work_rot: Option<Mat3>,
     /// The handle of the part being worked.
@@ -291,6 +302,7 @@ impl SkillRunner {
             attempt: 0,
             grasps: Vec::new(),
             start_z: 0.0,
+            rise: 0.0,
             work_rot: None,
             handle: None,
             settled: false,
@@ -880,8 +892,10 @@ impl SkillRunner {
             Stage::Start => {
                 if self.holding(task, sim, &name) {
                     let (p, rot) = self.gripper.pose(sim);
+                    let z = lift_height(p[2], lift);
+                    self.rise = z - p[2];
                     self.mv(
-                        [p[0], p[1], p[2] + lift],
+                        [p[0], p[1], z],
                         rot,
                         CLOSE,
                         0.02,
@@ -985,11 +999,13 @@ impl SkillRunner {
                     at = add(up, shift);
                     self.mv(at, rot, CLOSE, 0.006, self.settings.contact_speed);
                 }
-                self.mv([at[0], at[1], p[2] + lift], rot, CLOSE, 0.02, 0.6);
+                let z = lift_height(p[2], lift);
+                self.rise = z - p[2];
+                self.mv([at[0], at[1], z], rot, CLOSE, 0.02, 0.6);
                 self.then(Stage::Lifted);
             }
             Stage::Lifted => {
-                if self.holding(task, sim, &name) && z_now > self.start_z + 0.5 * lift {
+                if self.holding(task, sim, &name) && z_now > self.start_z + 0.5 * self.rise {
                     return Ok(Some(Command::Done));
                 }
                 if self.attempt < self.grasps.len().min(self.settings.grasp_attempts + 1) {
@@ -1026,7 +1042,8 @@ impl SkillRunner {
         let Some((dir, hl, hs, _)) = planar_shape(sim, o) else {
             return 0.0;
         };
-        if hl < 1.2 * hs {
+        // Round things need no turn, nor does a region the object fits either way (a table).
+        if hl < 1.2 * hs || hl < 0.5 * h[short] {
             return 0.0;
         }
         let want = yaw_of(column(&r, long));
@@ -1079,9 +1096,7 @@ impl SkillRunner {
             None => p[2],
         };
         // A region box: never aim below its floor.
-        let h = sim.model().site_size(site).unwrap_or_default();
-        let r = sim.site_xmat(site).unwrap_or_default();
-        let zext = (0..3).map(|i| (r[6 + i] * h[i]).abs()).sum::<f64>();
+        let zext = SiteBox::of(sim, site).map_or(0.0, |b| b.half_z());
         let floor = if owner.is_some() { p[2] - zext } else { p[2] };
         Ok(([p[0], p[1]], surface.min(p[2] + zext).max(floor)))
     }
@@ -1089,13 +1104,17 @@ impl SkillRunner {
     /// The point of a region to aim at: its centre, or, when another object already stands
     /// there, the spot inside the region furthest from every other movable object.
     fn free_spot(&self, task: &CompiledTask, sim: &Sim, site: usize) -> [f64; 3] {
-        let c = sim.site_xpos(site).unwrap_or_default();
-        let h = sim.model().site_size(site).unwrap_or_default();
-        let r = sim.site_xmat(site).unwrap_or(crate::math::IDENTITY);
-        // Only objects already standing inside the region's footprint compete for it.
+        let bx = SiteBox::of(sim, site).unwrap_or(SiteBox {
+            pos: [0.0; 3],
+            xmat: crate::math::IDENTITY,
+            half: [0.0; 3],
+        });
+        let (c, h, r) = (bx.pos, bx.half, bx.xmat);
+        // Only objects already standing inside the region compete for it: in its footprint, and
+        // not below its floor (the pudding in the drawer under the cabinet's top does not).
         let inside = |q: [f64; 3]| {
-            let d = crate::math::mat_t_vec(&r, sub(q, c));
-            d[0].abs() < h[0] && d[1].abs() < h[1]
+            let d = bx.local(q);
+            d[0].abs() < h[0] && d[1].abs() < h[1] && q[2] > c[2] - bx.half_z() - 0.02
         };
         let others: Vec<[f64; 3]> = task
             .scene
@@ -1515,9 +1534,8 @@ impl SkillRunner {
                     let rot = self.front_grasp_near(sim, pull);
                     self.work_rot = Some(rot);
                     let a = column(&rot, 2);
-                    let (p, prot) = self.gripper.pose(sim);
                     let stage = add(h, scale(a, -0.14));
-                    self.mv([p[0], p[1], p[2].max(stage[2])], prot, CLOSE, 0.02, 1.0);
+                    self.to_front(sim, task, h, pull, stage);
                     self.hold(CLOSE, 6);
                     self.hold(OPEN, 3);
                     self.mv(stage, rot, 0.0, 0.01, 0.8);
@@ -1554,9 +1572,8 @@ impl SkillRunner {
                         }
                     }
                     self.work_rot = Some(rot);
-                    let (p, prot) = self.gripper.pose(sim);
                     let stage = add(h, scale(a, -0.14));
-                    self.mv([p[0], p[1], p[2].max(stage[2])], prot, CLOSE, 0.02, 1.0);
+                    self.to_front(sim, task, h, pull, stage);
                     self.mv(stage, rot, CLOSE, 0.01, 0.8);
                     self.mv(front, rot, CLOSE, 0.005, 0.5);
                     let q = joint_q(sim, j).unwrap_or(0.0);
@@ -1634,6 +1651,26 @@ impl SkillRunner {
             }
         }
         Ok(None)
+    }
+
+    /// Brings the hand up to the height of `stage`, the point in front of a drawer's handle `h`
+    /// from which the drawer is worked. A hand behind the front (over the cabinet, after a place
+    /// on its top) first rises over everything and comes round from above: the straight way runs
+    /// into the open drawer.
+    fn to_front(
+        &mut self,
+        sim: &Sim,
+        task: &CompiledTask,
+        h: [f64; 3],
+        pull: [f64; 3],
+        stage: [f64; 3],
+    ) {
+        let (p, rot) = self.gripper.pose(sim);
+        if crate::math::dot(sub(p, h), pull) < 0.0 {
+            self.travel(sim, task, stage, rot, CLOSE, 0.0, &[]);
+        } else {
+            self.mv([p[0], p[1], p[2].max(stage[2])], rot, CLOSE, 0.02, 1.0);
+        }
     }
 
     /// Hinged doors (the microwave): open by grasping the handle top-down and following the arc

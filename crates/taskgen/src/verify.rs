@@ -120,16 +120,11 @@ pub fn content_key(task: &Task) -> String {
         .iter()
         .map(|s| s.skill.to_string())
         .collect();
-    let scene: Vec<&str> = task
-        .bddl
-        .lines()
-        .filter(|l| !l.trim_start().starts_with("(:language"))
-        .collect();
     format!(
         "{}|{}|{}",
         task.spec.task_type.dir_name(),
         skills.join(";"),
-        scene.join("\n")
+        task.bddl_without_language()
     )
 }
 

@@ -428,6 +428,15 @@ impl Task {
         })
     }
 
+    /// The BDDL text without its `(:language …)` lines: the scene and the goal, not their wording.
+    pub fn bddl_without_language(&self) -> String {
+        self.bddl
+            .lines()
+            .filter(|l| !l.trim_start().starts_with("(:language"))
+            .collect::<Vec<_>>()
+            .join("\n")
+    }
+
     /// Reads `dir/demo.hdf5` when it exists and checks that every anchor's start frame lies in it.
     /// Without start frames the demonstration is kept (for export) but anchors stay symbolic.
     ///
