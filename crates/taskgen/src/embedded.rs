@@ -13,7 +13,7 @@ use rand_chacha::rand_core::{Rng, SeedableRng};
 use crate::scenes::{GenScene, SCENES};
 
 /// The generator's name and version, recorded in every task it writes.
-pub const GENERATOR: &str = "cerebra-taskgen embedded/4";
+pub const GENERATOR: &str = "cerebra-taskgen embedded/5";
 
 /// The default mean and the spread of the target step count. RoboCerebra reports a mean of 9.1
 /// steps; the target is higher because a task past [`ENOUGH`] steps ends rather than take up a
@@ -27,6 +27,11 @@ const THEME: f64 = 0.95;
 /// Steps (those still to come included) after which a task ends, most of the time, rather than
 /// take up a new kind of action.
 const ENOUGH: usize = 8;
+
+/// How often an object may be moved from spot to spot in one task. Tidying repeats the pick and
+/// the place without new kinds of action: three moves bring the mean length near RoboCerebra's
+/// 9.1 steps while the action categories per task stay near its 3.5 (two moves: 7.9 steps).
+const MOVES: u8 = 3;
 
 /// A generated candidate before verification.
 #[derive(Debug, Clone)]
@@ -109,10 +114,12 @@ struct Board<'s> {
     taken: Vec<&'static str>,
     /// The spot a free object was last put on (absent: where it started, the whole table).
     at: BTreeMap<&'static str, &'static str>,
-    /// How often each object has been moved to a spot (twice at most: no back and forth).
+    /// How often each object has been moved to a spot (at most [`MOVES`] times).
     moved: BTreeMap<&'static str, u8>,
     stove_on: bool,
     cooked: bool,
+    /// Pourers that have poured (once each: pouring again repeats the step for nothing).
+    poured: Vec<&'static str>,
     slid: u8,
     steps: Vec<(String, String, bool)>,
     goal: Vec<String>,
@@ -171,6 +178,7 @@ impl<'s> Board<'s> {
             moved: BTreeMap::new(),
             stove_on: false,
             cooked: false,
+            poured: Vec::new(),
             slid: 0,
             steps: Vec::new(),
             goal: Vec::new(),
@@ -203,6 +211,23 @@ impl<'s> Board<'s> {
             .iter()
             .copied()
             .filter(|(r, _)| !self.taken.contains(r) && *r != here)
+            .collect()
+    }
+
+    /// The pourers free to pour: on the table, and not poured yet.
+    fn pourers(&self, hidden: Option<&str>) -> Vec<&'static str> {
+        let mut ps = self.free_objects(self.scene.pourers, hidden);
+        ps.retain(|p| !self.poured.contains(p));
+        ps
+    }
+
+    /// The drawers an activity may open: all but the sealed one.
+    fn open_drawers(&self) -> Vec<(&'static str, &'static str)> {
+        self.scene
+            .drawers
+            .iter()
+            .copied()
+            .filter(|(d, _)| Some(*d) != self.sealed)
             .collect()
     }
 
@@ -286,7 +311,7 @@ impl<'s> Board<'s> {
             .iter()
             .copied()
             .filter(|o| {
-                self.moved.get(o).copied().unwrap_or(0) < 2 && !self.spots_for(o).is_empty()
+                self.moved.get(o).copied().unwrap_or(0) < MOVES && !self.spots_for(o).is_empty()
             })
             .collect();
         if !movers.is_empty() {
@@ -296,7 +321,7 @@ impl<'s> Board<'s> {
                     options.push("inspect");
                 }
             }
-            if s.drawers.iter().any(|(d, _)| Some(*d) != self.sealed) {
+            if !self.open_drawers().is_empty() {
                 options.push("store");
             }
             if s.door.is_some_and(|(d, _, _)| Some(d) != self.sealed) {
@@ -310,7 +335,7 @@ impl<'s> Board<'s> {
                 "cook"
             });
         }
-        if !self.free_objects(s.pourers, hidden).is_empty()
+        if !self.pourers(hidden).is_empty()
             && s.pour_targets
                 .iter()
                 .any(|t| self.free.get(t) != Some(&false))
@@ -414,12 +439,7 @@ impl<'s> Board<'s> {
                     .collect();
                 let pool = if flat.is_empty() { &movers } else { &flat };
                 let o = *pick_one(rng, pool).unwrap_or(&pool[0]);
-                let drawers: Vec<(&'static str, &'static str)> = s
-                    .drawers
-                    .iter()
-                    .copied()
-                    .filter(|(d, _)| Some(*d) != self.sealed)
-                    .collect();
+                let drawers = self.open_drawers();
                 let (d, dp) = *pick_one(rng, &drawers).unwrap_or(&drawers[0]);
                 self.store(o, d, dp, &table);
             }
@@ -495,8 +515,9 @@ impl<'s> Board<'s> {
                 self.cooked = true;
             }
             "pour" => {
-                let ps = self.free_objects(s.pourers, hidden);
+                let ps = self.pourers(hidden);
                 let p = *pick_one(rng, &ps).unwrap_or(&ps[0]);
+                self.poured.push(p);
                 let ts: Vec<&'static str> = s
                     .pour_targets
                     .iter()
