@@ -1535,7 +1535,7 @@ impl SkillRunner {
                     self.work_rot = Some(rot);
                     let a = column(&rot, 2);
                     let stage = add(h, scale(a, -0.14));
-                    self.to_front(sim, task, h, pull, stage);
+                    self.approach_front(sim, task, h, pull, stage);
                     self.hold(CLOSE, 6);
                     self.hold(OPEN, 3);
                     self.mv(stage, rot, 0.0, 0.01, 0.8);
@@ -1573,7 +1573,7 @@ impl SkillRunner {
                     }
                     self.work_rot = Some(rot);
                     let stage = add(h, scale(a, -0.14));
-                    self.to_front(sim, task, h, pull, stage);
+                    self.approach_front(sim, task, h, pull, stage);
                     self.mv(stage, rot, CLOSE, 0.01, 0.8);
                     self.mv(front, rot, CLOSE, 0.005, 0.5);
                     let q = joint_q(sim, j).unwrap_or(0.0);
@@ -1657,7 +1657,7 @@ impl SkillRunner {
     /// from which the drawer is worked. A hand behind the front (over the cabinet, after a place
     /// on its top) first rises over everything and comes round from above: the straight way runs
     /// into the open drawer.
-    fn to_front(
+    fn approach_front(
         &mut self,
         sim: &Sim,
         task: &CompiledTask,
