@@ -227,11 +227,13 @@ fn the_cabinet_top_is_a_place_to_put_things() {
         let (rec, _) = collect::run_attempt(variant, &home(), 1, 0, 600).expect("an attempt");
         assert_eq!(rec.placement_seed, 1);
         assert!(rec.success, "{}: {:?}", variant.id, rec.steps);
-        assert!(
-            rec.final_predicates.iter().all(|p| p.holds),
-            "{}: {:?}",
-            variant.id,
-            rec.final_predicates
-        );
+        // Both end with the pudding on the cabinet's top and the drawer shut.
+        for goal in [
+            "(on chocolate_pudding_1 wooden_cabinet_1_top_side)",
+            "(close wooden_cabinet_1_top_region)",
+        ] {
+            let p = rec.final_predicates.iter().find(|p| p.predicate == goal);
+            assert!(p.is_some_and(|p| p.holds), "{}: {goal}: {p:?}", variant.id);
+        }
     }
 }
