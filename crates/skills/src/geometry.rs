@@ -281,10 +281,10 @@ impl SiteBox {
         SiteBox::of(sim, sim.model().id(ObjKind::Site, name)?)
     }
 
-    /// Half the box's height in the world (it may be rotated).
-    pub fn half_z(&self) -> f64 {
+    /// Half the box's extent along world axis `axis` (0 x, 1 y, 2 z; it may be rotated).
+    pub fn extent(&self, axis: usize) -> f64 {
         (0..3)
-            .map(|j| (self.xmat[6 + j] * self.half[j]).abs())
+            .map(|j| (self.xmat[3 * axis + j] * self.half[j]).abs())
             .sum()
     }
 
@@ -315,7 +315,7 @@ pub fn seat_in_region(sim: &mut Sim, obj: &ObjectInfo, region: &str) -> bool {
     let (Some(adr), Some(dof)) = (m.jnt_qposadr(joint), m.jnt_dofadr(joint)) else {
         return false;
     };
-    let floor = bx.pos[2] - bx.half_z();
+    let floor = bx.pos[2] - bx.extent(2);
     let b = world_bounds(sim, &collision_geoms(sim, obj));
     if b.is_empty() {
         return false;

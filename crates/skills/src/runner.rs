@@ -1096,7 +1096,7 @@ impl SkillRunner {
             None => p[2],
         };
         // A region box: never aim below its floor.
-        let zext = SiteBox::of(sim, site).map_or(0.0, |b| b.half_z());
+        let zext = SiteBox::of(sim, site).map_or(0.0, |b| b.extent(2));
         let floor = if owner.is_some() { p[2] - zext } else { p[2] };
         Ok(([p[0], p[1]], surface.min(p[2] + zext).max(floor)))
     }
@@ -1112,9 +1112,10 @@ impl SkillRunner {
         let (c, h, r) = (bx.pos, bx.half, bx.xmat);
         // Only objects already standing inside the region compete for it: in its footprint, and
         // not below its floor (the pudding in the drawer under the cabinet's top does not).
+        let floor = c[2] - bx.extent(2);
         let inside = |q: [f64; 3]| {
             let d = bx.local(q);
-            d[0].abs() < h[0] && d[1].abs() < h[1] && q[2] > c[2] - bx.half_z() - 0.02
+            d[0].abs() < h[0] && d[1].abs() < h[1] && q[2] > floor - 0.02
         };
         let others: Vec<[f64; 3]> = task
             .scene
@@ -1227,19 +1228,14 @@ impl SkillRunner {
                 // origin still lands well inside the region.
                 if rest == origin
                     && self.skill.action == ActionType::PlaceIn
-                    && let Some(site) = sim.model().id(ObjKind::Site, &target)
+                    && let Some(bx) = SiteBox::named(sim, &target)
                 {
                     let c = ob.center();
                     let d = [c[0] - origin[0], c[1] - origin[1]];
-                    let h = sim.model().site_size(site).unwrap_or_default();
-                    let r = sim.site_xmat(site).unwrap_or(crate::math::IDENTITY);
-                    let ext =
-                        |row: usize| (0..3).map(|i| (r[3 * row + i] * h[i]).abs()).sum::<f64>();
                     // Where the origin would land, from the region's centre.
-                    let sc = sim.site_xpos(site).unwrap_or_default();
                     let t = crate::math::mat_vec(&rot_z(turn), [d[0], d[1], 0.0]);
-                    let land = [xy[0] - t[0] - sc[0], xy[1] - t[1] - sc[1]];
-                    if land[0].abs() < 0.7 * ext(0) && land[1].abs() < 0.7 * ext(1) {
+                    let land = [xy[0] - t[0] - bx.pos[0], xy[1] - t[1] - bx.pos[1]];
+                    if land[0].abs() < 0.7 * bx.extent(0) && land[1].abs() < 0.7 * bx.extent(1) {
                         rest = [c[0], c[1], origin[2]];
                     }
                 }
