@@ -548,7 +548,7 @@ pub(crate) const CLASSES: &[ClassSpec] = &[
     row("basket",                       "Basket",                    Scanned,     SCANNED_ROT,                        &[Graspable, Container],           Both),
     row("chefmate_8_frypan",            "Chefmate8Frypan",           Scanned,     SCANNED_ROT,                        &[Graspable, Container],           Objects),
     row("glazed_rim_porcelain_ramekin", "GlazedRimPorcelainRamekin", Scanned,     SCANNED_ROT,                        &[Graspable, Container],           Objects),
-    row("rack",                         "Rack",                      Scanned,     Rot::One(X, 0.0, 0.0),              &[Graspable],                      Objects).file(FileRule::Named("simple_rack")),
+    row("rack",                         "Rack",                      Scanned,     Rot::One(X, 0.0, 0.0),              &[Graspable, Surface],             Objects).file(FileRule::Named("simple_rack")),
     // --- Turbosquid models (turbosquid_objects) ---
     row("wooden_tray",                  "WoodenTray",                Turbosquid,  TURBO_ROT,                          &[Graspable, Container],           Objects),
     row("white_storage_box",            "WhiteStorageBox",           Turbosquid,  Rot::One(Y, 0.0, 0.0),              &[Container, Surface],             Fixtures),

@@ -143,7 +143,7 @@ pub fn bench_physical(
     let paper = episode_config(Switching::Anchor);
     let mut out = Vec::new();
     for task in tasks {
-        let Some(a) = anchors.get(&task.spec.id).cloned() else {
+        let Some(a) = anchors.get(&task.spec.key()).cloned() else {
             continue;
         };
         if a.states.is_empty() {
@@ -178,7 +178,7 @@ pub fn bench_physical(
                 continue;
             };
             let key = EpisodeKey {
-                task: task.spec.id.clone(),
+                task: task.spec.key(),
                 task_type: task.spec.task_type,
                 trial,
                 seed,
@@ -205,7 +205,7 @@ pub fn bench_physical(
             f64::NAN
         };
         out.push(TaskLoop {
-            task: task.spec.id.clone(),
+            task: task.spec.key(),
             episodes: cfg.loop_trials,
             control_steps: traced,
             loop_s,

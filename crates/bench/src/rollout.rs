@@ -104,7 +104,7 @@ impl Rollout {
         let header = json!({
             "type": "header",
             "schema": "cerebra.rollout/1",
-            "task": task.spec.id,
+            "task": task.spec.key(),
             "trial": trial,
             "seed": seed,
             "tracked": r.names,

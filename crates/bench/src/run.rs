@@ -81,7 +81,7 @@ impl PlannerChoice {
 /// A task as the run configuration records it.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 pub struct TaskRef {
-    /// Task id.
+    /// The task's key, `<type folder>/<id>` ([`cerebra_world::TaskSpec::key`]).
     pub id: String,
     /// Task type.
     pub task_type: TaskType,
@@ -94,7 +94,7 @@ impl TaskRef {
     pub fn of(t: &Task) -> TaskRef {
         let spec = serde_json::to_string(&t.spec).unwrap_or_default();
         TaskRef {
-            id: t.spec.id.clone(),
+            id: t.spec.key(),
             task_type: t.spec.task_type,
             digest: fnv128_hex(format!("{spec}\n{}", t.bddl).as_bytes()),
         }
@@ -149,7 +149,9 @@ impl RunConfig {
                     task: t.id.clone(),
                     task_type: t.task_type,
                     trial,
-                    seed: episode_seed(self.seed, &t.id, trial),
+                    // Seeded by the id, not the key: a task keeps its episodes whichever
+                    // folder (its type's or the whole benchmark's) it was loaded from.
+                    seed: episode_seed(self.seed, cerebra_world::key_id(&t.id), trial),
                 });
             }
         }
@@ -348,7 +350,7 @@ pub fn prepare_anchors(
                             stopped_by_system1: false,
                         });
                     if let Ok(mut m) = out.lock() {
-                        m.insert(t.spec.id.clone(), Arc::new(a));
+                        m.insert(t.spec.key(), Arc::new(a));
                     }
                 }
             });
@@ -371,10 +373,12 @@ pub fn execute(
     progress: &dyn Progress,
     opts: &ExecOptions,
 ) -> Result<Vec<EpisodeRecord>, JournalError> {
-    let by_id: HashMap<&str, &Task> = tasks.iter().map(|t| (t.spec.id.as_str(), t)).collect();
-    let anchors: HashMap<&str, (Vec<WorldState>, Option<String>)> = tasks
+    let keys: Vec<String> = tasks.iter().map(|t| t.spec.key()).collect();
+    let by_id: HashMap<&str, &Task> = keys.iter().map(String::as_str).zip(tasks).collect();
+    let anchors: HashMap<&str, (Vec<WorldState>, Option<String>)> = keys
         .iter()
-        .map(|t| (t.spec.id.as_str(), t.replay_anchors()))
+        .zip(tasks)
+        .map(|(k, t)| (k.as_str(), t.replay_anchors()))
         .collect();
     let pending: Vec<&EpisodeKey> = jobs.iter().filter(|k| !done.contains_key(*k)).collect();
     progress.start(jobs.len(), jobs.len() - pending.len());
@@ -516,8 +520,8 @@ fn run_one_physical<'t>(
             "the physical backend was not configured".into(),
         );
     };
-    let Some(anchors) = run.anchors.get(&task.spec.id).cloned() else {
-        let why = format!("task '{}': no anchor states were prepared", task.spec.id);
+    let Some(anchors) = run.anchors.get(&key.task).cloned() else {
+        let why = format!("task '{}': no anchor states were prepared", key.task);
         return EpisodeRecord::input_error(key, Some(task), why);
     };
     if cache.as_ref().is_none_or(|b| !b.is_for(task)) {
@@ -551,7 +555,7 @@ fn run_one_physical<'t>(
     if let Some(dir) = &run.rollouts {
         let stem = format!("trial{}-seed{}", key.trial, key.seed);
         match Rollout::create(
-            &dir.join(&task.spec.id),
+            &dir.join(&key.task),
             &stem,
             task,
             key.trial,

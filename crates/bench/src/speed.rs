@@ -68,7 +68,7 @@ pub fn bench_symbolic(tasks: &[Task], seconds: f64) -> SpeedReport {
             }
             let mut p = SymbolicPlanner::new(true);
             let key = EpisodeKey {
-                task: t.spec.id.clone(),
+                task: t.spec.key(),
                 task_type: t.spec.task_type,
                 trial: episodes as u32,
                 seed: episodes,

@@ -66,6 +66,9 @@ pub struct Imported {
     pub task: Task,
     /// Problems that RC would pass over silently (dropped goal items, missing brackets, ...).
     pub warnings: Vec<TaskError>,
+    /// goal.json is in the old list format, whose steps are item indices (RC's attribution), so
+    /// the steps' goals need not follow the canonical plan.
+    pub index_steps: bool,
 }
 
 struct Ordered(Vec<(String, Value)>);
@@ -109,6 +112,7 @@ pub fn parse_goal_json(
         .map_err(|e| TaskError::at(path, e.line() as u32, format!("goal.json: {e}")))?;
     let mut items = Vec::new();
     let mut warnings = Vec::new();
+    let mut listed = 0;
     for (key, val) in map.0 {
         let line = line_of(text, &format!("\"{key}\""));
         let at = |m: String| TaskError {
@@ -136,7 +140,10 @@ pub fn parse_goal_json(
                     })?;
                     (pair.clone(), step as usize)
                 }
-                Value::Array(a) => (a.clone(), i),
+                Value::Array(a) => {
+                    listed += 1;
+                    (a.clone(), i)
+                }
                 _ => {
                     return Err(at(format!(
                         "'{key}' item {} is neither an object nor a list",
@@ -174,6 +181,17 @@ pub fn parse_goal_json(
                 }
             }
         }
+    }
+    if listed > 0 {
+        warnings.push(TaskError::at(
+            path,
+            1,
+            format!(
+                "{listed} goal item(s) in the old list format: the released evaluator gives item k \
+                 of each object the step k, an attribution the canonical plan cannot be replayed \
+                 against symbolically"
+            ),
+        ));
     }
     Ok((items, warnings))
 }
@@ -443,8 +461,30 @@ pub fn import(dir: &Path, task_type: Option<TaskType>) -> Result<Imported, TaskE
         Vec::new()
     };
     let info = crate::state::SceneInfo::new(&scene);
+    let mut implied: Vec<(String, String)> = Vec::new();
     for it in &items {
         for a in it.pred.args() {
+            if !info.knows(a)
+                && let Some(owner) = site_owner(&info, a)
+            {
+                // RC's evaluator looks the site up in the simulator, so a site of a scene object
+                // counts although the BDDL never declares it (`flat_stove_1_cook_region`).
+                if !implied.iter().any(|(r, _)| r == a) {
+                    warnings.push(TaskError {
+                        path: goal_path.clone(),
+                        line: line_of(&goal_text, &format!("\"{a}\"")),
+                        message: format!(
+                            "goal for '{}' names '{a}', which {} does not declare; it is \
+                             evaluated against the site of '{owner}' of that name, as the released \
+                             evaluator does",
+                            it.object,
+                            bddl_path.file_name().unwrap_or_default().to_string_lossy()
+                        ),
+                    });
+                    implied.push((a.to_string(), owner));
+                }
+                continue;
+            }
             if !info.knows(a) {
                 return Err(TaskError {
                     path: goal_path.clone(),
@@ -476,8 +516,10 @@ pub fn import(dir: &Path, task_type: Option<TaskType>) -> Result<Imported, TaskE
         if info.knows(&n) {
             return n;
         }
+        // A step's related object may be a fixture ("Turn on the flat stove").
         info.objects
             .iter()
+            .chain(&info.fixtures)
             .find(|o| info.categories.get(*o).is_some_and(|c| *c == n))
             .cloned()
             .unwrap_or(n)
@@ -502,7 +544,10 @@ pub fn import(dir: &Path, task_type: Option<TaskType>) -> Result<Imported, TaskE
                     .and_then(|d| d.skill.as_deref())
                     .and_then(|k| Skill::parse(k).ok())
             })
-            .or_else(|| infer_skill(&goals, &info))
+            .or_else(|| {
+                let skill = infer_skill(&goals, &info)?;
+                Some(leave_after_pour(skill, text, (&goals[0].object, s), &items, &info))
+            })
             .map(Ok)
             // No goal.json entry and no recorded skill: ground the step's own text.
             .unwrap_or_else(|| crate::ground(text, &info))
@@ -546,11 +591,13 @@ pub fn import(dir: &Path, task_type: Option<TaskType>) -> Result<Imported, TaskE
     let anchors: Vec<Anchor> = desc.steps.iter().filter_map(|s| s.1).collect();
     let spec = TaskSpec {
         schema: TASK_SCHEMA.into(),
-        id: side.as_ref().map(|s| s.id.clone()).unwrap_or_else(|| {
-            dir.file_name()
-                .map(|f| f.to_string_lossy().into_owned())
-                .unwrap_or_default()
-        }),
+        // RC names a case by its folder (`Ideal/case1`); the sidecar's id is a fallback only.
+        id: dir
+            .file_name()
+            .map(|f| f.to_string_lossy().into_owned())
+            .filter(|n| !n.is_empty())
+            .or_else(|| side.as_ref().map(|s| s.id.clone()))
+            .unwrap_or_default(),
         task_type: task_type
             .or(folder_type)
             .or(side.as_ref().map(|s| s.task_type))
@@ -577,6 +624,9 @@ pub fn import(dir: &Path, task_type: Option<TaskType>) -> Result<Imported, TaskE
     let mut spec = spec;
     apply_released_flags(&mut spec);
     let mut task = Task::from_parts(spec, bddl, dir)?;
+    for (region, owner) in implied {
+        task.imply_region(&region, &owner);
+    }
     if task.spec.memory.hidden_objects.is_empty()
         && (task.spec.task_type.is_memory() || task.spec.task_type == TaskType::Mix)
     {
@@ -589,7 +639,33 @@ pub fn import(dir: &Path, task_type: Option<TaskType>) -> Result<Imported, TaskE
             "the steps have no [start, end] frames, so its states are not used as anchors",
         ));
     }
-    Ok(Imported { task, warnings })
+    let index_steps = goal_text_is_listed(&goal_text);
+    Ok(Imported {
+        task,
+        warnings,
+        index_steps,
+    })
+}
+
+/// Whether a goal.json holds old-format (list) items.
+fn goal_text_is_listed(text: &str) -> bool {
+    serde_json::from_str::<Ordered>(text).is_ok_and(|m| {
+        m.0.iter()
+            .any(|(_, v)| v.as_array().is_some_and(|l| l.iter().any(Value::is_array)))
+    })
+}
+
+/// The scene instance a name like `<instance>_<site>` belongs to (the longest instance prefix).
+fn site_owner(info: &crate::state::SceneInfo, name: &str) -> Option<String> {
+    info.categories
+        .keys()
+        .filter(|i| {
+            name.strip_prefix(i.as_str())
+                .and_then(|r| r.strip_prefix('_'))
+                .is_some_and(|site| !site.is_empty())
+        })
+        .max_by_key(|i| i.len())
+        .cloned()
 }
 
 /// Sets what the released evaluator switches on per task type (`eval_robocerebra`'s hard-coded
@@ -616,6 +692,41 @@ pub fn apply_released_flags(spec: &mut TaskSpec) {
         });
     }
     spec.mismatch = ty.is_mismatch().then_some(Mismatch::StepsDone { count: 1 });
+}
+
+/// A pour that ends its object's goal chain, on a step that says to put the object there ("Place
+/// cream cheese into white bowl" over `pour cream_cheese_1 white_bowl_1`, with the next step picking
+/// something else), leaves the object in the target: its skill is the step's own place. A pour
+/// followed by more goals of the object (the put-back of `pick → pour → in table`) keeps it in hand.
+fn leave_after_pour(
+    skill: Skill,
+    text: &str,
+    (key, step): (&str, usize),
+    items: &[GoalJsonItem],
+    info: &crate::state::SceneInfo,
+) -> Skill {
+    if skill.action != ActionType::Pour
+        || items.iter().any(|i| i.object == key && i.task_step > step)
+    {
+        return skill;
+    }
+    let (obj, target) = (skill.object(), skill.target().unwrap_or_default());
+    match crate::ground(text, info) {
+        Ok(placed)
+            if matches!(
+                placed.action,
+                ActionType::PlaceIn | ActionType::PlaceOn | ActionType::Stack
+            ) && placed.object() == obj
+                && (placed.target() == Some(target)
+                    || info
+                        .regions
+                        .get(placed.target().unwrap_or_default())
+                        .is_some_and(|r| r.target == target)) =>
+        {
+            placed
+        }
+        _ => skill,
+    }
 }
 
 /// The canonical skill that makes a step's first goal true.

@@ -29,10 +29,20 @@ pub fn has_switch(category: &str) -> bool {
     ClassInfo::of(category).is_some_and(|c| c.is_switch())
 }
 
-/// Whether `category` can be poured from (the class table's `pourable`: bottles, sauces, milk and
-/// juice cartons, bowls, mugs, the moka pot).
+/// Whether a held object of `category` can pour: any graspable one. RoboCerebra's pour is a
+/// geometric check (held near the target, turned past the class threshold), and its benchmark
+/// pours boxes too ("place cream cheese into white bowl" is `pour cream_cheese_1 white_bowl_1`).
+/// The class table's `pourable` (bottles, sauces, cartons, bowls, mugs) says what holds a liquid.
 pub fn can_pour(category: &str) -> bool {
-    ClassInfo::of(category).is_some_and(|c| c.affords(Affordance::Pourable))
+    ClassInfo::of(category)
+        .is_some_and(|c| c.affords(Affordance::Pourable) || c.affords(Affordance::Graspable))
+}
+
+/// Whether objects of `category` take several things at once (containers and surfaces: bowls,
+/// plates, baskets, trays, racks).
+pub fn holds_several(category: &str) -> bool {
+    ClassInfo::of(category)
+        .is_some_and(|c| c.affords(Affordance::Container) || c.affords(Affordance::Surface))
 }
 
 /// A readable name for an instance: `akita_black_bowl_1` → `akita black bowl`.

@@ -276,8 +276,9 @@ enum Intent<'a> {
         target: &'a [Word],
         stack: bool,
     },
-    /// Pour: the source, the target.
-    Pour(&'a [Word], &'a [Word]),
+    /// Pour: the source, the target, and the phrase before "from" ("pour out the milk from the
+    /// milk container": the milk) when the source does not resolve.
+    Pour(&'a [Word], &'a [Word], &'a [Word]),
     /// Push or pull: the object, the zone.
     Slide(ActionType, &'a [Word], &'a [Word]),
 }
@@ -346,9 +347,21 @@ fn ground_clause(clause: &[Word], info: &SceneInfo) -> Result<Skill, GroundReaso
             };
             mk(a, &[&o, &t])
         }
-        Intent::Pour(src, target) => {
-            let o = resolve(src, Role::Movable, info)?;
-            let t = resolve(target, Role::Target(Prep::On), info)?;
+        Intent::Pour(src, target, before) => {
+            let o = resolve(src, Role::Movable, info).or_else(|e| {
+                if content(before).is_empty() {
+                    Err(e)
+                } else {
+                    resolve(before, Role::Movable, info)
+                }
+            })?;
+            let t = if content(target).is_empty() {
+                info.table_region
+                    .clone()
+                    .ok_or(GroundReason::Missing("target to pour into"))?
+            } else {
+                resolve(target, Role::Target(Prep::On), info)?
+            };
             mk(ActionType::Pour, &[&o, &t])
         }
         Intent::Slide(a, obj, zone) => {
@@ -404,14 +417,14 @@ fn intent(w: &[Word]) -> Result<Intent<'_>, GroundReason> {
             }
         }
         "pour" => {
-            let (obj, _, target) =
-                split_target(rest).ok_or(GroundReason::Missing("target to pour into"))?;
+            // "pour out the milk from the milk container": no target, poured over the table.
+            let (obj, _, target) = split_target(rest).unwrap_or((rest, Prep::On, &[]));
             // "pour out wine from the wine bottle": the bottle is what is held.
-            let src = match obj.iter().position(|x| x.norm == "from") {
-                Some(i) => &obj[i + 1..],
-                None => obj,
+            let (src, before) = match obj.iter().position(|x| x.norm == "from") {
+                Some(i) => (&obj[i + 1..], &obj[..i]),
+                None => (obj, &obj[..0]),
             };
-            Intent::Pour(src, target)
+            Intent::Pour(src, target, before)
         }
         "push" | "slide" | "pull" | "drag" => {
             let a = if matches!(v.norm.as_str(), "push" | "slide") {

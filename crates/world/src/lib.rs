@@ -59,6 +59,7 @@ pub use skill::{ActionType, Skill};
 pub use spec::{
     Anchor, AnchorSource, Disturbance, MemoryNotes, Mismatch, QaItem, QaQuery, SceneEvent, Step,
     StepGoal, StepMode, TASK_SCHEMA, Task, TaskSpec, TaskType, Trigger, Who, apply_fixed_event,
+    key_id, task_key,
 };
 pub use state::{Loc, RegionInfo, SceneInfo, View, WorldState};
 

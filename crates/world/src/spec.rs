@@ -357,6 +357,26 @@ fn default_scene() -> String {
     "scene.bddl".into()
 }
 
+impl TaskSpec {
+    /// The task's identity in a run: `<type folder>/<id>` (`Ideal/case1`). RoboCerebraBench reuses
+    /// case names across its type folders (`Ideal/case1`, `Mix/case1`), so the id alone does not
+    /// name a task once several types are evaluated together; results, journals, anchors, shards
+    /// and rollouts all use this key.
+    pub fn key(&self) -> String {
+        task_key(self.task_type, &self.id)
+    }
+}
+
+/// The key of the task `id` of type `ty`: `<type folder>/<id>` ([`TaskSpec::key`]).
+pub fn task_key(ty: TaskType, id: &str) -> String {
+    format!("{}/{id}", ty.dir_name())
+}
+
+/// The id part of a task key (`Mix/case1` → `case1`); a bare id is returned as it is.
+pub fn key_id(key: &str) -> &str {
+    key.split_once('/').map_or(key, |(_, id)| id)
+}
+
 /// A loaded task: spec, scene text and the symbolic world built from it.
 #[derive(Debug, Clone)]
 pub struct Task {
@@ -426,6 +446,28 @@ impl Task {
             dir: dir.to_path_buf(),
             demo: None,
         })
+    }
+
+    /// Adds a region the BDDL does not declare: the site `region` of the scene instance `owner`
+    /// (RoboCerebraBench goals name such sites, which its evaluator finds in the simulator).
+    pub fn imply_region(&mut self, region: &str, owner: &str) {
+        let site = region
+            .strip_prefix(owner)
+            .unwrap_or(region)
+            .trim_start_matches('_');
+        let category = self.info.categories.get(owner).cloned().unwrap_or_default();
+        let enclosed_by = crate::catalog::parts(&category)
+            .iter()
+            .find(|p| p.encloses.contains(&site))
+            .map(|p| p.site.map_or(owner.to_string(), |s| format!("{owner}_{s}")));
+        std::sync::Arc::make_mut(&mut self.info)
+            .regions
+            .entry(region.to_string())
+            .or_insert(crate::state::RegionInfo {
+                target: owner.to_string(),
+                on_workspace: false,
+                enclosed_by,
+            });
     }
 
     /// The BDDL text without its `(:language …)` lines: the scene and the goal, not their wording.
@@ -790,7 +832,7 @@ impl Task {
     /// Checks the task: every name exists, anchors fit, memory and disturbance names exist, and the
     /// canonical plan achieves every step's goals in the symbolic world. Returns all problems found.
     pub fn check(&self) -> Vec<TaskError> {
-        let path = self.dir.join("task.json");
+        let path = self.spec_path();
         let mut out = Vec::new();
         let known = |n: &str| self.info.knows(n);
         if self.spec.steps.is_empty() {
@@ -878,15 +920,27 @@ impl Task {
                 ));
             }
         }
-        if out.is_empty()
-            && let Err(e) = self.anchors()
-        {
-            out.push(TaskError::new(
-                &path,
-                format!("the canonical plan fails: {e}"),
-            ));
+        if out.is_empty() {
+            out.extend(self.check_plan());
         }
         out
+    }
+
+    /// The file the steps and goals come from: `task.json`, or a case folder's `goal.json`.
+    fn spec_path(&self) -> PathBuf {
+        [self.dir.join("task.json"), self.dir.join("goal.json")]
+            .into_iter()
+            .find(|p| p.is_file())
+            .unwrap_or_else(|| self.dir.join("task.json"))
+    }
+
+    /// Whether the canonical plan, run by the symbolic world, makes every step's goals true in
+    /// turn (part of [`Task::check`]).
+    pub fn check_plan(&self) -> Option<TaskError> {
+        let path = self.spec_path();
+        self.anchors()
+            .err()
+            .map(|e| TaskError::new(&path, format!("the canonical plan fails: {e}")))
     }
 }
 

@@ -289,7 +289,17 @@ impl WorldState {
             Predicate::False => false,
             Predicate::Pick(a) => self.held.as_deref() == Some(a),
             Predicate::Up(a) => self.held.as_deref() == Some(a) && self.lifted,
-            Predicate::Pour(a, b) => self.poured.contains(&(a.clone(), b.clone())),
+            // Poured, or set into the target: RoboCerebraBench writes "place the cream cheese into
+            // the white bowl" as `pour cream_cheese_1 white_bowl_1`, which its geometric check
+            // credits as the object comes over the bowl.
+            Predicate::Pour(a, b) => {
+                self.poured.contains(&(a.clone(), b.clone()))
+                    || match self.objects.get(a) {
+                        Some(Loc::On(o)) => o == b,
+                        Some(Loc::Region(r)) => info.regions.get(r).is_some_and(|i| i.target == *b),
+                        _ => false,
+                    }
+            }
             Predicate::On(a, b) => match self.objects.get(a) {
                 Some(Loc::On(o)) if info.is_object(b) => o == b,
                 Some(Loc::Region(r)) if !info.is_object(b) => info.region_matches(r, b),
@@ -364,7 +374,15 @@ impl WorldState {
                 }
                 let loc = if info.is_object(t) {
                     self.need_movable_visible(info, t)?;
-                    if let Some(top) = self.on_top_of(t) {
+                    // A bowl, plate, basket, tray or rack takes several things; a box or a can
+                    // takes one.
+                    let holds_several = info
+                        .categories
+                        .get(t)
+                        .is_some_and(|c| catalog::holds_several(c));
+                    if let Some(top) = self.on_top_of(t)
+                        && !holds_several
+                    {
                         return Err(SkillError::NotClear(t.into(), top.into()));
                     }
                     Loc::On(t.to_string())

@@ -1269,7 +1269,12 @@ pub fn anchors_for(task: &Task, home: &Path) -> Result<PhysicalAnchors, BackendE
         });
     }
     let dir = home.join("anchors").join("physical");
-    let path = dir.join(format!("{}-{}.json", task.spec.id, &anchor_key(task)[..16]));
+    let path = dir.join(format!(
+        "{}-{}-{}.json",
+        task.spec.task_type.dir_name(),
+        task.spec.id,
+        &anchor_key(task)[..16]
+    ));
     if let Ok(text) = std::fs::read_to_string(&path)
         && let Ok(a) = serde_json::from_str::<PhysicalAnchors>(&text)
     {

@@ -582,7 +582,7 @@ pub fn run_episode_on<B: Backend>(
         vla_only(&mut run, b);
     } else {
         let brief = Brief {
-            task_id: task.spec.id.clone(),
+            task_id: task.spec.key(),
             instruction: task.spec.instruction.clone(),
             goal: task.final_goal(),
             scene: task.info.clone(),

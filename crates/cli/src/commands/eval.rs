@@ -124,32 +124,42 @@ pub struct PolicyArgs {
 /// One line on whether a policy server answers (openpi: the handshake and its metadata frame;
 /// REST: a TCP connection). Only informative: an unreachable server interrupts episodes, it does
 /// not stop the run.
-fn probe(policy: PolicyArg, url: &str) -> String {
+/// The start-up probe of a policy server: what it said, or why it cannot be used.
+fn probe(policy: PolicyArg, url: &str) -> Result<String, String> {
     let t = std::time::Duration::from_secs(3);
     match policy {
-        PolicyArg::Openpi => match cerebra_policies::OpenpiClient::new(url, t, None) {
-            Ok(mut c) => match c.connect() {
-                Ok(()) => {
-                    let meta = c.metadata().map(ToString::to_string).unwrap_or_default();
-                    let meta: String = meta.chars().take(160).collect();
-                    cerebra_policies::Transport::close(&mut c);
-                    format!("reachable, metadata {meta}")
-                }
-                Err(e) => format!("warning: {e} (its episodes will be interrupted)"),
-            },
-            Err(e) => format!("warning: {e}"),
-        },
-        PolicyArg::OpenvlaRest => {
-            match cerebra_policies::transport::split_url(url, &["http"], 80) {
-                Ok((host, port, _)) => match cerebra_policies::transport::connect(&host, port, t) {
-                    Ok(_) => "reachable".into(),
-                    Err(e) => format!("warning: {e} (its episodes will be interrupted)"),
-                },
-                Err(e) => format!("warning: {e}"),
-            }
+        PolicyArg::Openpi => {
+            let mut c =
+                cerebra_policies::OpenpiClient::new(url, t, None).map_err(|e| e.to_string())?;
+            c.connect().map_err(|e| e.to_string())?;
+            let meta = c.metadata().map(ToString::to_string).unwrap_or_default();
+            let meta: String = meta.chars().take(160).collect();
+            cerebra_policies::Transport::close(&mut c);
+            Ok(format!("reachable, metadata {meta}"))
         }
-        PolicyArg::Scripted => String::new(),
+        PolicyArg::OpenvlaRest => {
+            let (host, port, _) = cerebra_policies::transport::split_url(url, &["http"], 80)
+                .map_err(|e| e.to_string())?;
+            cerebra_policies::transport::connect(&host, port, t).map_err(|e| e.to_string())?;
+            Ok("reachable".into())
+        }
+        PolicyArg::Scripted => Ok(String::new()),
     }
+}
+
+/// The start-up probe of an OpenAI-compatible model server: a TCP connection to its host.
+fn probe_llm(base_url: &str) -> Result<(), String> {
+    let default_port = if base_url.trim().starts_with("https://") {
+        443
+    } else {
+        80
+    };
+    let (host, port, _) =
+        cerebra_policies::transport::split_url(base_url, &["http", "https"], default_port)
+            .map_err(|e| e.to_string())?;
+    cerebra_policies::transport::connect(&host, port, std::time::Duration::from_secs(3))
+        .map(drop)
+        .map_err(|e| e.to_string())
 }
 
 fn merge_json(base: &mut serde_json::Value, over: &serde_json::Value) {
@@ -410,7 +420,26 @@ impl ResultsArgs {
 /// The default suite of `cerebra eval`: the 60 generated RoboCerebra-scale test tasks.
 pub const DEFAULT_SUITE: &str = "suite/robocerebra/test";
 
-/// Tasks that failed to load: folder name → (type, error).
+/// The checkout this binary was built from.
+fn source_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// `rel` in the installation: the nearest folder above the running binary that holds it (a
+/// checkout's `target/release/cerebra`, or a copy of the repository beside an installed binary),
+/// else the checkout the binary was built from. Independent of the working directory.
+pub fn installed(rel: &str) -> Option<PathBuf> {
+    let exe = std::env::current_exe().ok();
+    let above = exe.iter().flat_map(|e| e.ancestors().skip(1));
+    above
+        .map(Path::to_path_buf)
+        .chain(std::iter::once(source_root()))
+        .map(|d| d.join(rel))
+        .find(|d| d.is_dir())
+        .map(|d| d.canonicalize().unwrap_or(d))
+}
+
+/// Tasks that failed to load: task key (`<type folder>/<folder name>`) → (type, error).
 pub type LoadErrors = BTreeMap<String, (TaskType, String)>;
 
 /// Loads tasks; those that fail to load are returned with their error.
@@ -424,16 +453,23 @@ pub fn load_tasks(dirs: &[PathBuf], types: &[String]) -> anyhow::Result<(Vec<Tas
     let mut errors = BTreeMap::new();
     let dirs: Vec<PathBuf> = if !dirs.is_empty() {
         dirs.to_vec()
-    } else if Path::new(DEFAULT_SUITE).is_dir() {
-        vec![PathBuf::from(DEFAULT_SUITE)]
-    } else if Path::new("suite/starter").is_dir() {
-        vec![PathBuf::from("suite/starter")]
+    } else if let Some(d) = installed(DEFAULT_SUITE) {
+        eprintln!("tasks: the default suite, {}", d.display());
+        vec![d]
     } else {
+        tasks = cerebra_bench::starter::starter_tasks()?;
+        eprintln!(
+            "note: the default suite ({DEFAULT_SUITE}) is not beside this installation (looked \
+             above {} and in {}); evaluating the {} built-in starter tasks instead (--tasks DIR \
+             names a suite)",
+            std::env::current_exe()
+                .map(|p| p.display().to_string())
+                .unwrap_or_default(),
+            source_root().display(),
+            tasks.len()
+        );
         Vec::new()
     };
-    if dirs.is_empty() {
-        tasks = cerebra_bench::starter::starter_tasks()?;
-    }
     for d in &dirs {
         let found = cerebra_world::discover(d);
         if found.is_empty() {
@@ -456,7 +492,7 @@ pub fn load_tasks(dirs: &[PathBuf], types: &[String]) -> anyhow::Result<(Vec<Tas
                         .and_then(|n| TaskType::parse(&n.to_string_lossy()))
                         .unwrap_or(TaskType::Ideal);
                     eprintln!("warning: {e} (its episodes are recorded as failed)");
-                    errors.insert(id, (ty, e.to_string()));
+                    errors.insert(cerebra_world::task_key(ty, &id), (ty, e.to_string()));
                 }
             }
         }
@@ -512,9 +548,46 @@ pub fn run(global: &Global, a: Args) -> anyhow::Result<Status> {
             a.system1.policy.label()
         );
     }
+    let mut a = a;
     if learned.is_some() {
-        for url in &a.system1.policy_url {
-            eprintln!("policy server {url}: {}", probe(a.system1.policy, url));
+        // One fast probe per server before anything runs: a server that cannot be reached is
+        // left out, and with none left nothing could be evaluated.
+        let mut dead = Vec::new();
+        a.system1
+            .policy_url
+            .retain(|url| match probe(a.system1.policy, url) {
+                Ok(said) => {
+                    eprintln!("policy server {url}: {said}");
+                    true
+                }
+                Err(e) => {
+                    eprintln!("warning: policy server {url}: {e}; left out of this run");
+                    dead.push(format!("{url}: {e}"));
+                    false
+                }
+            });
+        if a.system1.policy_url.is_empty() {
+            anyhow::bail!(
+                "no policy server could be reached ({}); nothing was evaluated",
+                dead.join("; ")
+            );
+        }
+    }
+    if a.planner == PlannerArg::Llm
+        && let Err(e) = probe_llm(&a.llm_base_url)
+    {
+        match &a.llm_cache {
+            // A response cache can answer a rerun on its own.
+            Some(c) => eprintln!(
+                "warning: the model server {} cannot be reached ({e}); only answers cached in {} \
+                 can be used",
+                a.llm_base_url,
+                c.display()
+            ),
+            None => anyhow::bail!(
+                "the model server {} cannot be reached ({e}); nothing was evaluated",
+                a.llm_base_url
+            ),
         }
     }
     let (tasks, errors) = load_tasks(&a.tasks, &a.types)?;
@@ -652,10 +725,10 @@ pub fn run(global: &Global, a: Args) -> anyhow::Result<Status> {
         let t0 = std::time::Instant::now();
         let anchors = cerebra_bench::run::prepare_anchors(&tasks, &home, threads);
         for t in &tasks {
-            if let Some(an) = anchors.get(&t.spec.id) {
+            if let Some(an) = anchors.get(&t.spec.key()) {
                 eprintln!(
                     "anchors: {}: {} of {} steps from {}{}",
-                    t.spec.id,
+                    t.spec.key(),
                     an.states.len(),
                     t.spec.steps.len(),
                     an.source,
@@ -734,6 +807,12 @@ pub fn run(global: &Global, a: Args) -> anyhow::Result<Status> {
         );
     }
     a.results.emit(&results, &cfg.planner.label())?;
+    if !records.is_empty() && results.interrupted == records.len() {
+        anyhow::bail!(
+            "no episode could be evaluated: all {} were interrupted by the policy or model server",
+            records.len()
+        );
+    }
     Ok(Status::Success)
 }
 

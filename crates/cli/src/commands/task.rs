@@ -147,16 +147,35 @@ fn check(dirs: &[PathBuf], format: OutputFormat) -> anyhow::Result<Status> {
         p.extend(t.check());
         p
     };
+    // Old list-format goals carry RC's index attribution: a plan that does not replay against
+    // it is reported, not refused (the released evaluator runs such a case).
+    let listed = |t: &cerebra_world::Task| {
+        let mut p = t.check_bddl(vocab);
+        let mut names = t.check();
+        let plan = t.check_plan();
+        names.retain(|e| Some(e) != plan.as_ref());
+        p.extend(names);
+        (p, plan.into_iter().collect::<Vec<_>>())
+    };
     for d in expand(dirs) {
         let loaded = if d.join("task.json").is_file() {
-            cerebra_world::Task::load(&d).map(|t| (t, vec![]))
+            cerebra_world::Task::load(&d).map(|t| (t, vec![], false))
         } else {
-            case_folder::import(&d, None).map(|i| (i.task, i.warnings))
+            case_folder::import(&d, None).map(|i| {
+                let index_steps = i.index_steps;
+                (i.task, i.warnings, index_steps)
+            })
         };
         let row = match loaded {
-            Ok((t, warnings)) => CheckRow {
+            Ok((t, mut warnings, index_steps)) => CheckRow {
                 id: t.spec.id.clone(),
-                problems: full(&t),
+                problems: if index_steps {
+                    let (p, plan) = listed(&t);
+                    warnings.extend(plan);
+                    p
+                } else {
+                    full(&t)
+                },
                 warnings,
                 anchors: Some(t.anchor_source()),
                 dir: d,
