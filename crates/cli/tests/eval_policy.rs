@@ -1,7 +1,7 @@
 //! `cerebra eval --policy openpi|openvla-rest --policy-url …`: a learned System 1 over the wire
 //! under each protocol of the paper's rows, against the replay servers of
 //! `tools/policy-servers/` (skipped, with the reason printed, where their venvs cannot be built),
-//! and an unreachable server that marks the episode interrupted while the run finishes.
+//! and an unreachable server, which stops the run at its start-up probe.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -150,26 +150,42 @@ fn the_papers_rows_run_with_a_learned_system1_over_both_protocols() {
 }
 
 #[test]
-fn an_unreachable_server_interrupts_the_episode_and_the_run_finishes() {
+fn an_unreachable_server_stops_the_run_before_it_starts() {
     let port = cerebra_policies::replay::free_port().unwrap();
+    let url = format!("ws://127.0.0.1:{port}");
     let o = eval(
         "openpi",
-        &format!("ws://127.0.0.1:{port}"),
+        &url,
         &["--protocol", "gt-plan", "--planner", "gt"],
     );
-    let r = json(&o);
-    assert_eq!(r["interrupted"], 1, "{r}");
-    assert_eq!(r["missing"], 1);
-    let reasons = r["failure_reasons"].to_string();
-    assert!(
-        reasons.contains("infrastructure") && reasons.contains(&format!("ws://127.0.0.1:{port}")),
-        "{reasons}"
-    );
+    assert_eq!(o.status.code(), Some(2), "nothing could be evaluated");
+    assert!(o.stdout.is_empty(), "no results for a run that did not run");
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("rerun the same command"), "{err}");
     assert!(
-        err.contains("cannot connect (its episodes will be interrupted)")
-            || err.contains("will be interrupted"),
+        err.contains(&url) && err.contains("nothing was evaluated"),
+        "{err}"
+    );
+    let o = eval(
+        "openvla-rest",
+        &format!("http://127.0.0.1:{port}"),
+        &["--protocol", "gt-plan", "--planner", "gt"],
+    );
+    assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
+fn an_unreachable_model_server_stops_the_run_before_it_starts() {
+    let port = cerebra_policies::replay::free_port().unwrap();
+    let o = bin()
+        .args(["eval", "--no-progress", "--no-journal", "--tasks", TASK])
+        .args(["--planner", "llm", "--llm-base-url"])
+        .arg(format!("http://127.0.0.1:{port}/v1"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains(&format!("127.0.0.1:{port}")) && err.contains("nothing was evaluated"),
         "{err}"
     );
 }

@@ -293,3 +293,89 @@ fn a_corrupt_demo_fails_its_episodes_with_the_reason() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The starter suite as a RoboCerebraBench folder: `<Type>/case1…caseN` in every type, so the case
+/// names repeat across types as the benchmark's do, with only the released files.
+fn benchmark_layout(name: &str) -> PathBuf {
+    let dir = scratch(name);
+    succeed(
+        bin()
+            .args(["task", "export", "suite/starter", "--out"])
+            .arg(&dir),
+    );
+    for ty in std::fs::read_dir(&dir).unwrap() {
+        let ty = ty.unwrap().path();
+        let mut cases: Vec<PathBuf> = std::fs::read_dir(&ty)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .collect();
+        cases.sort();
+        for (i, c) in cases.iter().enumerate() {
+            // Only the released files: no sidecar naming the task.
+            std::fs::remove_file(c.join("cerebra_task.json")).unwrap();
+            std::fs::rename(c, ty.join(format!("case{}", i + 1))).unwrap();
+        }
+    }
+    dir
+}
+
+#[test]
+fn a_whole_benchmark_folder_scores_each_type_as_its_own_run() {
+    let root = benchmark_layout("layout");
+    let common = ["--no-journal", "--planner", "random", "--trials", "3"];
+    let whole = eval(&[&["--tasks", root.to_str().unwrap()][..], &common[..]].concat());
+    assert_eq!(whole["overall"]["episodes"], 18 * 3, "{}", whole["overall"]);
+    let types = whole["by_type"].as_object().unwrap();
+    assert_eq!(types.len(), 6);
+    let mut keys: Vec<String> = whole["config"]["tasks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| t["id"].as_str().unwrap().to_string())
+        .collect();
+    keys.sort();
+    keys.dedup();
+    assert_eq!(keys.len(), 18, "every task has its own key: {keys:?}");
+    assert!(keys.contains(&"Mix/case1".to_string()) && keys.contains(&"Ideal/case1".to_string()));
+    for (ty, row) in types {
+        let alone = eval(
+            &[
+                &["--tasks", root.join(ty).to_str().unwrap()][..],
+                &common[..],
+            ]
+            .concat(),
+        );
+        assert_eq!(alone["by_type"][ty], *row, "{ty}");
+    }
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+#[test]
+fn outside_the_checkout_the_default_suite_is_found_from_the_installation() {
+    let away = scratch("away");
+    let out = Command::new(env!("CARGO_BIN_EXE_cerebra"))
+        .current_dir(&away)
+        .args([
+            "eval",
+            "--no-progress",
+            "--no-journal",
+            "--output-format",
+            "json",
+        ])
+        .args(["--planner", "gt", "--type", "Ideal", "--trials", "1"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("tasks: the default suite") && err.contains("suite/robocerebra/test"),
+        "{err}"
+    );
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["overall"]["episodes"], 10, "the suite's ten Ideal tasks");
+    let _ = std::fs::remove_dir_all(&away);
+}

@@ -87,6 +87,12 @@ pub struct Stats {
     pub per_type: BTreeMap<String, TypeStat>,
     /// Per task.
     pub per_task: Vec<TaskStat>,
+    /// goal.json items by verb (`pick`, `in`, `pour`, ...), over every step's goals.
+    #[serde(default)]
+    pub goal_items: BTreeMap<String, usize>,
+    /// Tasks per scene class (`coffee table`, `kitchen`, `study`, `living room`).
+    #[serde(default)]
+    pub scenes: BTreeMap<String, usize>,
     /// From a demonstration set, when given.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub trajectories: Option<TrajectoryStats>,
@@ -104,6 +110,8 @@ pub struct TypeStat {
 /// Computes the statistics of `variants` (loaded from `suite`).
 pub fn suite_stats(suite: &Path, variants: &[Variant]) -> Stats {
     let mut per_task = Vec::new();
+    let mut goal_items: BTreeMap<String, usize> = BTreeMap::new();
+    let mut scenes: BTreeMap<String, usize> = BTreeMap::new();
     let mut action_types: BTreeMap<String, usize> = ActionType::ALL
         .iter()
         .map(|a| (a.name().to_string(), 0))
@@ -118,7 +126,13 @@ pub fn suite_stats(suite: &Path, variants: &[Variant]) -> Stats {
             *action_types
                 .entry(s.skill.action.name().into())
                 .or_default() += 1;
+            for g in &s.goals {
+                *goal_items.entry(g.pred.words()[0].clone()).or_default() += 1;
+            }
         }
+        *scenes
+            .entry(scene_class(&v.task.scene.problem).into())
+            .or_default() += 1;
         per_task.push(TaskStat {
             id: v.id.clone(),
             split,
@@ -166,7 +180,145 @@ pub fn suite_stats(suite: &Path, variants: &[Variant]) -> Stats {
         mean_categories: mean(&|t| t.categories),
         per_type,
         per_task,
+        goal_items,
+        scenes,
         trajectories: None,
+    }
+}
+
+/// The scene class of a BDDL problem name.
+fn scene_class(problem: &str) -> &str {
+    let p = problem.to_lowercase();
+    [
+        ("coffee", "coffee table"),
+        ("kitchen", "kitchen"),
+        ("study", "study"),
+        ("living", "living room"),
+    ]
+    .into_iter()
+    .find(|(k, _)| p.contains(k))
+    .map_or(problem, |(_, c)| c)
+}
+
+/// Published figures a suite is held against.
+#[derive(Debug, Clone, Copy)]
+pub struct Reference {
+    /// Column name.
+    pub name: &'static str,
+    /// Tasks.
+    pub tasks: Option<usize>,
+    /// Mean steps per task.
+    pub mean_steps: f64,
+    /// Fewest and most steps (`None`: not given).
+    pub steps: (usize, Option<usize>),
+    /// Mean action categories per task.
+    pub mean_categories: Option<f64>,
+    /// goal.json items by verb.
+    pub goal_items: &'static [(&'static str, usize)],
+    /// Tasks per scene class.
+    pub scenes: &'static [(&'static str, usize)],
+}
+
+/// The paper (Fig. 3): tasks of 2 to over 20 steps, mean 9.1, 3.5 action categories per task;
+/// place, pick and pour the three most frequent primitives.
+pub const PAPER: Reference = Reference {
+    name: "paper",
+    tasks: None,
+    mean_steps: 9.1,
+    steps: (2, None),
+    mean_categories: Some(3.5),
+    goal_items: &[],
+    scenes: &[],
+};
+
+/// RoboCerebraBench as released (60 case folders; robocerebra-protocol.md, Appendix C): 557
+/// goal.json items, substeps 4 to 15 (mean 9.4), 55 coffee-table and 5 kitchen cases.
+pub const RELEASED: Reference = Reference {
+    name: "RoboCerebraBench",
+    tasks: Some(60),
+    mean_steps: 9.4,
+    steps: (4, Some(15)),
+    mean_categories: None,
+    goal_items: &[
+        ("pick", 199),
+        ("in", 163),
+        ("pour", 97),
+        ("open", 61),
+        ("close", 15),
+        ("on", 15),
+        ("turnon", 7),
+    ],
+    scenes: &[("coffee table", 55), ("kitchen", 5), ("study", 0)],
+};
+
+/// The comparison table: the suite beside [`PAPER`] and [`RELEASED`].
+fn comparison(s: &Stats) -> Table {
+    let refs = [PAPER, RELEASED];
+    let dash = || "–".to_string();
+    let total_items: usize = s.goal_items.values().sum();
+    let share = |n: usize, of: usize| format!("{:.1}", 100.0 * n as f64 / of.max(1) as f64);
+    let row = |name: &str, ours: String, theirs: &dyn Fn(&Reference) -> String| {
+        let mut r = vec![name.to_string(), ours];
+        r.extend(refs.iter().map(theirs));
+        r
+    };
+    let mut out = vec![
+        row("tasks", s.tasks.to_string(), &|r| {
+            r.tasks.map_or_else(dash, |n| n.to_string())
+        }),
+        row("mean steps", format!("{:.2}", s.mean_steps), &|r| {
+            format!("{:.1}", r.mean_steps)
+        }),
+        row(
+            "fewest / most steps",
+            format!("{} / {}", s.min_steps, s.max_steps),
+            &|r| match r.steps.1 {
+                Some(m) => format!("{} / {m}", r.steps.0),
+                None => format!("{} / over 20", r.steps.0),
+            },
+        ),
+        row(
+            "mean action categories per task",
+            format!("{:.2}", s.mean_categories),
+            &|r| r.mean_categories.map_or_else(dash, |c| format!("{c:.1}")),
+        ),
+    ];
+    for scene in ["coffee table", "kitchen", "study", "living room"] {
+        out.push(row(
+            &format!("tasks: {scene}"),
+            s.scenes.get(scene).copied().unwrap_or(0).to_string(),
+            &|r| {
+                r.scenes
+                    .iter()
+                    .find(|(k, _)| *k == scene)
+                    .map_or_else(dash, |(_, n)| n.to_string())
+            },
+        ));
+    }
+    out.push(row("goal items", total_items.to_string(), &|r| {
+        let n: usize = r.goal_items.iter().map(|(_, n)| n).sum();
+        if n == 0 { dash() } else { n.to_string() }
+    }));
+    for verb in ["pick", "in", "pour", "open", "close", "on", "turnon"] {
+        out.push(row(
+            &format!("{verb} items, % of goal items"),
+            share(s.goal_items.get(verb).copied().unwrap_or(0), total_items),
+            &|r| {
+                let n: usize = r.goal_items.iter().map(|(_, n)| n).sum();
+                r.goal_items
+                    .iter()
+                    .find(|(k, _)| *k == verb)
+                    .map_or_else(dash, |(_, c)| share(*c, n))
+            },
+        ));
+    }
+    Table {
+        title: "Beside the paper and RoboCerebraBench as released".into(),
+        header: std::iter::once("figure".to_string())
+            .chain(std::iter::once("this suite".to_string()))
+            .chain(refs.iter().map(|r| r.name.to_string()))
+            .collect(),
+        rows: out,
     }
 }
 
@@ -292,6 +444,7 @@ pub fn tables(s: &Stats) -> Vec<Table> {
                 .collect(),
         ),
     ];
+    out.insert(1, comparison(s));
     if let Some(tr) = &s.trajectories {
         out.push(t(
             "Trajectory lengths (successful demonstrations, control steps at 20 Hz)",

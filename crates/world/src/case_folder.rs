@@ -723,7 +723,12 @@ fn leave_after_pour(
                         .get(placed.target().unwrap_or_default())
                         .is_some_and(|r| r.target == target)) =>
         {
-            placed
+            // Set into a bowl is set on it: an object has no region to be in.
+            if info.is_object(placed.target().unwrap_or_default()) {
+                Skill::new(ActionType::Stack, &[obj, target]).unwrap_or(placed)
+            } else {
+                placed
+            }
         }
         _ => skill,
     }

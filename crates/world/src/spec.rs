@@ -470,6 +470,20 @@ impl Task {
             });
     }
 
+    /// The regions added by [`Task::imply_region`]: `(region, owner)` for each region the scene
+    /// knows that its BDDL does not declare (the whole-table region aside).
+    pub fn implied_regions(&self) -> Vec<(&str, &str)> {
+        self.info
+            .regions
+            .iter()
+            .filter(|(k, _)| {
+                !self.scene.regions.contains_key(*k)
+                    && self.info.table_region.as_deref() != Some(k.as_str())
+            })
+            .map(|(k, r)| (k.as_str(), r.target.as_str()))
+            .collect()
+    }
+
     /// The BDDL text without its `(:language …)` lines: the scene and the goal, not their wording.
     pub fn bddl_without_language(&self) -> String {
         self.bddl

@@ -358,3 +358,87 @@ fn broken_demos_fail_the_import_naming_file_and_dataset() {
         "{e}"
     );
 }
+
+fn released(case: &str) -> case_folder::Imported {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/released");
+    case_folder::import(&dir.join(case), None).unwrap()
+}
+
+#[test]
+fn cases_in_the_released_shape_import_and_replay() {
+    let ideal = released("Ideal/case1");
+    let t = &ideal.task;
+    let skills: Vec<String> = t.spec.steps.iter().map(|s| s.skill.to_string()).collect();
+    assert_eq!(
+        skills,
+        [
+            "pick(cream_cheese_1)",
+            // The cream cheese's chain ends with the pour: the step's own place leaves it there.
+            "stack(cream_cheese_1, akita_black_bowl_1)",
+            "pick(tomato_sauce_1)",
+            "pour(tomato_sauce_1, plate_1)",
+            "place_in(tomato_sauce_1, coffee_table_table_region)",
+            "turn_on(flat_stove_1)",
+            "pick(chefmate_8_frypan_1)",
+            "place_in(chefmate_8_frypan_1, flat_stove_1_cook_region)",
+        ]
+    );
+    // Capitalised verbs are read, the fixture is a related object, the undeclared site is a
+    // warning and a region of the stove.
+    assert_eq!(
+        t.spec.steps[1].goals[0].pred,
+        Predicate::Pour("cream_cheese_1".into(), "akita_black_bowl_1".into())
+    );
+    assert_eq!(t.spec.steps[5].related_objects, ["flat_stove_1"]);
+    assert!(
+        ideal
+            .warnings
+            .iter()
+            .any(|w| w.to_string().contains("flat_stove_1_cook_region")
+                && w.to_string().contains("does not declare")),
+        "{:?}",
+        ideal.warnings
+    );
+    assert_eq!(
+        t.implied_regions(),
+        [("flat_stove_1_cook_region", "flat_stove_1")]
+    );
+    assert!(t.check().is_empty(), "{:?}", t.check());
+    assert!(!ideal.index_steps);
+
+    let exe = released("Memory_Execution/case1");
+    let t = &exe.task;
+    assert!(exe.warnings.is_empty(), "{:?}", exe.warnings);
+    // The step with no goal is still a step: a pour over the table, crediting nothing.
+    assert!(t.spec.steps[3].goals.is_empty());
+    assert_eq!(
+        t.spec.steps[3].skill.to_string(),
+        "pour(milk_1, coffee_table_table_region)"
+    );
+    assert_eq!(
+        t.spec.steps[5].skill.to_string(),
+        "open(wooden_cabinet_1_top_region)"
+    );
+    assert_eq!(t.spec.memory.hidden_objects, ["butter_2"]);
+    assert!(t.check().is_empty(), "{:?}", t.check());
+    // The same case name in two type folders is two tasks.
+    assert_eq!(ideal.task.spec.id, exe.task.spec.id);
+    assert_ne!(ideal.task.spec.key(), exe.task.spec.key());
+    assert_eq!(exe.task.spec.key(), "Memory_Execution/case1");
+
+    // The old list format is read with RC's index attribution and reported.
+    let mix = released("Mix/case1");
+    assert!(mix.index_steps);
+    assert!(
+        mix.warnings
+            .iter()
+            .any(|w| w.to_string().contains("old list format")),
+        "{:?}",
+        mix.warnings
+    );
+    assert_eq!(
+        mix.task.spec.steps[1].goals[0].pred,
+        Predicate::Pour("cream_cheese_1".into(), "akita_black_bowl_1".into())
+    );
+    assert!(mix.task.check_plan().is_some());
+}

@@ -142,8 +142,31 @@ fn check(dirs: &[PathBuf], format: OutputFormat) -> anyhow::Result<Status> {
         eprintln!("note: no asset catalog installed; BDDL categories and sites are not checked");
     }
     let vocab = catalog.as_ref().map(|c| c as &dyn cerebra_bddl::Vocabulary);
+    // A goal's undeclared site must be a site of its object's class, or RC's lookup fails.
+    let sites = |t: &cerebra_world::Task| -> Vec<cerebra_world::TaskError> {
+        let Some(v) = vocab else { return Vec::new() };
+        t.implied_regions()
+            .into_iter()
+            .filter_map(|(region, owner)| {
+                let category = t.info.categories.get(owner)?;
+                let have = v.sites(category)?;
+                let site = region.strip_prefix(owner)?.trim_start_matches('_');
+                (!have.iter().any(|s| s == site)).then(|| {
+                    cerebra_world::TaskError::new(
+                        t.dir.join("goal.json"),
+                        format!(
+                            "a goal names '{region}', but '{category}' has no site '{site}' (its \
+                             sites: {})",
+                            have.join(", ")
+                        ),
+                    )
+                })
+            })
+            .collect()
+    };
     let full = |t: &cerebra_world::Task| {
         let mut p = t.check_bddl(vocab);
+        p.extend(sites(t));
         p.extend(t.check());
         p
     };
@@ -151,6 +174,7 @@ fn check(dirs: &[PathBuf], format: OutputFormat) -> anyhow::Result<Status> {
     // it is reported, not refused (the released evaluator runs such a case).
     let listed = |t: &cerebra_world::Task| {
         let mut p = t.check_bddl(vocab);
+        p.extend(sites(t));
         let mut names = t.check();
         let plan = t.check_plan();
         names.retain(|e| Some(e) != plan.as_ref());
