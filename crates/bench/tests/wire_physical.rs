@@ -464,7 +464,7 @@ fn journalled_run(
         cerebra_bench::journal::Journal::open(journal, &cfg.hash(), &cfg.to_json(), None)
             .expect("journal");
     let mut anchors = std::collections::BTreeMap::new();
-    anchors.insert(task.spec.id.clone(), no_anchors());
+    anchors.insert(task.spec.key(), no_anchors());
     let opts = ExecOptions {
         threads: 1,
         physical: Some(PhysicalRun {

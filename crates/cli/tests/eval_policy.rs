@@ -257,8 +257,14 @@ fn policy_settings_come_from_a_config_file_and_flags_and_are_recorded() {
     std::fs::create_dir_all(&dir).unwrap();
     let bad = dir.join("bad.json");
     std::fs::write(&bad, r#"{"chunk": {"replan_step": 8}}"#).unwrap();
-    let port = cerebra_policies::replay::free_port().unwrap();
-    let url = format!("ws://127.0.0.1:{port}");
+    let server = match ReplayServer::start(ServerKind::Openpi, &demo(), &["--ignore-prompt"]) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("skipping: {e}");
+            return;
+        }
+    };
+    let url = server.url();
     let o = eval("openpi", &url, &["--policy-config", bad.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
     assert!(

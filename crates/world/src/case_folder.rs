@@ -108,6 +108,14 @@ pub fn parse_goal_json(
     path: &Path,
     text: &str,
 ) -> Result<(Vec<GoalJsonItem>, Vec<TaskError>), TaskError> {
+    parse_goal_items(path, text).map(|(items, warnings, _)| (items, warnings))
+}
+
+/// [`parse_goal_json`], and whether any item is in the old list format.
+fn parse_goal_items(
+    path: &Path,
+    text: &str,
+) -> Result<(Vec<GoalJsonItem>, Vec<TaskError>, bool), TaskError> {
     let map: Ordered = serde_json::from_str(text)
         .map_err(|e| TaskError::at(path, e.line() as u32, format!("goal.json: {e}")))?;
     let mut items = Vec::new();
@@ -193,7 +201,7 @@ pub fn parse_goal_json(
             ),
         ));
     }
-    Ok((items, warnings))
+    Ok((items, warnings, listed > 0))
 }
 
 /// Writes `goal.json` in the new format, keys in first-appearance order.
@@ -432,7 +440,7 @@ pub fn import(dir: &Path, task_type: Option<TaskType>) -> Result<Imported, TaskE
     let scene = Scene::parse(&bddl).map_err(|e| TaskError::new(&bddl_path, e.to_string()))?;
     let goal_path = dir.join("goal.json");
     let goal_text = read(&goal_path)?;
-    let (items, mut warnings) = parse_goal_json(&goal_path, &goal_text)?;
+    let (items, mut warnings, index_steps) = parse_goal_items(&goal_path, &goal_text)?;
     let desc_path = dir.join("task_description.txt");
     let desc = parse_description(&read(&desc_path)?);
     for l in &desc.missing_brackets {
@@ -461,15 +469,15 @@ pub fn import(dir: &Path, task_type: Option<TaskType>) -> Result<Imported, TaskE
         Vec::new()
     };
     let info = crate::state::SceneInfo::new(&scene);
-    let mut implied: Vec<(String, String)> = Vec::new();
+    let mut implied: Vec<String> = Vec::new();
     for it in &items {
         for a in it.pred.args() {
             if !info.knows(a)
-                && let Some(owner) = site_owner(&info, a)
+                && let Some(owner) = info.site_owner(a)
             {
                 // RC's evaluator looks the site up in the simulator, so a site of a scene object
                 // counts although the BDDL never declares it (`flat_stove_1_cook_region`).
-                if !implied.iter().any(|(r, _)| r == a) {
+                if !implied.iter().any(|r| r == a) {
                     warnings.push(TaskError {
                         path: goal_path.clone(),
                         line: line_of(&goal_text, &format!("\"{a}\"")),
@@ -481,7 +489,7 @@ pub fn import(dir: &Path, task_type: Option<TaskType>) -> Result<Imported, TaskE
                             bddl_path.file_name().unwrap_or_default().to_string_lossy()
                         ),
                     });
-                    implied.push((a.to_string(), owner));
+                    implied.push(a.to_string());
                 }
                 continue;
             }
@@ -624,9 +632,6 @@ pub fn import(dir: &Path, task_type: Option<TaskType>) -> Result<Imported, TaskE
     let mut spec = spec;
     apply_released_flags(&mut spec);
     let mut task = Task::from_parts(spec, bddl, dir)?;
-    for (region, owner) in implied {
-        task.imply_region(&region, &owner);
-    }
     if task.spec.memory.hidden_objects.is_empty()
         && (task.spec.task_type.is_memory() || task.spec.task_type == TaskType::Mix)
     {
@@ -639,33 +644,11 @@ pub fn import(dir: &Path, task_type: Option<TaskType>) -> Result<Imported, TaskE
             "the steps have no [start, end] frames, so its states are not used as anchors",
         ));
     }
-    let index_steps = goal_text_is_listed(&goal_text);
     Ok(Imported {
         task,
         warnings,
         index_steps,
     })
-}
-
-/// Whether a goal.json holds old-format (list) items.
-fn goal_text_is_listed(text: &str) -> bool {
-    serde_json::from_str::<Ordered>(text).is_ok_and(|m| {
-        m.0.iter()
-            .any(|(_, v)| v.as_array().is_some_and(|l| l.iter().any(Value::is_array)))
-    })
-}
-
-/// The scene instance a name like `<instance>_<site>` belongs to (the longest instance prefix).
-fn site_owner(info: &crate::state::SceneInfo, name: &str) -> Option<String> {
-    info.categories
-        .keys()
-        .filter(|i| {
-            name.strip_prefix(i.as_str())
-                .and_then(|r| r.strip_prefix('_'))
-                .is_some_and(|site| !site.is_empty())
-        })
-        .max_by_key(|i| i.len())
-        .cloned()
 }
 
 /// Sets what the released evaluator switches on per task type (`eval_robocerebra`'s hard-coded

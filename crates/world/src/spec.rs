@@ -437,7 +437,7 @@ impl Task {
         let scene = Scene::parse(&bddl).map_err(|e| scene_err(&bddl_path, &e))?;
         let info = Arc::new(SceneInfo::new(&scene));
         let init = WorldState::from_scene(&scene, &info).map_err(|e| scene_err(&bddl_path, &e))?;
-        Ok(Task {
+        let mut task = Task {
             spec,
             bddl,
             scene,
@@ -445,12 +445,26 @@ impl Task {
             init,
             dir: dir.to_path_buf(),
             demo: None,
-        })
+        };
+        // Goals may name sites of scene objects that the BDDL does not declare
+        // (`flat_stove_1_cook_region`); RC's evaluator finds them in the simulator.
+        let undeclared: Vec<(String, String)> = task
+            .spec
+            .steps
+            .iter()
+            .flat_map(|s| s.goals.iter().flat_map(|g| g.pred.args()))
+            .filter(|a| !task.info.knows(a))
+            .filter_map(|a| Some((a.to_string(), task.info.site_owner(a)?)))
+            .collect();
+        for (region, owner) in undeclared {
+            task.imply_region(&region, &owner);
+        }
+        Ok(task)
     }
 
     /// Adds a region the BDDL does not declare: the site `region` of the scene instance `owner`
     /// (RoboCerebraBench goals name such sites, which its evaluator finds in the simulator).
-    pub fn imply_region(&mut self, region: &str, owner: &str) {
+    fn imply_region(&mut self, region: &str, owner: &str) {
         let site = region
             .strip_prefix(owner)
             .unwrap_or(region)

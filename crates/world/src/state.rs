@@ -121,6 +121,20 @@ impl SceneInfo {
             || self.parts.contains_key(name)
     }
 
+    /// The scene instance a name like `<instance>_<site>` belongs to (the longest instance that
+    /// prefixes it), for sites the BDDL does not declare as regions.
+    pub fn site_owner(&self, name: &str) -> Option<String> {
+        self.categories
+            .keys()
+            .filter(|i| {
+                name.strip_prefix(i.as_str())
+                    .and_then(|r| r.strip_prefix('_'))
+                    .is_some_and(|site| !site.is_empty())
+            })
+            .max_by_key(|i| i.len())
+            .cloned()
+    }
+
     /// The parts an instance owns, in name order.
     pub fn parts_of(&self, inst: &str) -> Vec<&str> {
         self.parts
