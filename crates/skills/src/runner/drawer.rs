@@ -1,0 +1,284 @@
+//! Drawers: open by pulling the handle, close by pushing the front; the joint that moves a
+//! part and LIBERO's thresholds for it, shared with doors and knobs.
+
+use cerebra_assets::{Articulation, ClassInfo, JointTest};
+use cerebra_env::CompiledTask;
+use cerebra_sim::{ObjKind, Sim};
+use cerebra_world::ActionType;
+
+use super::hand::hand_lowest;
+use super::motion::{CLOSE, OPEN};
+use super::{Command, Failure, SkillRunner, Stage};
+use crate::geometry::{joint, joint_q, world_bounds};
+use crate::math::{add, column, scale, sub, unit};
+
+/// LIBERO's `(open, close)` or `(on, off)` joint tests of a category, from the assets class table.
+pub(super) fn joint_tests(category: &str) -> Option<(JointTest, JointTest)> {
+    match ClassInfo::of(category)?.articulation()? {
+        Articulation::OpenClose { open, close, .. } => Some((open, close)),
+        Articulation::OnOff { on, off, .. } => Some((on, off)),
+        _ => None,
+    }
+}
+
+impl SkillRunner {
+    /// The joint that moves a part (the region's joint, or the object's first).
+    pub(super) fn part_joint(
+        &self,
+        task: &CompiledTask,
+        sim: &Sim,
+        part: &str,
+    ) -> Result<(usize, String), Failure> {
+        for o in &task.scene.objects {
+            if let Some(j) = o
+                .sites
+                .iter()
+                .find(|s| s.name == part)
+                .and_then(|s| s.joints.first())
+                .and_then(|j| joint(sim, j))
+            {
+                return Ok((j, o.category.clone()));
+            }
+        }
+        if let Some((j, o)) = task
+            .scene
+            .object(part)
+            .and_then(|o| Some((joint(sim, o.joints.first()?)?, o)))
+        {
+            return Ok((j, o.category.clone()));
+        }
+        Err(Failure::Unsupported(format!(
+            "'{part}' has no joint to move"
+        )))
+    }
+
+    /// Open and close. Hinged parts go on to [`SkillRunner::door`]; drawers (slide joints) are
+    /// opened by grasping the handle from the front, fingers closing vertically round it, and
+    /// pulling ([`Stage::Start`], [`Stage::Grabbed`]), closed by pushing the front in with the
+    /// closed hand; then the hand lets go and backs off ([`Stage::Pulled`]) and the joint is
+    /// checked against LIBERO's thresholds, with one more try.
+    pub(super) fn articulate(
+        &mut self,
+        task: &CompiledTask,
+        sim: &Sim,
+        stage: Stage,
+    ) -> Result<Option<Command>, Failure> {
+        let part = self.skill.object().to_string();
+        let (j, category) = self.part_joint(task, sim, &part)?;
+        let opening = self.skill.action == ActionType::Open;
+        let m = sim.model();
+        if m.jnt_type(j) != Some(2) {
+            return self.door(task, sim, stage, j, &category, opening);
+        }
+        // Drawers: LIBERO's open is q < −0.14 (pulled towards −axis), closed q > 0.
+        let axis = unit(sim.joint_axis(j).unwrap_or_default());
+        let pull = scale(axis, -1.0);
+        match stage {
+            Stage::Start => {
+                let body = m.jnt_body(j).unwrap_or(0);
+                let geoms = crate::geometry::geoms_below(sim, body);
+                // The handle: the geom furthest along the pull direction.
+                let handle = geoms
+                    .iter()
+                    .map(|&g| world_bounds(sim, &[g]))
+                    .max_by(|a, b| {
+                        crate::math::dot(a.center(), pull)
+                            .total_cmp(&crate::math::dot(b.center(), pull))
+                    })
+                    .ok_or(Failure::Unsupported(format!(
+                        "'{part}' has no handle geometry"
+                    )))?;
+                let h = handle.center();
+                self.handle = Some(handle);
+                tracing::debug!(
+                    part,
+                    ?handle,
+                    ?pull,
+                    q = ?joint_q(sim, j),
+                    "drawer handle"
+                );
+                if tracing::enabled!(tracing::Level::TRACE) {
+                    for &g in &crate::geometry::geoms_below(sim, root_body(sim, body)) {
+                        let b = world_bounds(sim, &[g]);
+                        tracing::trace!(
+                            geom = ?m.name(ObjKind::Geom, g),
+                            min = ?b.min.map(|x| (x * 1000.0).round() / 1000.0),
+                            max = ?b.max.map(|x| (x * 1000.0).round() / 1000.0),
+                            "cabinet geom"
+                        );
+                    }
+                }
+                if opening {
+                    // From the front, pitched down by DRAWER_PITCH, fingers closing vertically
+                    // round the bar, opened just enough for it.
+                    let rot = self.front_grasp_near(sim, pull);
+                    self.work_rot = Some(rot);
+                    let a = column(&rot, 2);
+                    let stage = add(h, scale(a, -0.14));
+                    self.approach_front(sim, task, h, pull, stage);
+                    self.hold(CLOSE, 6);
+                    self.hold(OPEN, 3);
+                    self.mv(stage, rot, 0.0, 0.01, 0.8);
+                    self.mv(stage, rot, 0.0, 0.003, 0.3);
+                    self.mv(add(h, scale(a, -0.05)), rot, 0.0, 0.003, 0.4);
+                    self.mv(
+                        add(h, scale(a, 0.004)),
+                        rot,
+                        0.0,
+                        0.003,
+                        self.settings.contact_speed,
+                    );
+                    self.squeeze();
+                    self.then(Stage::Grabbed);
+                } else {
+                    // Push the front in with the closed fingertips, from the front and pitched
+                    // down like the opening grasp, so the hand stays clear of the fronts above.
+                    let mut rot = self.front_grasp_near(sim, pull);
+                    let a = column(&rot, 2);
+                    let front = add(h, scale(a, -0.035));
+                    // A drawer low on its cabinet: the hand, fingers closing vertically, would
+                    // reach below the cabinet's foot (into the table); turn it a quarter about
+                    // the approach so that its long side lies along the drawer front.
+                    let foot = world_bounds(
+                        sim,
+                        &crate::geometry::geoms_below(sim, root_body(sim, body)),
+                    )
+                    .min[2];
+                    if hand_lowest(front, &rot) < foot + 0.01 {
+                        let (x, y) = (column(&rot, 0), column(&rot, 1));
+                        rot = crate::math::from_columns(y, scale(x, -1.0), a);
+                        tracing::debug!(part, "low front: pushing with the hand turned");
+                    }
+                    self.work_rot = Some(rot);
+                    let stage = add(h, scale(a, -0.14));
+                    self.approach_front(sim, task, h, pull, stage);
+                    self.mv(stage, rot, CLOSE, 0.01, 0.8);
+                    self.mv(front, rot, CLOSE, 0.005, 0.5);
+                    let q = joint_q(sim, j).unwrap_or(0.0);
+                    let push = add(front, scale(pull, q - 0.09));
+                    self.mv_within(push, rot, CLOSE, 0.005, 0.5, 120);
+                    self.then(Stage::Pulled);
+                }
+            }
+            Stage::Grabbed => {
+                if tracing::enabled!(tracing::Level::DEBUG) {
+                    let m = sim.model();
+                    tracing::debug!(
+                        opening = self.gripper.opening(sim),
+                        hand = ?self.gripper.pose(sim).0,
+                        "drawer handle grabbed"
+                    );
+                    for c in sim.contacts() {
+                        if self.gripper.geoms.contains(&c.geom1)
+                            || self.gripper.geoms.contains(&c.geom2)
+                        {
+                            tracing::debug!(
+                                geom1 = ?m.name(ObjKind::Geom, c.geom1),
+                                geom2 = ?m.name(ObjKind::Geom, c.geom2),
+                                "grabbed: gripper contact"
+                            );
+                        }
+                    }
+                }
+                if self.gripper.opening(sim) < 0.004 {
+                    // Closed on nothing: the fingers never got round the handle.
+                    self.attempt += 1;
+                    if self.attempt >= 3 {
+                        return Err(Failure::Blocked);
+                    }
+                    let (p, rot) = self.gripper.pose(sim);
+                    self.mv(add(p, [0.0, 0.0, 0.06]), rot, CLOSE, 0.02, 0.6);
+                    self.then(Stage::Start);
+                    return Ok(None);
+                }
+                let rot = self.work_rot.unwrap_or_else(|| self.gripper.pose(sim).1);
+                let (p, _) = self.gripper.pose(sim);
+                let q = joint_q(sim, j).unwrap_or(0.0);
+                let to = add(p, scale(pull, (0.16 + q).max(0.02) + 0.01));
+                self.mv_within(to, rot, CLOSE, 0.005, 0.4, 120);
+                self.then(Stage::Pulled);
+            }
+            Stage::Pulled => {
+                let (p, rot) = self.gripper.pose(sim);
+                self.hold(OPEN, 6);
+                let back = if opening {
+                    add(p, [0.0, 0.0, 0.10])
+                } else {
+                    add(p, scale(pull, 0.05))
+                };
+                self.mv(back, rot, OPEN, 0.02, 0.6);
+                self.mv(add(back, [0.0, 0.0, 0.06]), rot, OPEN, 0.02, 0.8);
+                self.then(Stage::Verify);
+            }
+            _ => {
+                let q = joint_q(sim, j).unwrap_or(0.0);
+                let ok = joint_tests(&category).is_some_and(|(open, close)| {
+                    if opening {
+                        open.holds(q)
+                    } else {
+                        close.holds(q)
+                    }
+                });
+                if let Ok(Some(c)) = self.verify(task, sim) {
+                    return Ok(Some(c));
+                }
+                if ok {
+                    return Ok(Some(Command::Done));
+                }
+                return self.retry(2);
+            }
+        }
+        Ok(None)
+    }
+
+    /// Brings the hand up to the height of `stage`, the point in front of a drawer's handle `h`
+    /// from which the drawer is worked. A hand behind the front (over the cabinet, after a place
+    /// on its top) first rises over everything and comes round from above: the straight way runs
+    /// into the open drawer.
+    fn approach_front(
+        &mut self,
+        sim: &Sim,
+        task: &CompiledTask,
+        h: [f64; 3],
+        pull: [f64; 3],
+        stage: [f64; 3],
+    ) {
+        let (p, rot) = self.gripper.pose(sim);
+        if crate::math::dot(sub(p, h), pull) < 0.0 {
+            self.travel(sim, task, stage, rot, CLOSE, 0.0, &[]);
+        } else {
+            self.mv([p[0], p[1], p[2].max(stage[2])], rot, CLOSE, 0.02, 1.0);
+        }
+    }
+}
+
+/// The topmost body below the world that holds `body` (a cabinet for its drawer).
+fn root_body(sim: &Sim, mut body: usize) -> usize {
+    while let Some(p) = sim.model().body_parent(body) {
+        if p == 0 || p == body {
+            break;
+        }
+        body = p;
+    }
+    body
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn joint_tests_come_from_the_class_table() {
+        // A LIBERO drawer is open past −0.14 (pulled out along −axis) and shut above 0.
+        let (open, close) = joint_tests("white_cabinet").unwrap();
+        assert!(open.holds(-0.15) && !open.holds(-0.13));
+        assert!(close.holds(0.001) && !close.holds(-0.001));
+        // A stove's knob: on and off.
+        let (on, off) = joint_tests("flat_stove").unwrap();
+        assert!(on.holds(0.5) && !on.holds(0.49));
+        assert!(off.holds(-0.01) && !off.holds(0.0));
+        // Neither openable nor switchable, or unknown.
+        assert!(joint_tests("akita_black_bowl").is_none());
+        assert!(joint_tests("no_such_thing").is_none());
+    }
+}

@@ -1,0 +1,153 @@
+//! Place targeting: where in a region (or on an object) a held object goes, keeping clear of
+//! what already stands there, and the turn that lines it up with an elongated region.
+
+use cerebra_env::CompiledTask;
+use cerebra_scene::ObjectInfo;
+use cerebra_sim::{ObjKind, Sim};
+use cerebra_world::ActionType;
+
+use super::{Failure, SkillRunner};
+use crate::geometry::{SiteBox, collision_geoms, planar_shape, surface_at, world_bounds};
+use crate::math::{add, column, wrap, yaw_of};
+
+impl SkillRunner {
+    /// The yaw turn that lines the held object's long horizontal side up with an elongated
+    /// region's (0 for other targets), chosen mod π to suit the wrist.
+    pub(super) fn align_turn(&self, sim: &Sim, o: &ObjectInfo, target: &str) -> f64 {
+        let Some(site) = sim.model().id(ObjKind::Site, target) else {
+            return 0.0;
+        };
+        let (Some(h), Some(r)) = (sim.model().site_size(site), sim.site_xmat(site)) else {
+            return 0.0;
+        };
+        let mut axes: Vec<(usize, f64)> = (0..3).map(|i| (i, column(&r, i)[2].abs())).collect();
+        axes.sort_by(|a, b| a.1.total_cmp(&b.1));
+        let (a, b) = (axes[0].0, axes[1].0);
+        let (long, short) = if h[a] >= h[b] { (a, b) } else { (b, a) };
+        let Some((dir, hl, hs, _)) = planar_shape(sim, o) else {
+            return 0.0;
+        };
+        // Round things need no turn, nor does a region the object fits either way (a table).
+        if hl < 1.2 * hs || hl < 0.5 * h[short] {
+            return 0.0;
+        }
+        let want = yaw_of(column(&r, long));
+        let mut base = wrap(want - yaw_of(dir));
+        if h[long] < 1.3 * h[short] {
+            // A square region: line up with whichever of its sides is nearer.
+            let q = std::f64::consts::FRAC_PI_2;
+            base = wrap(base - q * (base / q).round());
+        }
+        let q7 = sim.qpos()[6];
+        let pi = std::f64::consts::PI;
+        [base, base - pi, base + pi]
+            .into_iter()
+            .filter(|t| (q7 - t).abs() < 2.6)
+            .min_by(|x, y| x.abs().total_cmp(&y.abs()))
+            .unwrap_or(0.0)
+    }
+
+    /// Where a held object goes: `(origin xy target, surface z)`.
+    pub(super) fn place_target(
+        &self,
+        task: &CompiledTask,
+        sim: &Sim,
+        target: &str,
+    ) -> Result<([f64; 2], f64), Failure> {
+        if let Some(t) = task.scene.object(target) {
+            let b = cerebra_env::body_of(sim, target)
+                .ok_or(Failure::Unsupported(format!("'{target}' has no body")))?;
+            let p = sim.xpos(b).unwrap_or_default();
+            let geoms = collision_geoms(sim, t);
+            let top = surface_at(sim, &geoms, p[0], p[1], 0.0)
+                .unwrap_or_else(|| world_bounds(sim, &geoms).max[2]);
+            return Ok(([p[0], p[1]], top));
+        }
+        let site = sim
+            .model()
+            .id(ObjKind::Site, target)
+            .ok_or(Failure::Unsupported(format!("'{target}' is not a region")))?;
+        let p = self.free_spot(task, sim, site);
+        let owner = task
+            .scene
+            .objects
+            .iter()
+            .find(|o| o.sites.iter().any(|s| s.name == target));
+        let surface = match owner {
+            Some(o) => {
+                let geoms = collision_geoms(sim, o);
+                surface_at(sim, &geoms, p[0], p[1], 0.0).unwrap_or(p[2])
+            }
+            None => p[2],
+        };
+        // A region box: never aim below its floor.
+        let zext = SiteBox::of(sim, site).map_or(0.0, |b| b.extent(2));
+        let floor = if owner.is_some() { p[2] - zext } else { p[2] };
+        Ok(([p[0], p[1]], surface.min(p[2] + zext).max(floor)))
+    }
+
+    /// The point of a region to aim at: its centre, or, when another object already stands
+    /// there, the spot inside the region furthest from every other movable object.
+    fn free_spot(&self, task: &CompiledTask, sim: &Sim, site: usize) -> [f64; 3] {
+        let bx = SiteBox::of(sim, site).unwrap_or(SiteBox {
+            pos: [0.0; 3],
+            xmat: crate::math::IDENTITY,
+            half: [0.0; 3],
+        });
+        let (c, h, r) = (bx.pos, bx.half, bx.xmat);
+        // Only objects already standing inside the region compete for it: in its footprint, and
+        // not below its floor (the pudding in the drawer under the cabinet's top does not).
+        let floor = c[2] - bx.extent(2);
+        let inside = |q: [f64; 3]| {
+            let d = bx.local(q);
+            d[0].abs() < h[0] && d[1].abs() < h[1] && q[2] > floor - 0.02
+        };
+        let others: Vec<[f64; 3]> = task
+            .scene
+            .movables()
+            .filter(|o| o.name != self.skill.object())
+            // The region's own object (a basket) does not compete for it.
+            .filter(|o| {
+                !o.sites
+                    .iter()
+                    .any(|x| sim.model().id(ObjKind::Site, &x.name) == Some(site))
+            })
+            .filter_map(|o| cerebra_env::body_of(sim, &o.name).and_then(|b| sim.xpos(b)))
+            .filter(|q| inside(*q))
+            .collect();
+        let clearance = |p: [f64; 3]| {
+            others
+                .iter()
+                .map(|q| ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)).sqrt())
+                .fold(f64::INFINITY, f64::min)
+        };
+        if clearance(c) > 0.08 {
+            return c;
+        }
+        let mut best = (clearance(c), c);
+        for (i, j) in [
+            (1.0, 0.0),
+            (-1.0, 0.0),
+            (0.0, 1.0),
+            (0.0, -1.0),
+            (1.0, 1.0),
+            (-1.0, -1.0),
+            (1.0, -1.0),
+            (-1.0, 1.0),
+        ] {
+            // Containers (`place_in`) keep clear of their walls; surfaces can use their edges.
+            let f = if self.skill.action == ActionType::PlaceIn {
+                0.5
+            } else {
+                0.85
+            };
+            let local = [f * h[0] * i, f * h[1] * j, 0.0];
+            let p = add(c, crate::math::mat_vec(&r, local));
+            let d = clearance(p);
+            if d > best.0 + 0.005 {
+                best = (d, p);
+            }
+        }
+        best.1
+    }
+}
