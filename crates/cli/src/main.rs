@@ -54,7 +54,24 @@ enum Command {
     Stats(commands::dataset::StatsArgs),
 }
 
+/// Debug output of the libraries (the scripted skills' stages and decisions) goes to stderr when
+/// `CEREBRA_LOG` names what to show, in `tracing`'s filter syntax: `CEREBRA_LOG=cerebra_skills=debug`,
+/// `=trace` for every control step.
+fn init_log() {
+    if let Ok(filter) = std::env::var("CEREBRA_LOG") {
+        let filter = tracing_subscriber::EnvFilter::try_new(&filter).unwrap_or_else(|e| {
+            eprintln!("warning: CEREBRA_LOG='{filter}': {e}; logging nothing");
+            tracing_subscriber::EnvFilter::new("off")
+        });
+        tracing_subscriber::fmt()
+            .with_env_filter(filter)
+            .with_writer(std::io::stderr)
+            .init();
+    }
+}
+
 fn main() -> ExitCode {
+    init_log();
     let cli = Cli::parse();
     let global = output::Global {
         no_progress: cli.no_progress,
