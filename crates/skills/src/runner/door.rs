@@ -1,24 +1,15 @@
 //! Hinged doors (a microwave's): opened by following the arc with the handle in the hand,
 //! closed by pushing the door along it.
 
-use cerebra_assets::{Cmp, JointTest};
 use cerebra_env::CompiledTask;
 use cerebra_sim::Sim;
 
-use super::drawer::joint_tests;
+use super::drawer::{direction, joint_tests};
 use super::motion::{CLOSE, OPEN};
 use super::pose::down;
 use super::{Command, Failure, SkillRunner, Stage};
 use crate::geometry::{joint_q, world_bounds};
 use crate::math::{add, mat_mul, norm, rot_z, scale, sub, unit, yaw_of};
-
-/// The direction a test asks the joint to move in: +1 for `q > v`, −1 for `q < v`.
-fn direction(t: &JointTest) -> f64 {
-    match t.cmp {
-        Cmp::Gt | Cmp::Ge => 1.0,
-        Cmp::Lt | Cmp::Le => -1.0,
-    }
-}
 
 impl SkillRunner {
     /// Hinged doors (the microwave): open by grasping the handle top-down and following the arc
@@ -184,6 +175,7 @@ impl SkillRunner {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use cerebra_assets::{Cmp, JointTest};
 
     #[test]
     fn direction_is_the_sign_of_the_move_a_test_asks_for() {

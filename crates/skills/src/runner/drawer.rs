@@ -1,7 +1,7 @@
 //! Drawers: open by pulling the handle, close by pushing the front; the joint that moves a
 //! part and LIBERO's thresholds for it, shared with doors and knobs.
 
-use cerebra_assets::{Articulation, ClassInfo, JointTest};
+use cerebra_assets::{Articulation, ClassInfo, Cmp, JointTest};
 use cerebra_env::CompiledTask;
 use cerebra_sim::{ObjKind, Sim};
 use cerebra_world::ActionType;
@@ -11,6 +11,14 @@ use super::motion::{CLOSE, OPEN};
 use super::{Command, Failure, SkillRunner, Stage};
 use crate::geometry::{joint, joint_q, world_bounds};
 use crate::math::{add, column, scale, sub, unit};
+
+/// The direction a test asks the joint to move in: +1 for `q > v`, −1 for `q < v`.
+pub(super) fn direction(t: &JointTest) -> f64 {
+    match t.cmp {
+        Cmp::Gt | Cmp::Ge => 1.0,
+        Cmp::Lt | Cmp::Le => -1.0,
+    }
+}
 
 /// LIBERO's `(open, close)` or `(on, off)` joint tests of a category, from the assets class table.
 pub(super) fn joint_tests(category: &str) -> Option<(JointTest, JointTest)> {
@@ -70,9 +78,13 @@ impl SkillRunner {
         if m.jnt_type(j) != Some(2) {
             return self.door(task, sim, stage, j, &category, opening);
         }
-        // Drawers: LIBERO's open is q < −0.14 (pulled towards −axis), closed q > 0.
+        // Drawers: the open test says which way the joint moves out (the wooden and white
+        // cabinets' q < −0.14, towards −axis; the short cabinet's q > 0.1, towards +axis), the
+        // joint's range how far it goes.
+        let tests = joint_tests(&category);
+        let out = tests.as_ref().map_or(-1.0, |(open, _)| direction(open));
         let axis = unit(sim.joint_axis(j).unwrap_or_default());
-        let pull = scale(axis, -1.0);
+        let pull = scale(axis, out);
         match stage {
             Stage::Start => {
                 let body = m.jnt_body(j).unwrap_or(0);
@@ -154,8 +166,9 @@ impl SkillRunner {
                     self.approach_front(sim, task, h, pull, stage);
                     self.mv(stage, rot, CLOSE, 0.01, 0.8);
                     self.mv(front, rot, CLOSE, 0.005, 0.5);
+                    // In past the shut position by 9 cm, so that the front is pushed home.
                     let q = joint_q(sim, j).unwrap_or(0.0);
-                    let push = add(front, scale(pull, q - 0.09));
+                    let push = add(front, scale(pull, -(q.abs() + 0.09)));
                     self.mv_within(push, rot, CLOSE, 0.005, 0.5, 120);
                     self.then(Stage::Pulled);
                 }
@@ -193,8 +206,11 @@ impl SkillRunner {
                 }
                 let rot = self.work_rot.unwrap_or_else(|| self.gripper.pose(sim).1);
                 let (p, _) = self.gripper.pose(sim);
+                // Out to 5 mm short of the end stop: a pull into the stop stalls the move.
                 let q = joint_q(sim, j).unwrap_or(0.0);
-                let to = add(p, scale(pull, (0.16 + q).max(0.02) + 0.01));
+                let [lo, hi] = m.jnt_range(j).unwrap_or([-0.16, 0.01]);
+                let end = if out < 0.0 { lo } else { hi };
+                let to = add(p, scale(pull, ((end - q).abs() - 0.005).max(0.02)));
                 self.mv_within(to, rot, CLOSE, 0.005, 0.4, 120);
                 self.then(Stage::Pulled);
             }
@@ -277,6 +293,16 @@ mod tests {
         let (on, off) = joint_tests("flat_stove").unwrap();
         assert!(on.holds(0.5) && !on.holds(0.49));
         assert!(off.holds(-0.01) && !off.holds(0.0));
+        // The way a drawer comes out: the wooden and white cabinets' towards −axis, the short
+        // cabinet's towards +axis.
+        for (cabinet, out) in [
+            ("wooden_cabinet", -1.0),
+            ("white_cabinet", -1.0),
+            ("short_cabinet", 1.0),
+        ] {
+            let (open, _) = joint_tests(cabinet).unwrap();
+            assert_eq!(direction(&open), out, "{cabinet}");
+        }
         // Neither openable nor switchable, or unknown.
         assert!(joint_tests("akita_black_bowl").is_none());
         assert!(joint_tests("no_such_thing").is_none());
