@@ -121,10 +121,8 @@ pub struct PolicyArgs {
     pub policy_api_key: Option<String>,
 }
 
-/// One line on whether a policy server answers (openpi: the handshake and its metadata frame;
-/// REST: a TCP connection). Only informative: an unreachable server interrupts episodes, it does
-/// not stop the run.
-/// The start-up probe of a policy server: what it said, or why it cannot be used.
+/// The start-up probe of a policy server (openpi: the handshake and its metadata frame; REST: a
+/// TCP connection): what it said, or why it cannot be used.
 fn probe(policy: PolicyArg, url: &str) -> Result<String, String> {
     let t = std::time::Duration::from_secs(3);
     match policy {
