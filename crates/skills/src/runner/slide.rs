@@ -108,7 +108,9 @@ impl SkillRunner {
                     pressing = true;
                 }
                 self.work_rot = Some(rot);
-                // The travel rises first where it must, closing the hand on the way.
+                let (p, prot) = self.gripper.pose(sim);
+                self.mv([p[0], p[1], p[2] + 0.04], prot, CLOSE, 0.01, 0.6);
+                self.hold(CLOSE, 6);
                 self.travel(
                     sim,
                     task,
@@ -118,10 +120,6 @@ impl SkillRunner {
                     0.0,
                     &[],
                 );
-                // Down at travel speed to 3 cm over the start (nothing stands below it: the hand
-                // floor was checked there), the last of it at contact speed.
-                let over = add(start, [0.0, 0.0, 0.03]);
-                self.mv(over, rot, CLOSE, 0.01, 0.8);
                 self.mv(start, rot, CLOSE, 0.005, self.settings.contact_speed);
                 let dist = norm(sub([c[0], c[1], 0.0], [origin[0], origin[1], 0.0]));
                 // Aim the origin at the region's centre (the footprint may be small: LIBERO's
