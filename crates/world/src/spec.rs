@@ -484,7 +484,7 @@ impl Task {
             });
     }
 
-    /// The regions added by [`Task::imply_region`]: `(region, owner)` for each region the scene
+    /// The regions implied by goals on undeclared sites: `(region, owner)` for each region the scene
     /// knows that its BDDL does not declare (the whole-table region aside).
     pub fn implied_regions(&self) -> Vec<(&str, &str)> {
         self.info
