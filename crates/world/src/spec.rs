@@ -457,31 +457,9 @@ impl Task {
             .filter_map(|a| Some((a.to_string(), task.info.site_owner(a)?)))
             .collect();
         for (region, owner) in undeclared {
-            task.imply_region(&region, &owner);
+            Arc::make_mut(&mut task.info).imply_region(&region, &owner);
         }
         Ok(task)
-    }
-
-    /// Adds a region the BDDL does not declare: the site `region` of the scene instance `owner`
-    /// (RoboCerebraBench goals name such sites, which its evaluator finds in the simulator).
-    fn imply_region(&mut self, region: &str, owner: &str) {
-        let site = region
-            .strip_prefix(owner)
-            .unwrap_or(region)
-            .trim_start_matches('_');
-        let category = self.info.categories.get(owner).cloned().unwrap_or_default();
-        let enclosed_by = crate::catalog::parts(&category)
-            .iter()
-            .find(|p| p.encloses.contains(&site))
-            .map(|p| p.site.map_or(owner.to_string(), |s| format!("{owner}_{s}")));
-        std::sync::Arc::make_mut(&mut self.info)
-            .regions
-            .entry(region.to_string())
-            .or_insert(crate::state::RegionInfo {
-                target: owner.to_string(),
-                on_workspace: false,
-                enclosed_by,
-            });
     }
 
     /// The regions implied by goals on undeclared sites: `(region, owner)` for each region the scene
@@ -860,6 +838,16 @@ impl Task {
     /// Checks the task: every name exists, anchors fit, memory and disturbance names exist, and the
     /// canonical plan achieves every step's goals in the symbolic world. Returns all problems found.
     pub fn check(&self) -> Vec<TaskError> {
+        let mut out = self.check_names();
+        if out.is_empty() {
+            out.extend(self.check_plan());
+        }
+        out
+    }
+
+    /// [`Task::check`] without the canonical plan's replay: names, anchors, memory notes and
+    /// disturbances.
+    pub fn check_names(&self) -> Vec<TaskError> {
         let path = self.spec_path();
         let mut out = Vec::new();
         let known = |n: &str| self.info.knows(n);
@@ -947,9 +935,6 @@ impl Task {
                     format!("disturbance after step {step}, which does not exist"),
                 ));
             }
-        }
-        if out.is_empty() {
-            out.extend(self.check_plan());
         }
         out
     }

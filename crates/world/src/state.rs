@@ -56,6 +56,24 @@ pub struct SceneInfo {
     pub table_region: Option<String>,
 }
 
+/// The part key of an openable part of `inst`: its region site's key, or the instance (a door).
+fn part_name(inst: &str, p: &catalog::OpenablePart) -> String {
+    match p.site {
+        Some(s) => format!("{inst}_{s}"),
+        None => inst.to_string(),
+    }
+}
+
+/// `(region key, part key)` for every region of `inst` (of `category`) that a part of it encloses.
+fn enclosures<'a>(inst: &'a str, category: &str) -> impl Iterator<Item = (String, String)> + 'a {
+    catalog::parts(category).iter().flat_map(move |p| {
+        let part = part_name(inst, p);
+        p.encloses
+            .iter()
+            .map(move |r| (format!("{inst}_{r}"), part.clone()))
+    })
+}
+
 impl SceneInfo {
     /// Builds the static knowledge of a scene.
     pub fn new(scene: &Scene) -> SceneInfo {
@@ -74,15 +92,9 @@ impl SceneInfo {
         for inst in &info.fixtures.clone() {
             let cat = info.categories[inst].clone();
             for p in catalog::parts(&cat) {
-                let part = match p.site {
-                    Some(s) => format!("{inst}_{s}"),
-                    None => inst.clone(),
-                };
-                info.parts.insert(part.clone(), inst.clone());
-                for r in p.encloses {
-                    enclosed.insert(format!("{inst}_{r}"), part.clone());
-                }
+                info.parts.insert(part_name(inst, p), inst.clone());
             }
+            enclosed.extend(enclosures(inst, &cat));
             if catalog::has_switch(&cat) {
                 info.switches.insert(inst.clone());
             }
@@ -119,6 +131,22 @@ impl SceneInfo {
         self.categories.contains_key(name)
             || self.regions.contains_key(name)
             || self.parts.contains_key(name)
+    }
+
+    /// Adds a region the BDDL does not declare: the site `region` of the scene instance `owner`
+    /// (RoboCerebraBench goals name such sites, which its evaluator finds in the simulator).
+    pub fn imply_region(&mut self, region: &str, owner: &str) {
+        let category = self.categories.get(owner).cloned().unwrap_or_default();
+        let enclosed_by = enclosures(owner, &category)
+            .find(|(r, _)| r == region)
+            .map(|(_, part)| part);
+        self.regions
+            .entry(region.to_string())
+            .or_insert(RegionInfo {
+                target: owner.to_string(),
+                on_workspace: false,
+                enclosed_by,
+            });
     }
 
     /// The scene instance a name like `<instance>_<site>` belongs to (the longest instance that

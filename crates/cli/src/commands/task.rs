@@ -175,11 +175,8 @@ fn check(dirs: &[PathBuf], format: OutputFormat) -> anyhow::Result<Status> {
     let listed = |t: &cerebra_world::Task| {
         let mut p = t.check_bddl(vocab);
         p.extend(sites(t));
-        let mut names = t.check();
-        let plan = t.check_plan();
-        names.retain(|e| Some(e) != plan.as_ref());
-        p.extend(names);
-        (p, plan.into_iter().collect::<Vec<_>>())
+        p.extend(t.check_names());
+        (p, t.check_plan().into_iter().collect::<Vec<_>>())
     };
     for d in expand(dirs) {
         let loaded = if d.join("task.json").is_file() {
