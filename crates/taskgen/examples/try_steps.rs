@@ -3,6 +3,7 @@
 //! `cargo run --release -p cerebra-taskgen --example try_steps -- SCENE BUDGET SKILL...`
 //! (`kitchen 300 'pick(butter_1)' 'place_on(butter_1, wooden_cabinet_1_top_side)'`).
 //! `TRY_RENDER=start.png` also writes the agentview camera at the start (hidden objects seated).
+//! `CEREBRA_LOG=cerebra_skills=debug` shows what each skill does.
 //! `TRY_PLACE=object=region,…` starts objects elsewhere (`chocolate_pudding_1=wooden_cabinet_1_top_region`), hidden there.
 
 use cerebra_bench::starter::Draft;
@@ -10,6 +11,12 @@ use cerebra_taskgen::{scenes, verify};
 use cerebra_world::{ActionType, MemoryNotes, Skill, TaskType};
 
 fn main() {
+    if let Ok(filter) = std::env::var("CEREBRA_LOG") {
+        tracing_subscriber::fmt()
+            .with_env_filter(tracing_subscriber::EnvFilter::new(filter))
+            .with_writer(std::io::stderr)
+            .init();
+    }
     let args: Vec<String> = std::env::args().skip(1).collect();
     let [key, budget, skills @ ..] = args.as_slice() else {
         eprintln!("usage: try_steps SCENE BUDGET SKILL...");

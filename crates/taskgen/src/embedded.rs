@@ -13,7 +13,7 @@ use rand_chacha::rand_core::{Rng, SeedableRng};
 use crate::scenes::{GenScene, SCENES};
 
 /// The generator's name and version, recorded in every task it writes.
-pub const GENERATOR: &str = "cerebra-taskgen embedded/5";
+pub const GENERATOR: &str = "cerebra-taskgen embedded/6";
 
 /// The default mean and the spread of the target step count. RoboCerebra reports a mean of 9.1
 /// steps; the target is higher because a task past [`ENOUGH`] steps ends rather than take up a
@@ -66,7 +66,7 @@ pub fn prefix(t: TaskType) -> &'static str {
 pub fn scenes_for(t: TaskType) -> Vec<&'static GenScene> {
     SCENES
         .iter()
-        .filter(|s| s.drawn)
+        .filter(|s| s.weight > 0)
         .filter(|s| !needs_container(t) || (!s.hiding.is_empty() && !s.hideable.is_empty()))
         .collect()
 }
@@ -341,7 +341,9 @@ impl<'s> Board<'s> {
                 .any(|t| self.free.get(t) != Some(&false))
             && s.spots.iter().any(|(r, _)| !self.taken.contains(r))
         {
-            options.push("pour");
+            // RoboCerebra's commonest chain of one object: pick it, pour it, put it back (pour
+            // is a sixth of the released benchmark's goal items).
+            options.extend(["pour", "pour", "pour"]);
         }
         // The plate is slid when nothing is stacked on it; nothing is stacked on it after.
         if let Some((o, _, _)) = s.slide
@@ -354,7 +356,14 @@ impl<'s> Board<'s> {
         // 3.5 action categories per task): after the first step, most of the time only the
         // activities that add the fewest action types to the task's are drawn.
         let used = self.used();
-        let new_categories = |o: &str| actions_of(o).iter().filter(|a| !used.contains(a)).count();
+        // Pouring joins any theme of putting things somewhere, as RoboCerebra's commonest chain of
+        // one object does (pick it, pour it into something, put it back).
+        let new_categories = |o: &str| {
+            actions_of(o)
+                .iter()
+                .filter(|a| !used.contains(a) && **a != ActionType::Pour)
+                .count()
+        };
         let fewest = options.iter().map(|o| new_categories(o)).min().unwrap_or(0);
         let themed: Vec<&'static str> = options
             .iter()
@@ -642,6 +651,13 @@ impl<'s> Board<'s> {
             .filter(|a| match a {
                 ActionType::Stack => !bases.is_empty(),
                 ActionType::PlaceOn => !spots.is_empty(),
+                ActionType::Pour => {
+                    !spots.is_empty()
+                        && s.pourers.contains(&h)
+                        && s.pour_targets
+                            .iter()
+                            .any(|t| self.free.get(t) != Some(&false))
+                }
                 _ => true,
             })
             .collect();
@@ -673,6 +689,31 @@ impl<'s> Board<'s> {
             self.phrases
                 .push(format!("{verb} the {} and put it on the {}", n(h), n(b)));
             self.taken.push(b);
+        } else if way == Some(ActionType::Pour) {
+            let ts: Vec<&'static str> = s
+                .pour_targets
+                .iter()
+                .copied()
+                .filter(|t| self.free.get(t) != Some(&false))
+                .collect();
+            let t = *pick_one(rng, &ts).unwrap_or(&ts[0]);
+            let (r, rp) = *pick_one(rng, &spots).unwrap_or(&spots[0]);
+            self.step(
+                format!("pour from the {} into the {}", n(h), n(t)),
+                format!("pour({h}, {t})"),
+            );
+            self.step(
+                format!("place the {} on {rp}", n(h)),
+                format!("place_on({h}, {r})"),
+            );
+            self.goal.push(format!("(On {h} {r})"));
+            self.phrases.push(format!(
+                "{verb} the {}, pour it into the {} and set it down at {rp}",
+                n(h),
+                n(t)
+            ));
+            self.poured.push(h);
+            self.take_spot(r);
         } else if way == Some(ActionType::PlaceOn) {
             let (r, rp) = *pick_one(rng, &spots).unwrap_or(&spots[0]);
             self.step(
@@ -711,6 +752,10 @@ fn put_ways(s: &GenScene) -> Vec<ActionType> {
     }
     if !s.spots.is_empty() {
         v.push(ActionType::PlaceOn);
+    }
+    // RoboCerebra's chain of a found object: pour it into something, then put it down.
+    if !s.pourers.is_empty() && !s.pour_targets.is_empty() && !s.spots.is_empty() {
+        v.push(ActionType::Pour);
     }
     v
 }
@@ -766,7 +811,19 @@ pub fn candidate(
     let pool = scenes_for(t);
     let s: &'static GenScene = match scene {
         Some(s) => s,
-        None => pool[(rng.next_u64() % pool.len() as u64) as usize],
+        None => {
+            let total: u64 = pool.iter().map(|s| u64::from(s.weight)).sum();
+            let mut at = rng.next_u64() % total.max(1);
+            let mut chosen = pool[0];
+            for s in &pool {
+                if at < u64::from(s.weight) {
+                    chosen = s;
+                    break;
+                }
+                at -= u64::from(s.weight);
+            }
+            chosen
+        }
     };
     let len = target_len(&mut rng, mean_steps);
     let mut b = Board::new(s, skip);
@@ -838,6 +895,9 @@ pub fn candidate(
             // Where the object will go is chosen now, so that the work in between can keep to it.
             b.planned = vec![ActionType::Pick];
             b.planned.extend(usual_way(&mut rng, &put_ways(s)));
+            if b.planned.contains(&ActionType::Pour) {
+                b.planned.push(ActionType::PlaceOn);
+            }
             b.to_come = 4;
             let budget = len.saturating_sub(b.steps.len() + 4).max(2);
             let start = b.steps.len();
@@ -849,6 +909,9 @@ pub fn candidate(
         (TaskType::Mix, Some((h, p, pp))) => {
             b.planned = vec![ActionType::Open, ActionType::Pick, ActionType::Close];
             b.planned.extend(usual_way(&mut rng, &put_ways(s)));
+            if b.planned.contains(&ActionType::Pour) {
+                b.planned.push(ActionType::PlaceOn);
+            }
             b.to_come = 4;
             b.sealed = Some(p);
             while b.steps.len() + 4 < len && b.activity(&mut rng, hid) {}

@@ -14,9 +14,10 @@ const TABLE_REGION: (&str, [f64; 4]) = ("table_region", [-0.35, -0.5, 0.35, 0.5]
 pub struct GenScene {
     /// Short key (`coffee`), used in task ids and `--scene`.
     pub key: &'static str,
-    /// Drawn when no scene is named (the kitchen with the microwave is used only when named: the
-    /// scripted System 1 rarely completes its activities).
-    pub drawn: bool,
+    /// How often the scene is drawn when none is named, relative to the others (0: only when
+    /// named). The weights give RoboCerebraBench's make-up: most tasks on the coffee table (55 of
+    /// its 60 cases), a few in the kitchen, none in the study.
+    pub weight: u32,
     /// The layout.
     pub def: &'static SceneDef,
     /// Small objects to pick up and move.
@@ -98,6 +99,63 @@ pub const COFFEE: SceneDef = SceneDef {
             "akita_black_bowl_1",
             "coffee_table_akita_black_bowl_init_region",
         ),
+    ],
+};
+
+/// RoboCerebra's coffee table with the fixtures most of its real cases have: a wooden cabinet (three
+/// drawers and a top) and a flat stove, with boxed groceries, a bowl and a plate.
+pub const COFFEE_CABINET: SceneDef = SceneDef {
+    problem: "LIBERO_Coffee_Table_Manipulation",
+    workspace: "coffee_table",
+    table: &[
+        TABLE_REGION,
+        ("wooden_cabinet_init_region", [-0.01, -0.31, 0.01, -0.29]),
+        ("flat_stove_init_region", [-0.01, 0.31, 0.01, 0.33]),
+        ("white_bowl_init_region", [0.14, 0.09, 0.16, 0.11]),
+        ("plate_init_region", [0.16, -0.04, 0.18, -0.02]),
+        ("butter_init_region", [-0.13, 0.04, -0.11, 0.06]),
+        ("cream_cheese_init_region", [-0.17, 0.14, -0.15, 0.16]),
+        ("chocolate_pudding_init_region", [0.0, 0.11, 0.02, 0.13]),
+        ("cookies_init_region", [-0.21, 0.25, -0.19, 0.27]),
+        ("popcorn_init_region", [0.09, 0.21, 0.11, 0.23]),
+    ],
+    sites: &[
+        ("top_side", "wooden_cabinet_1"),
+        ("top_region", "wooden_cabinet_1"),
+        ("middle_region", "wooden_cabinet_1"),
+        ("bottom_region", "wooden_cabinet_1"),
+        ("cook_region", "flat_stove_1"),
+    ],
+    fixtures: &[
+        ("coffee_table", "coffee_table"),
+        ("wooden_cabinet_1", "wooden_cabinet"),
+        ("flat_stove_1", "flat_stove"),
+    ],
+    objects: &[
+        ("white_bowl_1", "white_bowl"),
+        ("plate_1", "plate"),
+        ("butter_1", "butter"),
+        ("cream_cheese_1", "cream_cheese"),
+        ("chocolate_pudding_1", "chocolate_pudding"),
+        ("cookies_1", "cookies"),
+        ("popcorn_1", "popcorn"),
+    ],
+    place: &[
+        (
+            "wooden_cabinet_1",
+            "coffee_table_wooden_cabinet_init_region",
+        ),
+        ("flat_stove_1", "coffee_table_flat_stove_init_region"),
+        ("white_bowl_1", "coffee_table_white_bowl_init_region"),
+        ("plate_1", "coffee_table_plate_init_region"),
+        ("butter_1", "coffee_table_butter_init_region"),
+        ("cream_cheese_1", "coffee_table_cream_cheese_init_region"),
+        (
+            "chocolate_pudding_1",
+            "coffee_table_chocolate_pudding_init_region",
+        ),
+        ("cookies_1", "coffee_table_cookies_init_region"),
+        ("popcorn_1", "coffee_table_popcorn_init_region"),
     ],
 };
 
@@ -291,10 +349,10 @@ pub const LIVING_ROOM: SceneDef = SceneDef {
 };
 
 /// Every scene, RoboCerebra's three first.
-pub const SCENES: [GenScene; 5] = [
+pub const SCENES: [GenScene; 6] = [
     GenScene {
         key: "coffee",
-        drawn: true,
+        weight: 4,
         def: &COFFEE,
         graspable: &["alphabet_soup_1", "tomato_sauce_1", "cream_cheese_1"],
         pack_ok: &["alphabet_soup_1", "tomato_sauce_1", "cream_cheese_1"],
@@ -310,15 +368,71 @@ pub const SCENES: [GenScene; 5] = [
         door: None,
         stove: None,
         cookware: &[],
-        pourers: &["tomato_sauce_1"],
-        pour_targets: &["akita_black_bowl_1"],
+        // Poured over the bowl, the cans end where the arm cannot turn them back upright within a
+        // segment: they pour onto the plate.
+        pourers: &["alphabet_soup_1", "tomato_sauce_1", "cream_cheese_1"],
+        pour_targets: &["plate_1"],
         // The push and pull regions would be under the table too.
         slide: None,
         can_lift: false,
     },
     GenScene {
+        key: "coffee_cabinet",
+        weight: 7,
+        def: &COFFEE_CABINET,
+        graspable: &[
+            "butter_1",
+            "cream_cheese_1",
+            "chocolate_pudding_1",
+            "cookies_1",
+            "popcorn_1",
+        ],
+        pack_ok: &[],
+        stack_ok: &[],
+        // Things go into the bowl by a pour, as RoboCerebraBench's "place the cream cheese into
+        // the white bowl" is: the bowl has no region of its own to be `in`.
+        containers: &[],
+        stack_bases: &["plate_1"],
+        spots: &[
+            ("coffee_table_table_region", "the coffee table"),
+            ("wooden_cabinet_1_top_side", "the top of the wooden cabinet"),
+        ],
+        // The bottom drawer's handle lies 3 cm above the table: the scripted System 1 cannot
+        // get its hand round it ("blocked").
+        drawers: &[
+            (
+                "wooden_cabinet_1_top_region",
+                "the top drawer of the wooden cabinet",
+            ),
+            (
+                "wooden_cabinet_1_middle_region",
+                "the middle drawer of the wooden cabinet",
+            ),
+        ],
+        hideable: &["chocolate_pudding_1", "popcorn_1"],
+        // The drawer above overhangs the open middle drawer within the hand's length: the
+        // scripted System 1 finds no reachable grasp there.
+        hiding: &[(
+            "wooden_cabinet_1_top_region",
+            "the top drawer of the wooden cabinet",
+        )],
+        door: None,
+        stove: Some(("flat_stove_1", "flat_stove_1_cook_region")),
+        cookware: &[],
+        pourers: &[
+            "butter_1",
+            "cream_cheese_1",
+            "chocolate_pudding_1",
+            "cookies_1",
+            "popcorn_1",
+        ],
+        pour_targets: &["white_bowl_1", "plate_1"],
+        slide: None,
+        can_lift: false,
+    },
+    GenScene {
         key: "kitchen",
-        drawn: true,
+        weight: 1,
         def: &KITCHEN,
         // The scripted System 1 does not finish picking the bowl here within a segment (it
         // stands past the reach of a top-down grasp).
@@ -366,7 +480,7 @@ pub const SCENES: [GenScene; 5] = [
     },
     GenScene {
         key: "study",
-        drawn: true,
+        weight: 0,
         def: &STUDY,
         // The tomato sauce, dropped from the fork's 5 cm above the desk, ends up where the
         // scripted System 1 finds no reachable grasp.
@@ -397,7 +511,7 @@ pub const SCENES: [GenScene; 5] = [
     },
     GenScene {
         key: "kitchen_microwave",
-        drawn: false,
+        weight: 0,
         def: &KITCHEN_MICROWAVE,
         graspable: &["porcelain_mug_1", "red_coffee_mug_1", "akita_black_bowl_1"],
         pack_ok: &[],
@@ -432,7 +546,7 @@ pub const SCENES: [GenScene; 5] = [
     },
     GenScene {
         key: "living_room",
-        drawn: true,
+        weight: 0,
         def: &LIVING_ROOM,
         // LIBERO's zones of this table lie at its top, low enough that the cans and cartons
         // standing on it are outside them: the monitor never credits their pick. Flat things

@@ -133,7 +133,7 @@ impl SkillRunner {
                     self.mv(stage, rot, 0.0, 0.01, 0.8);
                     self.mv(stage, rot, 0.0, 0.003, 0.3);
                     self.mv(add(h, scale(a, -0.05)), rot, 0.0, 0.003, 0.4);
-                    self.mv(
+                    self.mv_to_contact(
                         add(h, scale(a, 0.004)),
                         rot,
                         0.0,

@@ -22,6 +22,8 @@ pub(super) enum Op {
         budget: usize,
         /// Best position error so far and the step it was reached (stall detection).
         best: (f64, usize),
+        /// Steps without progress (once the rotation is done) that count as blocked.
+        patience: usize,
     },
     /// Hold the pose the hand has when it starts (`at`) for `steps` steps, the gripper at `grip`.
     Hold {
@@ -82,13 +84,14 @@ impl SkillRunner {
                 speed,
                 budget,
                 best,
+                patience,
             } => {
                 let (ep, er) = servo::error(pos, &rot, target);
                 if ep < best.0 - 0.001 {
                     *best = (ep, self.op_steps);
                 }
-                // Blocked: no progress for 15 steps once the rotation is done.
-                let stalled = self.op_steps > best.1 + 15 && er < 0.1;
+                // Blocked: no progress for `patience` steps once the rotation is done.
+                let stalled = self.op_steps > best.1 + *patience && er < 0.1;
                 if (ep < *tol && er < 0.06) || self.op_steps >= *budget || stalled {
                     tracing::trace!(
                         to = ?target.pos.map(|x| (x * 1000.0).round() / 1000.0),
@@ -227,6 +230,33 @@ impl SkillRunner {
         speed: f64,
         budget: usize,
     ) {
+        self.push_move(pos, rot, grip, tol, speed, budget, 15);
+    }
+
+    /// Like [`SkillRunner::mv`] for a move expected to end against something (a handle between
+    /// the fingers): blocked after 5 steps without progress rather than 15.
+    pub(super) fn mv_to_contact(
+        &mut self,
+        pos: [f64; 3],
+        rot: Mat3,
+        grip: f64,
+        tol: f64,
+        speed: f64,
+    ) {
+        self.push_move(pos, rot, grip, tol, speed, 150, 5);
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn push_move(
+        &mut self,
+        pos: [f64; 3],
+        rot: Mat3,
+        grip: f64,
+        tol: f64,
+        speed: f64,
+        budget: usize,
+        patience: usize,
+    ) {
         let pos = [pos[0], pos[1], pos[2].min(CEILING)];
         self.ops.push_back(Op::Move {
             target: Target { pos, rot, grip },
@@ -234,6 +264,7 @@ impl SkillRunner {
             speed,
             budget,
             best: (f64::INFINITY, 0),
+            patience,
         });
     }
 

@@ -79,6 +79,7 @@ impl SkillRunner {
                     aim[1] + p[1] - origin[1],
                     p[2] + lift,
                 ];
+                tracing::debug!(?at, ?xy, top, "pour over");
                 self.travel(
                     sim,
                     task,
@@ -94,11 +95,13 @@ impl SkillRunner {
             }
             Stage::Grabbed => {
                 let (p, rot) = self.gripper.pose(sim);
-                // Tilt so that the object's bottom swings away from the robot and its top (the
-                // opening, held in the hand) leans over the target.
+                // Tilt so that the object's top (the opening, held in the hand) leans away from
+                // the robot, over the target, and its bottom swings back: the wrist bends back
+                // towards the robot, which it can do at the far end of the reach (bending it the
+                // other way there leaves the arm at its joint limits, unable to turn back).
                 let base = robot_base(sim);
                 let away = unit([p[0] - base[0], p[1] - base[1], 0.0]);
-                let axis = unit(crate::math::cross([0.0, 0.0, 1.0], away));
+                let axis = unit(crate::math::cross(away, [0.0, 0.0, 1.0]));
                 let total = 1.4;
                 // The monitor's window is 40 steps: still before, tilted after.
                 self.pour_log = Some(Vec::new());
