@@ -92,7 +92,7 @@ pub struct EpisodeInfo {
     pub final_predicates: Vec<PredicateValue>,
 }
 
-/// What [`write`] did.
+/// What [`write()`] did.
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub struct LeRobotSummary {
     /// Episodes.
@@ -710,7 +710,7 @@ fn list_rows_f64(a: &ArrayRef, path: &Path, name: &str) -> Result<Vec<Vec<f64>>,
     Ok(out)
 }
 
-/// Reads every episode of a LeRobot dataset written by [`write`] (frames grouped by
+/// Reads every episode of a LeRobot dataset written by [`write()`] (frames grouped by
 /// `episode_index`, in `frame_index` order).
 ///
 /// # Errors

@@ -69,13 +69,6 @@ fn generated_candidates_pass_the_symbolic_loop_and_cover_the_paper_statistics() 
         "{rejected} of 150 rejected symbolically"
     );
     let s = SuiteStats::of(&tasks);
-    for a in ActionType::ALL {
-        assert!(
-            s.action_counts[a.name()] > 0,
-            "no {} step in {s:?}",
-            a.name()
-        );
-    }
     assert!(
         (7.0..=12.0).contains(&s.mean_steps),
         "mean steps {}",
@@ -89,12 +82,38 @@ fn generated_candidates_pass_the_symbolic_loop_and_cover_the_paper_statistics() 
         "{} action categories per task",
         s.mean_categories_per_task
     );
-    assert_eq!(
-        s.per_problem.len(),
-        4,
-        "the four problem classes: {:?}",
-        s.per_problem
+    // RoboCerebraBench's make-up: most tasks on the coffee table, a few in the kitchen; pour
+    // one of the commonest steps.
+    let coffee = s.per_problem["libero_coffee_table_manipulation"];
+    let kitchen = s.per_problem["libero_kitchen_tabletop_manipulation"];
+    assert_eq!(s.per_problem.len(), 2, "{:?}", s.per_problem);
+    assert!(coffee > 3 * kitchen, "{:?}", s.per_problem);
+    let steps: usize = s.action_counts.values().sum();
+    assert!(
+        s.action_counts["pour"] * 12 > steps,
+        "{} pours in {steps} steps",
+        s.action_counts["pour"]
     );
+    // Every action type is generated somewhere: the scenes drawn by default, and those only
+    // named (the living room's plate is the only slide its zones credit).
+    let mut named = tasks;
+    for scene in cerebra_taskgen::scenes::SCENES
+        .iter()
+        .filter(|s| s.weight == 0)
+    {
+        for i in 0..10 {
+            let c = candidate(11, TaskType::Ideal, Some(scene), i, &[], LEN_MEAN);
+            named.push(verify::compile_checked(&c.draft, None).expect("compiles"));
+        }
+    }
+    let all = SuiteStats::of(&named);
+    for a in ActionType::ALL {
+        assert!(
+            all.action_counts[a.name()] > 0,
+            "no {} step in {all:?}",
+            a.name()
+        );
+    }
 }
 
 #[test]

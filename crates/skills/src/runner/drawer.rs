@@ -128,10 +128,10 @@ impl SkillRunner {
                     let a = column(&rot, 2);
                     let stage = add(h, scale(a, -0.14));
                     self.approach_front(sim, task, h, pull, stage);
-                    self.hold(CLOSE, 6);
+                    // The fingers close on the way (6 steps in all), then open for the bar.
+                    self.mv(stage, rot, CLOSE, 0.01, 0.8);
+                    self.hold(CLOSE, 2);
                     self.hold(OPEN, 3);
-                    self.mv(stage, rot, 0.0, 0.01, 0.8);
-                    self.mv(stage, rot, 0.0, 0.003, 0.3);
                     self.mv(add(h, scale(a, -0.05)), rot, 0.0, 0.003, 0.4);
                     self.mv_to_contact(
                         add(h, scale(a, 0.004)),
@@ -211,7 +211,7 @@ impl SkillRunner {
                 let [lo, hi] = m.jnt_range(j).unwrap_or([-0.16, 0.01]);
                 let end = if out < 0.0 { lo } else { hi };
                 let to = add(p, scale(pull, ((end - q).abs() - 0.005).max(0.02)));
-                self.mv_within(to, rot, CLOSE, 0.005, 0.4, 120);
+                self.mv_within(to, rot, CLOSE, 0.005, 0.55, 120);
                 self.then(Stage::Pulled);
             }
             Stage::Pulled => {

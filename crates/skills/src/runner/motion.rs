@@ -233,8 +233,9 @@ impl SkillRunner {
         self.push_move(pos, rot, grip, tol, speed, budget, 15);
     }
 
-    /// Like [`SkillRunner::mv`] for a move expected to end against something (a handle between
-    /// the fingers): blocked after 5 steps without progress rather than 15.
+    /// Like [`SkillRunner::mv`] for a move that may end against something (a handle between the
+    /// fingers, a grasp descending onto a drawer's floor): blocked after 5 steps without
+    /// progress rather than 15.
     pub(super) fn mv_to_contact(
         &mut self,
         pos: [f64; 3],

@@ -107,7 +107,7 @@ impl SkillRunner {
                 }
                 self.travel(sim, task, above, rot, OPEN, 0.0, &[o.name.as_str()]);
                 self.mv(above, rot, OPEN, 0.008, self.settings.travel_speed);
-                self.mv(g.point, rot, OPEN, 0.006, self.settings.contact_speed);
+                self.mv_to_contact(g.point, rot, OPEN, 0.006, self.settings.contact_speed);
                 self.hold(OPEN, 2);
                 self.squeeze();
                 self.then(Stage::Closed);

@@ -36,7 +36,7 @@ impl SkillRunner {
     /// Pour: with the object in the hand, bring its body origin 12 cm above the target's top
     /// (in the xy of the target's origin, 4 cm short of it towards the robot), then tilt it
     /// about the horizontal axis across the robot's reach by 1.4 rad within 20 control steps
-    /// (after 12 still ones), hold the tilt 24 steps and turn back. Succeeds when RoboCerebra's pour predicate holds over the steps of the tilt:
+    /// (after 12 still ones), hold the tilt 12 steps (the monitor's 40-step window then spans the still steps and the tilt) and turn back. Succeeds when RoboCerebra's pour predicate holds over the steps of the tilt:
     /// within one 40-step log the object's body quaternion changed by more than 0.2 (raw
     /// 2-norm; the coffee-table class's threshold, the kitchen and study classes use 0.1) and
     /// the bodies came within 0.3 m.
@@ -110,7 +110,7 @@ impl SkillRunner {
                     let r = mat_mul(&crate::math::rot_axis(axis, total * k as f64 / 5.0), &rot);
                     self.mv_within(p, r, CLOSE, 0.02, 0.5, 4);
                 }
-                self.hold(CLOSE, 24);
+                self.hold(CLOSE, 12);
                 self.then(Stage::Pulled);
                 self.mv_within(p, rot, CLOSE, 0.02, 0.5, 30);
                 self.then(Stage::Verify);

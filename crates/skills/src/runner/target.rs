@@ -125,6 +125,33 @@ impl SkillRunner {
             return c;
         }
         let mut best = (clearance(c), c);
+        if h[0].min(h[1]) > 0.2 {
+            // A large region (a whole table): the clear point nearest its centre, on a 5 cm grid
+            // up to 15 cm out and within the arm's comfortable reach; its far corners are out
+            // of reach, and fixtures stand by its edges.
+            let base = super::robot_base(sim);
+            let mut grid: Vec<[f64; 3]> = (-3..=3)
+                .flat_map(|i| {
+                    (-3..=3).map(move |j| [0.05 * f64::from(i), 0.05 * f64::from(j), 0.0])
+                })
+                .map(|l| add(c, crate::math::mat_vec(&r, l)))
+                .filter(|p| ((p[0] - base[0]).powi(2) + (p[1] - base[1]).powi(2)).sqrt() < 0.7)
+                .collect();
+            grid.sort_by(|a, b| {
+                let d = |p: &[f64; 3]| (p[0] - c[0]).powi(2) + (p[1] - c[1]).powi(2);
+                d(a).total_cmp(&d(b))
+            });
+            for p in grid {
+                let d = clearance(p);
+                if d > 0.08 {
+                    return p;
+                }
+                if d > best.0 + 0.005 {
+                    best = (d, p);
+                }
+            }
+            return best.1;
+        }
         for (i, j) in [
             (1.0, 0.0),
             (-1.0, 0.0),
