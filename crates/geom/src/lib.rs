@@ -7,6 +7,17 @@
 //! callers need that (OSC goals, LIBERO's placement).
 //!
 //! No dependencies, no allocation.
+//!
+//! ```
+//! use cerebra_geom::{axis_angle, column, mat_vec, rot_z};
+//!
+//! // A quarter turn about z takes x to y, and its axis-angle is (0, 0, π/2).
+//! let r = rot_z(std::f64::consts::FRAC_PI_2);
+//! let y = mat_vec(&r, [1.0, 0.0, 0.0]);
+//! assert!((y[1] - 1.0).abs() < 1e-12 && y[0].abs() < 1e-12);
+//! assert!((axis_angle(&r)[2] - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+//! assert_eq!(column(&r, 2), [0.0, 0.0, 1.0]);
+//! ```
 
 use std::f64::consts::{PI, TAU};
 

@@ -15,6 +15,19 @@
 //!
 //! Same seed, same tasks: every candidate is drawn from its own seeded stream, and a run keeps the
 //! first accepted candidates of each type in index order whatever the number of workers.
+//!
+//! ```
+//! use cerebra_taskgen::embedded::{LEN_MEAN, candidate};
+//! use cerebra_taskgen::verify;
+//! use cerebra_world::TaskType;
+//!
+//! // The first Ideal candidate of seed 1, compiled by rule and replayed on the symbolic world.
+//! let c = candidate(1, TaskType::Ideal, None, 0, &[], LEN_MEAN);
+//! let task = verify::compile_checked(&c.draft, None).expect("the generator's drafts compile");
+//! assert!(task.spec.steps.len() >= 2);
+//! assert_eq!(c.id, candidate(1, TaskType::Ideal, None, 0, &[], LEN_MEAN).id);
+//! verify::verify_symbolic(&task).expect("its GT plan replays");
+//! ```
 
 pub mod embedded;
 pub mod llm;
