@@ -16,9 +16,10 @@ use crate::scenes::{GenScene, SCENES};
 pub const GENERATOR: &str = "cerebra-taskgen embedded/6";
 
 /// The default mean and the spread of the target step count. RoboCerebra reports a mean of 9.1
-/// steps; the target is higher because a task past [`ENOUGH`] steps ends rather than take up a
-/// new kind of action, and a scene can run out of activities.
-pub const LEN_MEAN: f64 = 12.0;
+/// steps (the released benchmark 9.4); the target is lower because the memory types add a
+/// retrieval to it, and higher tasks end early (past [`ENOUGH`] steps a task ends rather than
+/// take up a new kind of action, and a scene can run out of activities).
+pub const LEN_MEAN: f64 = 7.5;
 const LEN_SD: f64 = 3.6;
 
 /// How often an activity keeps to the action types the task already uses.
@@ -69,6 +70,19 @@ pub fn scenes_for(t: TaskType) -> Vec<&'static GenScene> {
         .filter(|s| s.weight > 0)
         .filter(|s| !needs_container(t) || (!s.hiding.is_empty() && !s.hideable.is_empty()))
         .collect()
+}
+
+/// The scene of `pool` that the draw `u` (uniform over `u64`) selects, by the scenes' weights.
+pub fn draw_scene(pool: &[&'static GenScene], u: u64) -> &'static GenScene {
+    let total: u64 = pool.iter().map(|s| u64::from(s.weight)).sum();
+    let mut at = u % total.max(1);
+    for s in pool {
+        if at < u64::from(s.weight) {
+            return s;
+        }
+        at -= u64::from(s.weight);
+    }
+    pool[0]
 }
 
 fn needs_container(t: TaskType) -> bool {
@@ -648,6 +662,7 @@ impl<'s> Board<'s> {
         // the task already uses.
         let ways: Vec<ActionType> = put_ways(s)
             .into_iter()
+            .filter(|a| !self.skip.contains(a))
             .filter(|a| match a {
                 ActionType::Stack => !bases.is_empty(),
                 ActionType::PlaceOn => !spots.is_empty(),
@@ -811,19 +826,7 @@ pub fn candidate(
     let pool = scenes_for(t);
     let s: &'static GenScene = match scene {
         Some(s) => s,
-        None => {
-            let total: u64 = pool.iter().map(|s| u64::from(s.weight)).sum();
-            let mut at = rng.next_u64() % total.max(1);
-            let mut chosen = pool[0];
-            for s in &pool {
-                if at < u64::from(s.weight) {
-                    chosen = s;
-                    break;
-                }
-                at -= u64::from(s.weight);
-            }
-            chosen
-        }
+        None => draw_scene(&pool, rng.next_u64()),
     };
     let len = target_len(&mut rng, mean_steps);
     let mut b = Board::new(s, skip);
@@ -894,7 +897,11 @@ pub fn candidate(
             }
             // Where the object will go is chosen now, so that the work in between can keep to it.
             b.planned = vec![ActionType::Pick];
-            b.planned.extend(usual_way(&mut rng, &put_ways(s)));
+            let ways: Vec<ActionType> = put_ways(s)
+                .into_iter()
+                .filter(|a| !b.skip.contains(a))
+                .collect();
+            b.planned.extend(usual_way(&mut rng, &ways));
             if b.planned.contains(&ActionType::Pour) {
                 b.planned.push(ActionType::PlaceOn);
             }
@@ -908,7 +915,11 @@ pub fn candidate(
         }
         (TaskType::Mix, Some((h, p, pp))) => {
             b.planned = vec![ActionType::Open, ActionType::Pick, ActionType::Close];
-            b.planned.extend(usual_way(&mut rng, &put_ways(s)));
+            let ways: Vec<ActionType> = put_ways(s)
+                .into_iter()
+                .filter(|a| !b.skip.contains(a))
+                .collect();
+            b.planned.extend(usual_way(&mut rng, &ways));
             if b.planned.contains(&ActionType::Pour) {
                 b.planned.push(ActionType::PlaceOn);
             }

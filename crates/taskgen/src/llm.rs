@@ -124,7 +124,8 @@ fn needs(skill: &Skill) -> Vec<(usize, Affordance)> {
         Pick | Lift | Push | Pull => vec![(0, Affordance::Graspable)],
         PlaceOn | Stack => vec![(0, Affordance::Graspable)],
         PlaceIn => vec![(0, Affordance::Graspable), (1, Affordance::Container)],
-        Pour => vec![(0, Affordance::Pourable)],
+        // Any object in the hand pours, as RoboCerebra's monitor credits it (`catalog::can_pour`).
+        Pour => vec![(0, Affordance::Graspable)],
         Open | Close => vec![(0, Affordance::Openable)],
         TurnOn | TurnOff => vec![(0, Affordance::Switchable)],
     }
@@ -174,7 +175,7 @@ impl Cascade {
         let pool = scenes_for(t);
         let s: &'static GenScene = match self.cfg.scene {
             Some(s) => s,
-            None => pool[(rng.next_u64() % pool.len() as u64) as usize],
+            None => crate::embedded::draw_scene(&pool, rng.next_u64()),
         };
         let id = format!("{}_{}_llm_s{}_{index:04}", prefix(t), s.key, self.cfg.seed);
         (rng, s, id)
