@@ -971,3 +971,29 @@ pub fn candidate(
         draft,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scenes_are_drawn_by_weight_and_unweighted_ones_never() {
+        let pool = scenes_for(TaskType::Ideal);
+        assert!(pool.iter().all(|s| s.weight > 0));
+        let total: u64 = pool.iter().map(|s| u64::from(s.weight)).sum();
+        let mut seen: BTreeMap<&str, u64> = BTreeMap::new();
+        for u in 0..total * 100 {
+            *seen.entry(draw_scene(&pool, u).key).or_default() += 1;
+        }
+        for s in &pool {
+            assert_eq!(seen[s.key], 100 * u64::from(s.weight), "{}", s.key);
+        }
+        // The memory types need a drawer to hide things in: the coffee table's cabinet and the
+        // kitchen's.
+        let keys: Vec<&str> = scenes_for(TaskType::MemoryExploration)
+            .iter()
+            .map(|s| s.key)
+            .collect();
+        assert_eq!(keys, ["coffee_cabinet", "kitchen"]);
+    }
+}
