@@ -558,15 +558,7 @@ impl<'s> Board<'s> {
                     .collect();
                 let (r, rp) = spots[(rng.next_u64() % spots.len() as u64) as usize];
                 self.pick(p, &table);
-                self.step(
-                    format!("pour from the {} into the {}", n(p), n(t)),
-                    format!("pour({p}, {t})"),
-                );
-                self.step(
-                    format!("place the {} on {rp}", n(p)),
-                    format!("place_on({p}, {r})"),
-                );
-                self.goal.push(format!("(On {p} {r})"));
+                self.pour_and_set_down(p, t, r, rp);
                 self.at.insert(p, r);
                 self.phrases.push(format!(
                     "pour from the {} into the {} and set it down at {rp}",
@@ -607,6 +599,20 @@ impl<'s> Board<'s> {
         }
         self.activities.push(act);
         true
+    }
+
+    /// The held `o` poured into `t`, then set down on the spot `r` (phrase `rp`): RoboCerebra's
+    /// chain of one object after its pick.
+    fn pour_and_set_down(&mut self, o: &str, t: &str, r: &str, rp: &str) {
+        self.step(
+            format!("pour from the {} into the {}", n(o), n(t)),
+            format!("pour({o}, {t})"),
+        );
+        self.step(
+            format!("place the {} on {rp}", n(o)),
+            format!("place_on({o}, {r})"),
+        );
+        self.goal.push(format!("(On {o} {r})"));
     }
 
     fn store(&mut self, o: &str, d: &str, dp: &str, from: &str) {
@@ -713,15 +719,7 @@ impl<'s> Board<'s> {
                 .collect();
             let t = *pick_one(rng, &ts).unwrap_or(&ts[0]);
             let (r, rp) = *pick_one(rng, &spots).unwrap_or(&spots[0]);
-            self.step(
-                format!("pour from the {} into the {}", n(h), n(t)),
-                format!("pour({h}, {t})"),
-            );
-            self.step(
-                format!("place the {} on {rp}", n(h)),
-                format!("place_on({h}, {r})"),
-            );
-            self.goal.push(format!("(On {h} {r})"));
+            self.pour_and_set_down(h, t, r, rp);
             self.phrases.push(format!(
                 "{verb} the {}, pour it into the {} and set it down at {rp}",
                 n(h),
