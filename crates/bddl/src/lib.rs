@@ -5,7 +5,7 @@
 //! - [`parse`] reads one `.bddl` text into a [`Problem`], a typed syntax tree in which every node that
 //!   can be wrong carries a [`Span`] (byte range, 1-based line and column). It never panics; on bad
 //!   input it returns the first [`ParseError`], with a message and a hint.
-//! - [`print`] writes a [`Problem`] back in a canonical layout close to LIBERO's own files. Parsing the
+//! - [`print()`] writes a [`Problem`] back in a canonical layout close to LIBERO's own files. Parsing the
 //!   printed text gives an equal `Problem` (`PartialEq` ignores spans and spelling).
 //! - [`validate`] checks meaning against LIBERO's rules and a [`Vocabulary`] of categories (which the
 //!   asset catalog implements) and returns [`Diagnostic`]s, each an error or a warning ([`Severity`]).

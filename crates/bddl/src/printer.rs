@@ -42,7 +42,7 @@ pub fn print(problem: &Problem) -> String {
     print_with(problem, &PrintOptions::default())
 }
 
-/// Prints `problem` with `options`; see [`print`].
+/// Prints `problem` with `options`; see [`print()`].
 pub fn print_with(problem: &Problem, options: &PrintOptions) -> String {
     let mut p = Printer {
         out: String::new(),

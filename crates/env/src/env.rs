@@ -179,7 +179,7 @@ impl CompiledTask {
         Ok(())
     }
 
-    /// Like [`Task::reset`], also returning the controller LIBERO creates at reset (goal and
+    /// Like [`CompiledTask::reset`], also returning the controller LIBERO creates at reset (goal and
     /// nullspace target from the robot's initial joints, before the init row is loaded).
     pub fn reset_with_controller(
         &self,
@@ -324,7 +324,7 @@ impl CompiledTask {
 }
 
 impl CompiledTask {
-    /// Like [`Task::evaluate_goal`], with atoms that cannot be evaluated (a predicate the
+    /// Like [`CompiledTask::evaluate_goal`], with atoms that cannot be evaluated (a predicate the
     /// physical predicates lack, such as `in` between two objects) counted as false.
     pub fn evaluate_goal_lenient(&self, sim: &Sim) -> GoalValue {
         let mut atoms = Vec::new();

@@ -17,7 +17,7 @@ pub const GENERATOR: &str = "cerebra-taskgen embedded/6";
 
 /// The default mean and the spread of the target step count. RoboCerebra reports a mean of 9.1
 /// steps (the released benchmark 9.4); the target is lower because the memory types add a
-/// retrieval to it, and higher tasks end early (past [`ENOUGH`] steps a task ends rather than
+/// retrieval to it, and higher tasks end early (past `ENOUGH` steps a task ends rather than
 /// take up a new kind of action, and a scene can run out of activities).
 pub const LEN_MEAN: f64 = 7.5;
 const LEN_SD: f64 = 3.6;

@@ -221,7 +221,7 @@ pub enum DatasetCmd {
         /// The demonstration set.
         #[arg(long)]
         demos: PathBuf,
-        /// Output root (<TaskType>/<task>_demoNN/).
+        /// Output root (`<TaskType>/<task>_demoNN/`).
         #[arg(long)]
         out: PathBuf,
         /// Demonstrations per variant.
@@ -273,7 +273,7 @@ pub enum DatasetCmd {
         /// The demonstration set.
         #[arg(long)]
         demos: PathBuf,
-        /// Output file (default: <demos>/progress.jsonl).
+        /// Output file (default: `<demos>/progress.jsonl`).
         #[arg(long)]
         out: Option<PathBuf>,
     },

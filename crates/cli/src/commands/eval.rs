@@ -338,7 +338,7 @@ pub struct Args {
     /// Worker threads (0 = all cores).
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
-    /// The episode journal (append-only; a rerun resumes). Default: cerebra-runs/<config hash>.jsonl.
+    /// The episode journal (append-only; a rerun resumes). Default: `cerebra-runs/<config hash>.jsonl`.
     #[arg(long)]
     pub journal: Option<PathBuf>,
     /// Do not keep a journal.
