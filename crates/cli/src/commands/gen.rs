@@ -43,9 +43,9 @@ pub struct Args {
     /// Parallel physical verification workers.
     #[arg(long, default_value_t = 1)]
     pub workers: usize,
-    /// Control steps each step may take in physics (the anchor recorder's budget; a paper-mode
-    /// segment is 150).
-    #[arg(long, default_value_t = 600)]
+    /// Control steps each step may take in physics: the released paper-mode segment (150) by
+    /// default, so that every verified task fits the evaluation's default budget.
+    #[arg(long, default_value_t = 150)]
     pub step_budget: usize,
     /// The embedded generator's target mean step count (a task long enough ends rather than take
     /// up a new kind of action, and a scene can run out of activities: the mean comes out lower).
