@@ -601,6 +601,24 @@ impl<'s> Board<'s> {
         true
     }
 
+    /// The ways this task may put a retrieved object somewhere ([`put_ways`] less `skip`).
+    fn put_ways(&self) -> Vec<ActionType> {
+        put_ways(self.scene)
+            .into_iter()
+            .filter(|a| !self.skip.contains(a))
+            .collect()
+    }
+
+    /// Chooses now where a retrieved object will go, so that the work in between can keep to it:
+    /// its actions join `planned` (a pour is followed by a place).
+    fn plan_retrieval(&mut self, rng: &mut ChaCha8Rng) {
+        let ways = self.put_ways();
+        self.planned.extend(usual_way(rng, &ways));
+        if self.planned.contains(&ActionType::Pour) {
+            self.planned.push(ActionType::PlaceOn);
+        }
+    }
+
     /// The held `o` poured into `t`, then set down on the spot `r` (phrase `rp`): RoboCerebra's
     /// chain of one object after its pick.
     fn pour_and_set_down(&mut self, o: &str, t: &str, r: &str, rp: &str) {
@@ -666,9 +684,9 @@ impl<'s> Board<'s> {
         let verb = if explore { "find" } else { "take out" };
         // Where it goes: a container, a stack base or a spot, most of the time one whose action
         // the task already uses.
-        let ways: Vec<ActionType> = put_ways(s)
+        let ways: Vec<ActionType> = self
+            .put_ways()
             .into_iter()
-            .filter(|a| !self.skip.contains(a))
             .filter(|a| match a {
                 ActionType::Stack => !bases.is_empty(),
                 ActionType::PlaceOn => !spots.is_empty(),
@@ -895,14 +913,7 @@ pub fn candidate(
             }
             // Where the object will go is chosen now, so that the work in between can keep to it.
             b.planned = vec![ActionType::Pick];
-            let ways: Vec<ActionType> = put_ways(s)
-                .into_iter()
-                .filter(|a| !b.skip.contains(a))
-                .collect();
-            b.planned.extend(usual_way(&mut rng, &ways));
-            if b.planned.contains(&ActionType::Pour) {
-                b.planned.push(ActionType::PlaceOn);
-            }
+            b.plan_retrieval(&mut rng);
             b.to_come = 4;
             let budget = len.saturating_sub(b.steps.len() + 4).max(2);
             let start = b.steps.len();
@@ -913,14 +924,7 @@ pub fn candidate(
         }
         (TaskType::Mix, Some((h, p, pp))) => {
             b.planned = vec![ActionType::Open, ActionType::Pick, ActionType::Close];
-            let ways: Vec<ActionType> = put_ways(s)
-                .into_iter()
-                .filter(|a| !b.skip.contains(a))
-                .collect();
-            b.planned.extend(usual_way(&mut rng, &ways));
-            if b.planned.contains(&ActionType::Pour) {
-                b.planned.push(ActionType::PlaceOn);
-            }
+            b.plan_retrieval(&mut rng);
             b.to_come = 4;
             b.sealed = Some(p);
             while b.steps.len() + 4 < len && b.activity(&mut rng, hid) {}
