@@ -288,6 +288,19 @@ impl SiteBox {
             .sum()
     }
 
+    /// The box's two own axes nearest the horizontal (its floor plane), in axis order: `(0, 1)`
+    /// for an upright box, `(1, 2)` for a drawer's region, whose x axis points down.
+    pub fn plane(&self) -> (usize, usize) {
+        let up = (0..3)
+            .max_by(|&a, &b| self.xmat[6 + a].abs().total_cmp(&self.xmat[6 + b].abs()))
+            .unwrap_or(2);
+        match up {
+            0 => (1, 2),
+            1 => (0, 2),
+            _ => (0, 1),
+        }
+    }
+
     /// `p` in the box's own frame, from its centre.
     pub fn local(&self, p: [f64; 3]) -> [f64; 3] {
         mat_t_vec(&self.xmat, sub(p, self.pos))

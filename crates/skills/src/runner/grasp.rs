@@ -28,6 +28,10 @@ pub(super) struct Grasp {
     pub(super) pitch: f64,
 }
 
+/// The widest side the open fingers close across, with 1 mm to spare on each side: the pads of
+/// LIBERO's Panda gripper open 7.9 cm apart (finger joints at 0.04 m).
+const SPAN: f64 = 0.077;
+
 impl SkillRunner {
     /// The grasps to try on `name`, best first: across its short side when that fits in the
     /// hand, otherwise by its handle (elongated objects) and round its rim; those whose hand
@@ -59,7 +63,9 @@ impl SkillRunner {
                 lean: 0.0,
                 pitch: 0.0,
             });
-            if 2.0 * half_long < 0.075 {
+            // Along the long side too, when the open fingers span it: the hand then lies across
+            // the other way (over a drawer's sides rather than under the drawer above).
+            if 2.0 * half_long < SPAN {
                 out.push(Grasp {
                     point: p,
                     yaw: yaw_of(dir),

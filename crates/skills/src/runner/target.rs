@@ -7,7 +7,7 @@ use cerebra_sim::{ObjKind, Sim};
 use cerebra_world::ActionType;
 
 use super::{Failure, SkillRunner};
-use crate::geometry::{SiteBox, collision_geoms, planar_shape, surface_at, world_bounds};
+use crate::geometry::{Aabb, SiteBox, collision_geoms, planar_shape, surface_at, world_bounds};
 use crate::math::{add, column, wrap, yaw_of};
 
 impl SkillRunner {
@@ -86,8 +86,12 @@ impl SkillRunner {
         Ok(([p[0], p[1]], surface.min(p[2] + zext).max(floor)))
     }
 
-    /// The point of a region to aim at: its centre, or, when another object already stands
-    /// there, the spot inside the region furthest from every other movable object.
+    /// The point of a region to aim at: its centre, or, when something already stands there,
+    /// the spot inside the region whose footprint keeps the widest gap to everything movable
+    /// standing in it (where none keeps clear, the one furthest from their origins), never one
+    /// a drawer keeps under its cabinet. Footprints are the objects' horizontal bounds (the held
+    /// object's as it hangs in the hand); the offsets run along the region's own horizontal
+    /// axes (a drawer's site is turned so that its x axis points down).
     fn free_spot(&self, task: &CompiledTask, sim: &Sim, site: usize) -> [f64; 3] {
         let bx = SiteBox::of(sim, site).unwrap_or(SiteBox {
             pos: [0.0; 3],
@@ -95,14 +99,34 @@ impl SkillRunner {
             half: [0.0; 3],
         });
         let (c, h, r) = (bx.pos, bx.half, bx.xmat);
+        let (u, v) = bx.plane();
         // Only objects already standing inside the region compete for it: in its footprint, and
         // not below its floor (the pudding in the drawer under the cabinet's top does not).
         let floor = c[2] - bx.extent(2);
         let inside = |q: [f64; 3]| {
             let d = bx.local(q);
-            d[0].abs() < h[0] && d[1].abs() < h[1] && q[2] > floor - 0.02
+            d[u].abs() < h[u] && d[v].abs() < h[v] && q[2] > floor - 0.02
         };
-        let others: Vec<[f64; 3]> = task
+        let footprint = |o: &ObjectInfo| {
+            let b = world_bounds(sim, &collision_geoms(sim, o));
+            (!b.is_empty()).then(|| {
+                let mid = [0.5 * (b.min[0] + b.max[0]), 0.5 * (b.min[1] + b.max[1])];
+                let half = [0.5 * (b.max[0] - b.min[0]), 0.5 * (b.max[1] - b.min[1])];
+                (mid, half)
+            })
+        };
+        let held_object = task.scene.object(self.skill.object());
+        let held = held_object.and_then(footprint).map_or([0.03; 2], |f| f.1);
+        let held_height = held_object.map_or(0.0, |o| {
+            let b = world_bounds(sim, &collision_geoms(sim, o));
+            if b.is_empty() {
+                0.0
+            } else {
+                b.max[2] - b.min[2]
+            }
+        });
+        // Each other object's origin and footprint.
+        let others: Vec<([f64; 3], Footprint)> = task
             .scene
             .movables()
             .filter(|o| o.name != self.skill.object())
@@ -112,29 +136,73 @@ impl SkillRunner {
                     .iter()
                     .any(|x| sim.model().id(ObjKind::Site, &x.name) == Some(site))
             })
-            .filter_map(|o| cerebra_env::body_of(sim, &o.name).and_then(|b| sim.xpos(b)))
-            .filter(|q| inside(*q))
+            .filter_map(|o| {
+                let q = cerebra_env::body_of(sim, &o.name).and_then(|b| sim.xpos(b))?;
+                inside(q).then_some(q).zip(footprint(o))
+            })
             .collect();
+        // The gap between the held object's footprint at `p` and the nearest other one
+        // (negative when they overlap): the larger of the two axis gaps.
         let clearance = |p: [f64; 3]| {
             others
                 .iter()
-                .map(|q| ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)).sqrt())
+                .map(|(_, (m, e))| {
+                    let gx = (p[0] - m[0]).abs() - e[0] - held[0];
+                    let gy = (p[1] - m[1]).abs() - e[1] - held[1];
+                    gx.max(gy)
+                })
                 .fold(f64::INFINITY, f64::min)
         };
-        if clearance(c) > 0.08 {
+        // A drawer's region runs back into its cabinet: the part under the cabinet's geoms above
+        // the region's box (the drawer above overhangs an open lower drawer) cannot be reached
+        // from above.
+        let top = c[2] + bx.extent(2);
+        let cover: Vec<Aabb> = task
+            .scene
+            .objects
+            .iter()
+            .filter(|o| {
+                o.sites.iter().any(|x| {
+                    !x.joints.is_empty() && sim.model().id(ObjKind::Site, &x.name) == Some(site)
+                })
+            })
+            .flat_map(|o| collision_geoms(sim, o))
+            .map(|g| world_bounds(sim, &[g]))
+            .filter(|b| b.min[2] > (top - 0.005).max(floor + held_height))
+            .collect();
+        let covered = |p: [f64; 3]| {
+            cover.iter().any(|b| {
+                b.min[0] < p[0] + held[0]
+                    && b.max[0] > p[0] - held[0]
+                    && b.min[1] < p[1] + held[1]
+                    && b.max[1] > p[1] - held[1]
+            })
+        };
+        let clearance = |p: [f64; 3]| {
+            if covered(p) {
+                f64::NEG_INFINITY
+            } else {
+                clearance(p)
+            }
+        };
+        if clearance(c) > CLEAR {
             return c;
         }
         let mut best = (clearance(c), c);
-        if h[0].min(h[1]) > 0.2 {
+        let along = |du: f64, dv: f64| {
+            let mut l = [0.0; 3];
+            l[u] = du;
+            l[v] = dv;
+            add(c, crate::math::mat_vec(&r, l))
+        };
+        if h[u].min(h[v]) > 0.2 {
             // A large region (a whole table): the clear point nearest its centre, on a 5 cm grid
             // up to 15 cm out and within the arm's comfortable reach; its far corners are out
             // of reach, and fixtures stand by its edges.
             let base = super::robot_base(sim);
             let mut grid: Vec<[f64; 3]> = (-3..=3)
-                .flat_map(|i| {
-                    (-3..=3).map(move |j| [0.05 * f64::from(i), 0.05 * f64::from(j), 0.0])
-                })
-                .map(|l| add(c, crate::math::mat_vec(&r, l)))
+                .flat_map(|i| (-3..=3).map(move |j| (0.05 * f64::from(i), 0.05 * f64::from(j))))
+                .map(|(du, dv)| along(du, dv))
                 .filter(|p| ((p[0] - base[0]).powi(2) + (p[1] - base[1]).powi(2)).sqrt() < 0.7)
                 .collect();
             grid.sort_by(|a, b| {
@@ -143,7 +211,7 @@ impl SkillRunner {
             });
             for p in grid {
                 let d = clearance(p);
-                if d > 0.08 {
+                if d > CLEAR {
                     return p;
                 }
                 if d > best.0 + 0.005 {
@@ -152,29 +220,59 @@ impl SkillRunner {
             }
             return best.1;
         }
-        for (i, j) in [
-            (1.0, 0.0),
-            (-1.0, 0.0),
-            (0.0, 1.0),
-            (0.0, -1.0),
-            (1.0, 1.0),
-            (-1.0, -1.0),
-            (1.0, -1.0),
-            (-1.0, 1.0),
-        ] {
-            // Containers (`place_in`) keep clear of their walls; surfaces can use their edges.
-            let f = if self.skill.action == ActionType::PlaceIn {
-                0.5
+        // How far from the centre the held object may go: containers (`place_in`) keep its
+        // footprint inside their walls; surfaces can use their edges.
+        let reach = |axis: usize| {
+            let w = column(&r, axis);
+            let own = (w[0] * held[0]).abs() + (w[1] * held[1]).abs();
+            if self.skill.action == ActionType::PlaceIn {
+                (h[axis] - own - 0.005).max(0.5 * h[axis].min(own))
             } else {
-                0.85
-            };
-            let local = [f * h[0] * i, f * h[1] * j, 0.0];
-            let p = add(c, crate::math::mat_vec(&r, local));
-            let d = clearance(p);
-            if d > best.0 + 0.005 {
-                best = (d, p);
+                0.85 * h[axis]
+            }
+        };
+        let (ru, rv) = (reach(u), reach(v));
+        // Where no spot keeps clear (a small region), the one furthest from the others' origins.
+        let spread = |p: [f64; 3]| {
+            others
+                .iter()
+                .map(|(q, _)| ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)).sqrt())
+                .fold(f64::INFINITY, f64::min)
+        };
+        let scales: &[f64] = if self.skill.action == ActionType::PlaceIn {
+            &[1.0, 0.5]
+        } else {
+            &[1.0]
+        };
+        let mut clear = (best.0, best.1);
+        let mut far = (spread(c), c);
+        for f in scales {
+            for (i, j) in [
+                (1.0, 0.0),
+                (-1.0, 0.0),
+                (0.0, 1.0),
+                (0.0, -1.0),
+                (1.0, 1.0),
+                (-1.0, -1.0),
+                (1.0, -1.0),
+                (-1.0, 1.0),
+            ] {
+                let p = along(f * ru * i, f * rv * j);
+                let (d, e) = (clearance(p), spread(p));
+                if d > clear.0 + 0.005 {
+                    clear = (d, p);
+                }
+                if d > f64::NEG_INFINITY && e > far.0 + 0.005 {
+                    far = (e, p);
+                }
             }
         }
-        best.1
+        if clear.0 > 0.0 { clear.1 } else { far.1 }
     }
 }
+
+/// A horizontal footprint: centre and half extents (m).
+type Footprint = ([f64; 2], [f64; 2]);
+
+/// The gap (m) between footprints at which a spot counts as clear.
+const CLEAR: f64 = 0.01;
