@@ -232,13 +232,16 @@ pub const PAPER: Reference = Reference {
 };
 
 /// RoboCerebraBench as released (60 case folders; robocerebra-protocol.md, Appendix C): 557
-/// goal.json items, substeps 4 to 15 (mean 9.4), 55 coffee-table and 5 kitchen cases.
+/// goal.json items, substeps 4 to 15 (mean 9.4), 55 coffee-table and 5 kitchen cases. Its action
+/// categories per task are counted as this crate counts a suite's: the distinct skills of each
+/// case's steps once `task import` has read them (case folders written from the public case
+/// catalog's step texts give 4.05; the paper's 3.5 counts its own way).
 pub const RELEASED: Reference = Reference {
     name: "RoboCerebraBench",
     tasks: Some(60),
     mean_steps: 9.4,
     steps: (4, Some(15)),
-    mean_categories: None,
+    mean_categories: Some(4.05),
     goal_items: &[
         ("pick", 199),
         ("in", 163),
@@ -280,7 +283,7 @@ fn comparison(s: &Stats) -> Table {
         row(
             "mean action categories per task",
             format!("{:.2}", s.mean_categories),
-            &|r| r.mean_categories.map_or_else(dash, |c| format!("{c:.1}")),
+            &|r| r.mean_categories.map_or_else(dash, |c| format!("{c:.2}")),
         ),
     ];
     for scene in ["coffee table", "kitchen", "study", "living room"] {

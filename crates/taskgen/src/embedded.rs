@@ -13,14 +13,15 @@ use rand_chacha::rand_core::{Rng, SeedableRng};
 use crate::scenes::{GenScene, SCENES};
 
 /// The generator's name and version, recorded in every task it writes.
-pub const GENERATOR: &str = "cerebra-taskgen embedded/6";
+pub const GENERATOR: &str = "cerebra-taskgen embedded/7";
 
 /// The default mean and the spread of the target step count. RoboCerebra reports a mean of 9.1
-/// steps (the released benchmark 9.4); the target is lower because the memory types add a
-/// retrieval to it, and higher tasks end early (past `ENOUGH` steps a task ends rather than
-/// take up a new kind of action, and a scene can run out of activities).
+/// steps from 2 to over 20 (the released benchmark 9.4, from 4 to 15); the target is lower
+/// because the memory types add a retrieval to it, and longer tasks end early (past `ENOUGH`
+/// steps a task ends rather than take up a new kind of action, and a scene can run out of
+/// activities); the spread is wide for the paper's long tail.
 pub const LEN_MEAN: f64 = 7.5;
-const LEN_SD: f64 = 3.6;
+const LEN_SD: f64 = 4.5;
 
 /// How often an activity keeps to the action types the task already uses.
 const THEME: f64 = 0.95;
@@ -68,7 +69,7 @@ pub fn scenes_for(t: TaskType) -> Vec<&'static GenScene> {
     SCENES
         .iter()
         .filter(|s| s.weight > 0)
-        .filter(|s| !needs_container(t) || (!s.hiding.is_empty() && !s.hideable.is_empty()))
+        .filter(|s| !needs_container(t) || (!closed_parts(s).is_empty() && !s.hideable.is_empty()))
         .collect()
 }
 
@@ -235,6 +236,19 @@ impl<'s> Board<'s> {
         ps
     }
 
+    /// What can be poured into: the scene's pour targets that are not put away, hidden or the
+    /// pourer itself.
+    fn pour_targets(&self, hidden: Option<&str>, pourer: Option<&str>) -> Vec<&'static str> {
+        self.scene
+            .pour_targets
+            .iter()
+            .copied()
+            .filter(|t| {
+                self.free.get(t) != Some(&false) && Some(*t) != hidden && Some(*t) != pourer
+            })
+            .collect()
+    }
+
     /// The drawers an activity may open: all but the sealed one.
     fn open_drawers(&self) -> Vec<(&'static str, &'static str)> {
         self.scene
@@ -350,9 +364,7 @@ impl<'s> Board<'s> {
             });
         }
         if !self.pourers(hidden).is_empty()
-            && s.pour_targets
-                .iter()
-                .any(|t| self.free.get(t) != Some(&false))
+            && !self.pour_targets(hidden, None).is_empty()
             && s.spots.iter().any(|(r, _)| !self.taken.contains(r))
         {
             // RoboCerebra's commonest chain of one object: pick it, pour it, put it back (pour
@@ -541,12 +553,7 @@ impl<'s> Board<'s> {
                 let ps = self.pourers(hidden);
                 let p = *pick_one(rng, &ps).unwrap_or(&ps[0]);
                 self.poured.push(p);
-                let ts: Vec<&'static str> = s
-                    .pour_targets
-                    .iter()
-                    .copied()
-                    .filter(|t| *t != p && self.free.get(t) != Some(&false))
-                    .collect();
+                let ts = self.pour_targets(hidden, Some(p));
                 let Some(&t) = pick_one(rng, &ts) else {
                     return true;
                 };
@@ -693,9 +700,7 @@ impl<'s> Board<'s> {
                 ActionType::Pour => {
                     !spots.is_empty()
                         && s.pourers.contains(&h)
-                        && s.pour_targets
-                            .iter()
-                            .any(|t| self.free.get(t) != Some(&false))
+                        && !self.pour_targets(None, Some(h)).is_empty()
                 }
                 _ => true,
             })
@@ -729,12 +734,7 @@ impl<'s> Board<'s> {
                 .push(format!("{verb} the {} and put it on the {}", n(h), n(b)));
             self.taken.push(b);
         } else if way == Some(ActionType::Pour) {
-            let ts: Vec<&'static str> = s
-                .pour_targets
-                .iter()
-                .copied()
-                .filter(|t| self.free.get(t) != Some(&false))
-                .collect();
+            let ts = self.pour_targets(None, Some(h));
             let t = *pick_one(rng, &ts).unwrap_or(&ts[0]);
             let (r, rp) = *pick_one(rng, &spots).unwrap_or(&spots[0]);
             self.pour_and_set_down(h, t, r, rp);
@@ -811,13 +811,7 @@ fn closed_parts(s: &GenScene) -> Vec<(&'static str, &'static str)> {
 
 /// The places worth searching: every drawer of the scene.
 fn search_targets(s: &GenScene) -> Vec<&'static str> {
-    let mut v: Vec<&'static str> = s.drawers.iter().map(|(p, _)| *p).collect();
-    for (p, _) in s.hiding {
-        if !v.contains(p) {
-            v.push(p);
-        }
-    }
-    v
+    s.drawers.iter().map(|(p, _)| *p).collect()
 }
 
 /// The region a part encloses (objects hidden "in" it are placed there).
@@ -990,12 +984,12 @@ mod tests {
         for s in &pool {
             assert_eq!(seen[s.key], 100 * u64::from(s.weight), "{}", s.key);
         }
-        // The memory types need a drawer to hide things in: the coffee table's cabinet and the
-        // kitchen's.
+        // The memory types need a drawer to hide things in: the coffee table's two cabinets and
+        // the kitchen's.
         let keys: Vec<&str> = scenes_for(TaskType::MemoryExploration)
             .iter()
             .map(|s| s.key)
             .collect();
-        assert_eq!(keys, ["coffee_cabinet", "kitchen"]);
+        assert_eq!(keys, ["coffee_cabinet", "coffee_rack", "kitchen"]);
     }
 }

@@ -34,12 +34,9 @@ pub struct GenScene {
     pub spots: &'static [(&'static str, &'static str)],
     /// Drawers: (part, phrase).
     pub drawers: &'static [(&'static str, &'static str)],
-    /// Small flat objects that fit a drawer without blocking it: the hidden objects of the memory
-    /// types.
+    /// Objects that fit a drawer without blocking it: the hidden objects of the memory types,
+    /// in any of the scene's drawers (or behind its door).
     pub hideable: &'static [&'static str],
-    /// Drawers an object may be hidden in (found, then picked out of) for the memory types: those
-    /// the scripted System 1 reaches into reliably.
-    pub hiding: &'static [(&'static str, &'static str)],
     /// A hinged door with the region it encloses: (part, region, phrase).
     pub door: Option<(&'static str, &'static str, &'static str)>,
     /// A stove: (switch instance, cook region).
@@ -156,6 +153,56 @@ pub const COFFEE_CABINET: SceneDef = SceneDef {
         ),
         ("cookies_1", "coffee_table_cookies_init_region"),
         ("popcorn_1", "coffee_table_popcorn_init_region"),
+    ],
+};
+
+/// RoboCerebra's coffee table with the fixtures of its other cases: a white cabinet, a flat stove
+/// with the Chefmate frying pan on it, a rack, groceries and a white bowl.
+pub const COFFEE_RACK: SceneDef = SceneDef {
+    problem: "LIBERO_Coffee_Table_Manipulation",
+    workspace: "coffee_table",
+    table: &[
+        TABLE_REGION,
+        ("white_cabinet_init_region", [-0.01, -0.31, 0.01, -0.29]),
+        ("flat_stove_init_region", [-0.01, 0.31, 0.01, 0.33]),
+        ("rack_init_region", [0.15, 0.11, 0.17, 0.13]),
+        ("white_bowl_init_region", [0.16, -0.09, 0.18, -0.07]),
+        ("butter_init_region", [-0.13, 0.04, -0.11, 0.06]),
+        ("cream_cheese_init_region", [-0.17, 0.14, -0.15, 0.16]),
+        ("popcorn_init_region", [0.0, 0.11, 0.02, 0.13]),
+        ("cookies_init_region", [-0.21, 0.25, -0.19, 0.27]),
+    ],
+    sites: &[
+        ("top_side", "white_cabinet_1"),
+        ("top_region", "white_cabinet_1"),
+        ("middle_region", "white_cabinet_1"),
+        ("bottom_region", "white_cabinet_1"),
+        ("cook_region", "flat_stove_1"),
+    ],
+    fixtures: &[
+        ("coffee_table", "coffee_table"),
+        ("white_cabinet_1", "white_cabinet"),
+        ("flat_stove_1", "flat_stove"),
+    ],
+    objects: &[
+        ("chefmate_8_frypan_1", "chefmate_8_frypan"),
+        ("rack_1", "rack"),
+        ("white_bowl_1", "white_bowl"),
+        ("butter_1", "butter"),
+        ("cream_cheese_1", "cream_cheese"),
+        ("popcorn_1", "popcorn"),
+        ("cookies_1", "cookies"),
+    ],
+    place: &[
+        ("white_cabinet_1", "coffee_table_white_cabinet_init_region"),
+        ("flat_stove_1", "coffee_table_flat_stove_init_region"),
+        ("chefmate_8_frypan_1", "flat_stove_1_cook_region"),
+        ("rack_1", "coffee_table_rack_init_region"),
+        ("white_bowl_1", "coffee_table_white_bowl_init_region"),
+        ("butter_1", "coffee_table_butter_init_region"),
+        ("cream_cheese_1", "coffee_table_cream_cheese_init_region"),
+        ("popcorn_1", "coffee_table_popcorn_init_region"),
+        ("cookies_1", "coffee_table_cookies_init_region"),
     ],
 };
 
@@ -349,10 +396,10 @@ pub const LIVING_ROOM: SceneDef = SceneDef {
 };
 
 /// Every scene, RoboCerebra's three first.
-pub const SCENES: [GenScene; 6] = [
+pub const SCENES: [GenScene; 7] = [
     GenScene {
         key: "coffee",
-        weight: 4,
+        weight: 3,
         def: &COFFEE,
         graspable: &["alphabet_soup_1", "tomato_sauce_1", "cream_cheese_1"],
         pack_ok: &["alphabet_soup_1", "tomato_sauce_1", "cream_cheese_1"],
@@ -364,7 +411,6 @@ pub const SCENES: [GenScene; 6] = [
         spots: &[("coffee_table_table_region", "the coffee table")],
         drawers: &[],
         hideable: &[],
-        hiding: &[],
         door: None,
         stove: None,
         cookware: &[],
@@ -378,7 +424,7 @@ pub const SCENES: [GenScene; 6] = [
     },
     GenScene {
         key: "coffee_cabinet",
-        weight: 7,
+        weight: 5,
         def: &COFFEE_CABINET,
         graspable: &[
             "butter_1",
@@ -409,13 +455,11 @@ pub const SCENES: [GenScene; 6] = [
                 "the middle drawer of the wooden cabinet",
             ),
         ],
-        hideable: &["chocolate_pudding_1", "popcorn_1"],
-        // The drawer above overhangs the open middle drawer within the hand's length: the
-        // scripted System 1 finds no reachable grasp there.
-        hiding: &[(
-            "wooden_cabinet_1_top_region",
-            "the top drawer of the wooden cabinet",
-        )],
+        // What RoboCerebraBench hides in this cabinet's drawers (the butter, the white bowl),
+        // and the popcorn. The pudding is left out: 8.0 cm long, lying across the drawer, it is
+        // wider than the open fingers (7.9 cm), and across its short side the hand lies along
+        // the drawer, under the drawer above.
+        hideable: &["butter_1", "popcorn_1", "white_bowl_1"],
         door: None,
         stove: Some(("flat_stove_1", "flat_stove_1_cook_region")),
         cookware: &[],
@@ -427,6 +471,38 @@ pub const SCENES: [GenScene; 6] = [
             "popcorn_1",
         ],
         pour_targets: &["white_bowl_1", "plate_1"],
+        slide: None,
+        can_lift: false,
+    },
+    GenScene {
+        key: "coffee_rack",
+        weight: 3,
+        def: &COFFEE_RACK,
+        graspable: &["butter_1", "cream_cheese_1", "popcorn_1", "cookies_1"],
+        pack_ok: &[],
+        stack_ok: &[],
+        containers: &[],
+        stack_bases: &["rack_1"],
+        spots: &[
+            ("coffee_table_table_region", "the coffee table"),
+            ("white_cabinet_1_top_side", "the top of the white cabinet"),
+        ],
+        drawers: &[
+            (
+                "white_cabinet_1_top_region",
+                "the top drawer of the white cabinet",
+            ),
+            (
+                "white_cabinet_1_middle_region",
+                "the middle drawer of the white cabinet",
+            ),
+        ],
+        hideable: &["butter_1", "popcorn_1"],
+        door: None,
+        stove: Some(("flat_stove_1", "flat_stove_1_cook_region")),
+        cookware: &[],
+        pourers: &["butter_1", "cream_cheese_1", "popcorn_1", "cookies_1"],
+        pour_targets: &["chefmate_8_frypan_1", "white_bowl_1"],
         slide: None,
         can_lift: false,
     },
@@ -458,14 +534,9 @@ pub const SCENES: [GenScene; 6] = [
                 "the middle drawer of the wooden cabinet",
             ),
         ],
-        // Picks out of the middle drawer find no reachable grasp; the top drawer works. The
-        // pudding is seated on the drawer's floor at the start (LIBERO's sampler would leave it
-        // on the cabinet); the butter, seated too, finds no reachable grasp in a drawer.
-        hideable: &["chocolate_pudding_1"],
-        hiding: &[(
-            "wooden_cabinet_1_top_region",
-            "the top drawer of the wooden cabinet",
-        )],
+        // RoboCerebraBench's kitchen hides the butter in this cabinet; the pudding is too long
+        // for the open fingers across the drawer (see the coffee table's cabinet).
+        hideable: &["butter_1"],
         door: None,
         stove: Some(("flat_stove_1", "flat_stove_1_cook_region")),
         // The scripted System 1 misses the cook region with the moka pot more often than not:
@@ -499,7 +570,6 @@ pub const SCENES: [GenScene; 6] = [
         // position: the cabinet serves as a surface only.
         drawers: &[],
         hideable: &[],
-        hiding: &[],
         door: None,
         stove: None,
         cookware: &[],
@@ -533,7 +603,6 @@ pub const SCENES: [GenScene; 6] = [
             "the top drawer of the white cabinet",
         )],
         hideable: &[],
-        hiding: &[],
         // The scripted System 1 does not open this microwave's door reliably ("blocked"): the
         // door stays out of the activities until it does.
         door: None,
@@ -568,7 +637,6 @@ pub const SCENES: [GenScene; 6] = [
         ],
         drawers: &[],
         hideable: &[],
-        hiding: &[],
         door: None,
         stove: None,
         cookware: &[],

@@ -10,7 +10,7 @@ use cerebra_planners::mock_server::{MockServer, Reply};
 use cerebra_taskgen::embedded::{LEN_MEAN, candidate};
 use cerebra_taskgen::llm::{Cascade, CascadeConfig};
 use cerebra_taskgen::pipeline::{self, Embedded, GenConfig, Quiet, VerifyLevel};
-use cerebra_taskgen::scenes::{COFFEE, LIVING_ROOM};
+use cerebra_taskgen::scenes::{COFFEE, COFFEE_CABINET, LIVING_ROOM};
 use cerebra_taskgen::scripted_model;
 use cerebra_taskgen::stats::SuiteStats;
 use cerebra_taskgen::verify::{self, Stage};
@@ -74,7 +74,8 @@ fn generated_candidates_pass_the_symbolic_loop_and_cover_the_paper_statistics() 
         "mean steps {}",
         s.mean_steps
     );
-    assert!(s.min_steps >= 2 && s.max_steps >= 14, "{s:?}");
+    // The paper's range: from 2 steps to over 20.
+    assert!(s.min_steps >= 2 && s.max_steps > 20, "{s:?}");
     // Tasks keep to a theme (the paper: 3.5 action categories per task); without it they use
     // more than five.
     assert!(
@@ -286,6 +287,45 @@ fn a_hidden_object_starts_inside_its_drawer() {
     // Verification by execution checks it before the first step.
     let v = verify::verify_physical(&task, &home, 300).expect("verified");
     assert!(v.passed());
+}
+
+#[test]
+fn an_object_is_stored_beside_one_hidden_in_the_middle_drawer_and_both_come_out() {
+    // The middle drawer stands out under the top one: the butter (7.6 cm across the drawer) is
+    // taken with the hand lying across the drawer, and the popcorn is set down beside it in the
+    // part of the drawer that is out in the open, not at the region's centre where the butter
+    // lies nor under the drawer above.
+    let home = cerebra_assets::Install::discover()
+        .expect("a cache root")
+        .root()
+        .to_path_buf();
+    let middle = "wooden_cabinet_1_middle_region";
+    let mut d = draft_in(
+        &COFFEE_CABINET,
+        &[
+            ("open the middle drawer", &format!("open({middle})")),
+            ("pick up the popcorn", "pick(popcorn_1)"),
+            (
+                "put it in the middle drawer",
+                &format!("place_in(popcorn_1, {middle})"),
+            ),
+            ("pick up the butter", "pick(butter_1)"),
+            (
+                "put it on the table",
+                "place_on(butter_1, coffee_table_table_region)",
+            ),
+        ],
+        &[
+            &format!("(In popcorn_1 {middle})"),
+            "(On butter_1 coffee_table_table_region)",
+        ],
+    );
+    d.place = vec![("butter_1".into(), middle.into())];
+    d.memory.hidden_objects = vec!["butter_1".into()];
+    let task = verify::compile_checked(&d, None).expect("compiles");
+    let v = verify::verify_physical(&task, &home, 300).expect("stored and taken out");
+    assert!(v.passed());
+    assert_eq!(v.ticks.len(), 5);
 }
 
 #[test]

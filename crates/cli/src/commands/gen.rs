@@ -34,7 +34,8 @@ pub struct Args {
     /// Only these task types (e.g. Ideal, Memory_Exploration, rd).
     #[arg(long = "type", num_args = 1..)]
     pub types: Vec<String>,
-    /// Only this scene (coffee, kitchen, study, kitchen_microwave, living_room).
+    /// Only this scene (coffee, coffee_cabinet, coffee_rack, kitchen, study, kitchen_microwave,
+    /// living_room).
     #[arg(long)]
     pub scene: Option<String>,
     /// Verification.
