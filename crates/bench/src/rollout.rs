@@ -338,7 +338,8 @@ mod tests {
     #[test]
     fn paper_mode_videos_are_cut_into_segments_at_each_teleport() {
         let task = crate::starter::starter_tasks().expect("starter")[0].clone();
-        let dir = std::env::temp_dir().join(format!("cerebra-rollout-seg-{}", std::process::id()));
+        let dir =
+            cerebra_testkit::Scratch::new(&format!("cerebra-rollout-seg-{}", std::process::id()));
         let mut r = Rollout::create(&dir, "trial0", &task, 0, 1, true).expect("create");
         let frame = || (16, 16, vec![90u8; 16 * 16 * 3]);
         r.event(0, "start", "");
@@ -368,7 +369,6 @@ mod tests {
             // Machines without the ffmpeg program write no videos and say so.
             Err(e) => assert!(e.contains("ffmpeg"), "{e}"),
         }
-        let _ = std::fs::remove_dir_all(&dir);
     }
 
     #[test]

@@ -17,9 +17,10 @@ use cerebra_planners::{
 };
 use cerebra_world::{Mismatch, QaQuery, Skill, Task, TaskType, Trigger, View, case_folder};
 
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("cerebra-conf-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
+use cerebra_testkit::Scratch;
+
+fn scratch(name: &str) -> Scratch {
+    let d = Scratch::new(&format!("cerebra-conf-{name}-{}", std::process::id()));
     std::fs::create_dir_all(&d).unwrap();
     d
 }
@@ -136,7 +137,6 @@ fn the_type_folder_switches_the_released_behaviour_on() {
         // Explore/execute decisions are judged on the memory types only.
         assert_eq!(r.decisions_total > 0, ty.is_memory(), "{ty}: {r:?}");
     }
-    let _ = std::fs::remove_dir_all(&root);
 }
 
 #[test]
@@ -184,7 +184,6 @@ fn an_old_format_goal_json_imports_and_evaluates_with_the_released_resume_rule()
     // credited to the agent, as the released evaluator credits later steps' transitions.
     assert_eq!((r.credited, r.forced, r.total), (4, 2, 6), "{r:?}");
     assert!(r.success, "{r:?}");
-    let _ = std::fs::remove_dir_all(&root);
 }
 
 #[test]
@@ -234,7 +233,6 @@ fn steps_without_goal_entries_or_recorded_skills_are_grounded_from_their_text() 
         "{err}"
     );
     assert!(err.contains("does not ground"), "{err}");
-    let _ = std::fs::remove_dir_all(&root);
 }
 
 #[test]

@@ -20,6 +20,8 @@ use cerebra_planners::{Brief, Feedback, Observation, Planner, SymbolicPlanner};
 use cerebra_world::{Loc, Skill, Task, TaskType, View};
 use serde_json::{Value, json};
 
+use cerebra_testkit::Scratch;
+
 fn config(
     tasks: &[Task],
     planner: PlannerChoice,
@@ -56,9 +58,8 @@ fn run(tasks: &[Task], cfg: &RunConfig, threads: usize) -> Vec<EpisodeRecord> {
     .unwrap()
 }
 
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("cerebra-bench-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
+fn scratch(name: &str) -> Scratch {
+    let d = Scratch::new(&format!("cerebra-bench-{name}-{}", std::process::id()));
     std::fs::create_dir_all(&d).unwrap();
     d
 }
@@ -122,7 +123,6 @@ fn the_committed_starter_suite_matches_its_generator() {
     for t in TaskType::ALL {
         assert_eq!(types.iter().filter(|x| **x == t).count(), 3, "{t}");
     }
-    let _ = std::fs::remove_dir_all(&tmp);
 }
 
 #[test]
@@ -422,7 +422,6 @@ fn an_interrupted_run_resumes_to_the_same_results() {
         Journal::open(&path, &other.hash(), &other.to_json(), None),
         Err(JournalError::ConfigMismatch { .. })
     ));
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -463,7 +462,6 @@ fn shards_merge_to_the_whole_run() {
     assert!(merge(&[refs[0], po.as_path()]).is_err());
     assert_eq!(Shard::parse("2/3").unwrap(), Shard { index: 2, count: 3 });
     assert!(Shard::parse("3/3").is_err());
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]

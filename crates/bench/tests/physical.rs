@@ -15,6 +15,8 @@ use cerebra_planners::GtPlanner;
 use cerebra_world::Task;
 use serde_json::Value;
 
+use cerebra_testkit::Scratch;
+
 fn home() -> PathBuf {
     cerebra_assets::Install::discover()
         .expect("a cache root")
@@ -67,7 +69,7 @@ fn episode(task: &Task, rollout: Option<Rollout>) -> EpisodeRecord {
 #[test]
 fn gt_plan_in_paper_mode_runs_in_physics_and_writes_its_rollout() {
     let t = task("Ideal/ideal_kitchen_bowl_microwave");
-    let dir = std::env::temp_dir().join(format!("cerebra-physical-it-{}", std::process::id()));
+    let dir = Scratch::new(&format!("cerebra-physical-it-{}", std::process::id()));
     let rollout = Rollout::create(&dir, "trial0", &t, 0, 7, false).expect("rollout");
     let r = episode(&t, Some(rollout));
 
@@ -117,7 +119,7 @@ fn gt_plan_in_paper_mode_runs_in_physics_and_writes_its_rollout() {
             .any(|l| l["type"] == "event" && l["event"] == "restore"),
         "segment 2 starts from its anchor"
     );
-    let _ = std::fs::remove_dir_all(&dir);
+    drop(dir);
 
     // Same seed, same episode.
     let again = episode(&t, None);

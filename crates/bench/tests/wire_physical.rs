@@ -22,6 +22,8 @@ use cerebra_policies::{
 };
 use cerebra_world::{Predicate, Task};
 
+use cerebra_testkit::Scratch;
+
 fn home() -> PathBuf {
     cerebra_assets::Install::discover()
         .expect("a cache root")
@@ -231,7 +233,7 @@ fn scripted_demonstrations_replayed_over_both_protocols_end_in_the_same_predicat
         "Ideal/ideal_living_pack_basket",
         "Memory_Exploration/exp_find_cream_cheese",
     ];
-    let dir = std::env::temp_dir().join(format!("cerebra-wire-replay-{}", std::process::id()));
+    let dir = Scratch::new(&format!("cerebra-wire-replay-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("dir");
     let mut completed = 0;
     for rel in tasks {
@@ -282,7 +284,6 @@ fn scripted_demonstrations_replayed_over_both_protocols_end_in_the_same_predicat
         }
     }
     assert!(completed > 0, "the demonstrations complete something");
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// Passes everything to the learned policy and keeps the observation of its first query.
@@ -340,7 +341,7 @@ fn write_npy(path: &Path, h: usize, w: usize, rgb: &[u8]) {
 #[test]
 fn the_server_receives_what_openpis_libero_example_sends() {
     let t = task("Ideal/ideal_kitchen_bowl_microwave");
-    let dir = std::env::temp_dir().join(format!("cerebra-wire-obs-{}", std::process::id()));
+    let dir = Scratch::new(&format!("cerebra-wire-obs-{}", std::process::id()));
     let (raw, dump) = (dir.join("raw"), dir.join("dump"));
     std::fs::create_dir_all(&raw).expect("dir");
     let demo = dir.join("demo.json");
@@ -427,7 +428,6 @@ fn the_server_receives_what_openpis_libero_example_sends() {
     );
     assert_eq!(r["received"]["observation/state"]["dtype"], "<f8");
     drop(server);
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// A run of `trials` GT-plan episodes (closed loop, short segments) of one task with the openpi
@@ -492,7 +492,7 @@ fn journalled_run(
 fn a_server_dying_mid_run_interrupts_episodes_and_a_rerun_completes_them() {
     use cerebra_bench::episode::Culprit;
     let t = task("Ideal/ideal_living_pack_basket");
-    let dir = std::env::temp_dir().join(format!("cerebra-wire-kill-{}", std::process::id()));
+    let dir = Scratch::new(&format!("cerebra-wire-kill-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("dir");
     let demo = dir.join("demo.json");
     write_demo(
@@ -573,5 +573,4 @@ fn a_server_dying_mid_run_interrupts_episodes_and_a_rerun_completes_them() {
         all.values()
             .all(|r| r.culprit != Some(Culprit::Infrastructure))
     );
-    let _ = std::fs::remove_dir_all(&dir);
 }

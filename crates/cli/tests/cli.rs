@@ -3,6 +3,8 @@
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
+use cerebra_testkit::Scratch;
+
 fn cerebra(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_cerebra"))
         .args(args)
@@ -19,8 +21,8 @@ fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("cerebra-cli-{}-{name}", std::process::id()));
+fn scratch(name: &str) -> Scratch {
+    let dir = Scratch::new(&format!("cerebra-cli-{}-{name}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
@@ -235,7 +237,6 @@ fn scene_probe_finds_the_cache_under_xdg_cache_home() {
     // The table top is at 0.90 m, its body at 0.875 m (LIBERO's measured tabletop).
     let z = objects["main_table"]["pos"][2].as_f64().unwrap();
     assert!((z - 0.875).abs() < 1e-9, "{z}");
-    let _ = std::fs::remove_dir_all(&xdg);
 }
 
 #[test]
@@ -283,5 +284,4 @@ fn gen_writes_verified_task_folders_and_resumes() {
         "{}",
         stderr(&bad)
     );
-    let _ = std::fs::remove_dir_all(&dir);
 }

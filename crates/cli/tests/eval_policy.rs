@@ -3,11 +3,13 @@
 //! `tools/policy-servers/` (skipped, with the reason printed, where their venvs cannot be built),
 //! and an unreachable server, which stops the run at its start-up probe.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
 
 use cerebra_policies::replay::{ReplayServer, ServerKind};
 use serde_json::Value;
+
+use cerebra_testkit::Scratch;
 
 fn bin() -> Command {
     let mut c = Command::new(env!("CARGO_BIN_EXE_cerebra"));
@@ -48,9 +50,10 @@ fn json(o: &Output) -> Value {
     serde_json::from_slice(&o.stdout).expect("results json")
 }
 
-fn demo() -> PathBuf {
-    let p = std::env::temp_dir().join(format!(
-        "cerebra-cli-policy-demo-{}.json",
+/// A demonstration file of its own for each test (they run in parallel).
+fn demo(test: &str) -> Scratch {
+    let p = Scratch::new(&format!(
+        "cerebra-cli-policy-demo-{test}-{}.json",
         std::process::id()
     ));
     let a = vec![[0.0, 0.0, 0.05, 0.0, 0.0, 0.0, -1.0]; 200];
@@ -86,7 +89,7 @@ fn a_learned_policy_needs_physics_and_a_url() {
 
 #[test]
 fn the_papers_rows_run_with_a_learned_system1_over_both_protocols() {
-    let demo = demo();
+    let demo = demo("rows");
     let servers: Vec<(ServerKind, &str, Vec<&str>)> = vec![
         (ServerKind::Openpi, "openpi", vec!["--ignore-prompt"]),
         (ServerKind::Rest, "openvla-rest", vec!["--ignore-prompt"]),
@@ -192,9 +195,8 @@ fn an_unreachable_model_server_stops_the_run_before_it_starts() {
 
 #[test]
 fn repeated_policy_urls_serve_parallel_workers() {
-    let demo = demo();
-    let base =
-        std::env::temp_dir().join(format!("cerebra-cli-policy-dumps-{}", std::process::id()));
+    let demo = demo("workers");
+    let base = Scratch::new(&format!("cerebra-cli-policy-dumps-{}", std::process::id()));
     let dumps = [base.join("a"), base.join("b")];
     let mut servers = Vec::new();
     for d in &dumps {
@@ -248,16 +250,16 @@ fn repeated_policy_urls_serve_parallel_workers() {
         assert_eq!(v["image"]["dtype"], "|u1");
         assert_eq!(v["instruction"]["type"], "str");
     }
-    let _ = std::fs::remove_dir_all(&base);
 }
 
 #[test]
 fn policy_settings_come_from_a_config_file_and_flags_and_are_recorded() {
-    let dir = std::env::temp_dir().join(format!("cerebra-cli-policy-cfg-{}", std::process::id()));
+    let dir = Scratch::new(&format!("cerebra-cli-policy-cfg-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let bad = dir.join("bad.json");
     std::fs::write(&bad, r#"{"chunk": {"replan_step": 8}}"#).unwrap();
-    let server = match ReplayServer::start(ServerKind::Openpi, &demo(), &["--ignore-prompt"]) {
+    let demo = demo("config");
+    let server = match ReplayServer::start(ServerKind::Openpi, &demo, &["--ignore-prompt"]) {
         Ok(s) => s,
         Err(e) => {
             eprintln!("skipping: {e}");
@@ -302,5 +304,4 @@ fn policy_settings_come_from_a_config_file_and_flags_and_are_recorded() {
     // Untouched settings keep the preset's values.
     assert_eq!(c["mapping"]["state_key"], "observation/state");
     assert_eq!(c["gripper"], "raw");
-    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -7,6 +7,8 @@ use std::time::{Duration, Instant};
 
 use serde_json::Value;
 
+use cerebra_testkit::Scratch;
+
 fn bin() -> Command {
     let mut c = Command::new(env!("CARGO_BIN_EXE_cerebra"));
     c.current_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("../.."));
@@ -15,9 +17,8 @@ fn bin() -> Command {
     c
 }
 
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("cerebra-cli-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
+fn scratch(name: &str) -> Scratch {
+    let d = Scratch::new(&format!("cerebra-cli-{name}-{}", std::process::id()));
     std::fs::create_dir_all(&d).unwrap();
     d
 }
@@ -54,7 +55,7 @@ fn eval(args: &[&str]) -> Value {
 }
 
 /// The starter suite's Ideal tasks exported as case folders into a fresh scratch folder.
-fn export_ideal(name: &str) -> PathBuf {
+fn export_ideal(name: &str) -> Scratch {
     let dir = scratch(name);
     succeed(
         bin()
@@ -143,7 +144,6 @@ fn killed_and_rerun_equals_uninterrupted() {
     for k in ["SR_Exp", "SR_Exp_only", "eta_Exp", "SR_Exe", "Acc_Dec"] {
         assert!(resumed["memory"][k].is_number(), "memory.{k}");
     }
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -189,7 +189,6 @@ fn shards_and_merge_equal_one_run() {
         Some(1),
         "missing shards are a negative outcome"
     );
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -210,7 +209,6 @@ fn task_check_reports_broken_folders() {
         "{text}"
     );
     assert!(text.contains("3 task(s), 1 with problems"), "{text}");
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -291,12 +289,11 @@ fn a_corrupt_demo_fails_its_episodes_with_the_reason() {
         reasons.contains("demo.hdf5") && reasons.contains("HDF5"),
         "{reasons}"
     );
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// The starter suite as a RoboCerebraBench folder: `<Type>/case1…caseN` in every type, so the case
 /// names repeat across types as the benchmark's do, with only the released files.
-fn benchmark_layout(name: &str) -> PathBuf {
+fn benchmark_layout(name: &str) -> Scratch {
     let dir = scratch(name);
     succeed(
         bin()
@@ -347,7 +344,6 @@ fn a_whole_benchmark_folder_scores_each_type_as_its_own_run() {
         );
         assert_eq!(alone["by_type"][ty], *row, "{ty}");
     }
-    let _ = std::fs::remove_dir_all(&root);
 }
 
 #[test]
@@ -377,5 +373,4 @@ fn outside_the_checkout_the_default_suite_is_found_from_the_installation() {
     );
     let v: Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["overall"]["episodes"], 10, "the suite's ten Ideal tasks");
-    let _ = std::fs::remove_dir_all(&away);
 }

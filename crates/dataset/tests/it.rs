@@ -8,6 +8,8 @@ use std::path::{Path, PathBuf};
 use cerebra_dataset::collect::{self, CollectConfig};
 use cerebra_dataset::{cases, progress_set, stats, suite};
 
+use cerebra_testkit::Scratch;
+
 fn home() -> PathBuf {
     cerebra_assets::Install::discover()
         .expect("a cache root")
@@ -19,9 +21,8 @@ fn starter() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../suite/starter")
 }
 
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("cerebra-dataset-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
+fn scratch(name: &str) -> Scratch {
+    let d = Scratch::new(&format!("cerebra-dataset-{name}-{}", std::process::id()));
     std::fs::create_dir_all(&d).expect("scratch dir");
     d
 }
@@ -178,7 +179,6 @@ fn a_demonstration_round_trips_through_case_folders_and_lerobot() {
     let complete = clips.iter().filter(|c| c.label == "complete").count();
     assert_eq!(complete, t.steps.len());
     assert!(clips.iter().all(|c| c.start < c.end && c.end <= t.frames));
-    let _ = std::fs::remove_dir_all(&out);
 }
 
 #[test]
@@ -208,7 +208,6 @@ fn stats_count_splits_steps_and_action_categories() {
         let bytes = std::fs::read(f).expect("png");
         assert_eq!(&bytes[1..4], b"PNG");
     }
-    let _ = std::fs::remove_dir_all(&root);
 }
 
 #[test]

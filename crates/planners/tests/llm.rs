@@ -11,6 +11,8 @@ use cerebra_planners::{Brief, Mode, Observation, Planner, PlannerError};
 use cerebra_world::{Predicate, Scene, SceneInfo, View, WorldState};
 use serde_json::json;
 
+use cerebra_testkit::Scratch;
+
 fn cfg(url: &str) -> LlmConfig {
     LlmConfig {
         base_url: url.to_string(),
@@ -152,11 +154,10 @@ fn chunked_bodies_and_unreachable_servers() {
 
 #[test]
 fn cache_replays_without_the_server_and_never_stores_the_key() {
-    let dir = std::env::temp_dir().join(format!("cerebra-llm-cache-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
+    let dir = Scratch::new(&format!("cerebra-llm-cache-{}", std::process::id()));
     let s = scripted(|_| Reply::chat("{\"answer\": false}", 5, 1));
     let conf = LlmConfig {
-        cache_dir: Some(dir.clone()),
+        cache_dir: Some(dir.to_path_buf()),
         api_key: Secret(Some("sk-very-secret".into())),
         ..cfg(&s.url())
     };
@@ -185,7 +186,6 @@ fn cache_replays_without_the_server_and_never_stores_the_key() {
             .unwrap()
             .contains("sk-very-secret")
     );
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 const SCENE: &str = "(define (problem LIBERO_Kitchen_Tabletop_Manipulation)

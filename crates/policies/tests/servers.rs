@@ -2,15 +2,21 @@
 //! with the real `openpi-client` and `json-numpy` (skipped, with the reason printed, where the
 //! venvs cannot be built). No simulator: requests are built by hand.
 
-use std::path::PathBuf;
+use std::path::Path;
 use std::time::Duration;
 
 use cerebra_policies::replay::{ReplayServer, ServerKind};
 use cerebra_policies::wire::{Field, NdArray, Request};
 use cerebra_policies::{OpenpiClient, RestClient, Transport, TransportError};
 
-fn demo() -> PathBuf {
-    let p = std::env::temp_dir().join(format!("cerebra-servers-demo-{}.json", std::process::id()));
+use cerebra_testkit::Scratch;
+
+/// A demonstration file of its own for each test (they run in parallel).
+fn demo(test: &str) -> Scratch {
+    let p = Scratch::new(&format!(
+        "cerebra-servers-demo-{test}-{}.json",
+        std::process::id()
+    ));
     let step = |name: &str, base: f64, n: usize| {
         serde_json::json!({
             "instruction": name,
@@ -38,8 +44,8 @@ fn request(prompt: &str, key: &str) -> Request {
     }
 }
 
-fn start(kind: ServerKind, args: &[&str]) -> Option<ReplayServer> {
-    match ReplayServer::start(kind, &demo(), args) {
+fn start(kind: ServerKind, demo: &Path, args: &[&str]) -> Option<ReplayServer> {
+    match ReplayServer::start(kind, demo, args) {
         Ok(s) => Some(s),
         Err(e) => {
             eprintln!("skipping: {e}");
@@ -52,8 +58,10 @@ const T: Duration = Duration::from_secs(10);
 
 #[test]
 fn openpi_client_reads_metadata_chunks_and_switches() {
+    let demo = demo("openpi");
     let Some(server) = start(
         ServerKind::Openpi,
+        &demo,
         &["--horizon", "10", "--replan-steps", "5"],
     ) else {
         return;
@@ -90,7 +98,8 @@ fn openpi_client_reads_metadata_chunks_and_switches() {
 
 #[test]
 fn openpi_server_errors_arrive_as_text_frames() {
-    let Some(server) = start(ServerKind::Openpi, &["--error-prompt", "boom"]) else {
+    let demo = demo("errors");
+    let Some(server) = start(ServerKind::Openpi, &demo, &["--error-prompt", "boom"]) else {
         return;
     };
     let mut c = OpenpiClient::new(&server.url(), T, None).unwrap();
@@ -113,7 +122,8 @@ fn a_dead_or_absent_openpi_server_is_a_retryable_error() {
         matches!(e, TransportError::Connect(_)) && e.retryable(),
         "{e:?}"
     );
-    let Some(mut server) = start(ServerKind::Openpi, &["--exit-after", "2"]) else {
+    let demo = demo("dead");
+    let Some(mut server) = start(ServerKind::Openpi, &demo, &["--exit-after", "2"]) else {
         return;
     };
     let mut c = OpenpiClient::new(&server.url(), T, None).unwrap();
@@ -129,7 +139,8 @@ fn a_dead_or_absent_openpi_server_is_a_retryable_error() {
 
 #[test]
 fn rest_client_posts_json_numpy_and_reads_actions() {
-    let Some(server) = start(ServerKind::Rest, &["--error-prompt", "boom"]) else {
+    let demo = demo("rest");
+    let Some(server) = start(ServerKind::Rest, &demo, &["--error-prompt", "boom"]) else {
         return;
     };
     let mut c = RestClient::new(&server.url(), T).unwrap();

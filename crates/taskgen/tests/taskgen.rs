@@ -3,7 +3,7 @@
 //! and one verification by execution in physics.
 
 use std::collections::BTreeSet;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use cerebra_bench::starter::{Draft, SceneDef, compile};
 use cerebra_planners::mock_server::{MockServer, Reply};
@@ -17,10 +17,10 @@ use cerebra_taskgen::verify::{self, Stage};
 use cerebra_world::{ActionType, MemoryNotes, TaskType};
 use serde_json::Value;
 
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("cerebra-taskgen-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
+use cerebra_testkit::Scratch;
+
+fn scratch(name: &str) -> Scratch {
+    Scratch::new(&format!("cerebra-taskgen-{}-{name}", std::process::id()))
 }
 
 fn spec_json(d: &Draft) -> String {
@@ -507,7 +507,7 @@ fn the_llm_cascade_rejects_flawed_candidates_at_every_stage() {
     let cfg = GenConfig {
         seed: 5,
         count: 4,
-        out: out.clone(),
+        out: out.to_path_buf(),
         types: vec![TaskType::Ideal, TaskType::MemoryExploration],
         verify: VerifyLevel::Symbolic,
         workers: 2,
@@ -557,7 +557,6 @@ fn the_llm_cascade_rejects_flawed_candidates_at_every_stage() {
         let t = cerebra_world::load_any(&d).unwrap();
         assert!(t.check().is_empty());
     }
-    let _ = std::fs::remove_dir_all(&out);
 }
 
 #[test]
@@ -572,7 +571,7 @@ fn an_interrupted_run_resumes_without_judging_again() {
     let mut cfg = GenConfig {
         seed: 4,
         count: 6,
-        out: out.clone(),
+        out: out.to_path_buf(),
         types: vec![],
         verify: VerifyLevel::Symbolic,
         workers: 1,
@@ -582,7 +581,7 @@ fn an_interrupted_run_resumes_without_judging_again() {
     };
     let first = pipeline::run(&src, &cfg, None, &Quiet).unwrap();
     assert_eq!(first.written, 6);
-    let listing = |d: &PathBuf| {
+    let listing = |d: &Path| {
         let mut v: Vec<String> = cerebra_world::discover(d)
             .iter()
             .map(|p| std::fs::read_to_string(p.join("task.json")).unwrap())
@@ -619,7 +618,6 @@ fn an_interrupted_run_resumes_without_judging_again() {
     );
     assert!(!stale.exists() && kept.exists());
     assert_eq!(listing(&out), after);
-    let _ = std::fs::remove_dir_all(&out);
 }
 
 #[test]
@@ -702,7 +700,7 @@ fn a_candidate_repeating_an_accepted_task_is_rejected_as_a_duplicate() {
         let cfg = GenConfig {
             seed: 5,
             count: 3,
-            out: out.clone(),
+            out: out.to_path_buf(),
             types: vec![TaskType::Ideal],
             verify: VerifyLevel::Symbolic,
             workers,
@@ -729,5 +727,4 @@ fn a_candidate_repeating_an_accepted_task_is_rejected_as_a_duplicate() {
         assert!(dups >= 2, "workers {workers}: {log}");
         assert!(log.contains("the same task as ideal_"), "{log}");
     }
-    let _ = std::fs::remove_dir_all(&out);
 }

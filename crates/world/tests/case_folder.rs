@@ -5,13 +5,14 @@ use std::path::{Path, PathBuf};
 use cerebra_world::case_folder::{self, parse_description, parse_goal_json};
 use cerebra_world::{AnchorSource, Predicate, Task};
 
+use cerebra_testkit::Scratch;
+
 fn suite() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../suite/starter")
 }
 
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("cerebra-world-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
+fn scratch(name: &str) -> Scratch {
+    let d = Scratch::new(&format!("cerebra-world-{name}-{}", std::process::id()));
     std::fs::create_dir_all(&d).unwrap();
     d
 }
@@ -55,13 +56,13 @@ fn every_starter_task_survives_export_and_import() {
             );
         }
     }
-    let _ = std::fs::remove_dir_all(&root);
 }
 
 #[test]
 fn standard_files_alone_are_enough() {
     let t = &starter()[0];
-    let dir = scratch("nosidecar").join("Ideal").join("case1");
+    let root = scratch("nosidecar");
+    let dir = root.join("Ideal").join("case1");
     case_folder::export(t, &dir).unwrap();
     std::fs::remove_file(dir.join(case_folder::SIDECAR)).unwrap();
     let back = case_folder::import(&dir, None).unwrap().task;
@@ -127,7 +128,8 @@ fn drawer_task() -> Task {
 
 fn broken_case(name: &str, edit: impl Fn(&Path)) -> String {
     let t = &starter()[0];
-    let dir = scratch(name).join("Ideal").join("case1");
+    let root = scratch(name);
+    let dir = root.join("Ideal").join("case1");
     case_folder::export(t, &dir).unwrap();
     edit(&dir);
     match case_folder::import(&dir, None) {
@@ -233,7 +235,6 @@ fn task_json_errors_name_the_line_and_field() {
         e.contains("unknown action type") && e.contains("task.json:"),
         "{e}"
     );
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -257,7 +258,6 @@ fn the_canonical_plan_is_verified_symbolically() {
             .any(|p| p.message.contains("canonical plan fails") && p.message.contains("step 1")),
         "{problems:?}"
     );
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 fn fixture(name: &str) -> PathBuf {
@@ -267,8 +267,9 @@ fn fixture(name: &str) -> PathBuf {
 }
 
 /// The first starter task exported as a case folder whose steps start at frames 0, 2, 4, ...
-/// (inside the 12-frame fixture demonstrations), with `demo` copied in as `demo.hdf5`.
-fn case_with_demo(name: &str, demo: Option<&str>) -> (Task, PathBuf) {
+/// (inside the 12-frame fixture demonstrations), with `demo` copied in as `demo.hdf5`; the case
+/// folder lives as long as the returned scratch folder.
+fn case_with_demo(name: &str, demo: Option<&str>) -> (Task, PathBuf, Scratch) {
     let mut t = starter()[0].clone();
     t.spec.anchors = (0..t.spec.steps.len() as u64)
         .map(|s| cerebra_world::Anchor {
@@ -276,18 +277,19 @@ fn case_with_demo(name: &str, demo: Option<&str>) -> (Task, PathBuf) {
             end: 2 * s + 2,
         })
         .collect();
-    let dir = scratch(name).join("Ideal").join("case1");
+    let root = scratch(name);
+    let dir = root.join("Ideal").join("case1");
     case_folder::export(&t, &dir).unwrap();
     if let Some(f) = demo {
         std::fs::copy(fixture(f), dir.join("demo.hdf5")).unwrap();
     }
-    (t, dir)
+    (t, dir, root)
 }
 
 #[test]
 fn demo_states_are_the_anchors() {
     for f in ["demo_plain.hdf5", "demo_gzip.hdf5"] {
-        let (t, dir) = case_with_demo("demo", Some(f));
+        let (t, dir, _root) = case_with_demo("demo", Some(f));
         let back = case_folder::import(&dir, None).unwrap();
         assert!(back.warnings.is_empty(), "{:?}", back.warnings);
         let task = back.task;
@@ -319,7 +321,7 @@ fn demo_states_are_the_anchors() {
 
 #[test]
 fn without_demo_the_anchors_are_replayed() {
-    let (_, dir) = case_with_demo("nodemo", None);
+    let (_, dir, _root) = case_with_demo("nodemo", None);
     let task = case_folder::import(&dir, None).unwrap().task;
     assert_eq!(task.anchor_source(), AnchorSource::SymbolicReplay);
     assert!(task.anchor_states().is_none());
@@ -329,7 +331,7 @@ fn without_demo_the_anchors_are_replayed() {
 
 #[test]
 fn broken_demos_fail_the_import_naming_file_and_dataset() {
-    let (_, dir) = case_with_demo("baddemo", Some("demo_gzip.hdf5"));
+    let (_, dir, _root) = case_with_demo("baddemo", Some("demo_gzip.hdf5"));
     let path = dir.join("demo.hdf5");
     let bytes = std::fs::read(&path).unwrap();
     std::fs::write(&path, &bytes[..bytes.len() / 2]).unwrap();

@@ -7,15 +7,16 @@ use std::path::{Path, PathBuf};
 
 use cerebra_world::demo::{ACTIONS, Demo, STATES, Table};
 
+use cerebra_testkit::Scratch;
+
 fn fixture(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests/fixtures")
         .join(name)
 }
 
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("cerebra-demo-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
+fn scratch(name: &str) -> Scratch {
+    let d = Scratch::new(&format!("cerebra-demo-{name}-{}", std::process::id()));
     std::fs::create_dir_all(&d).unwrap();
     d
 }
@@ -63,7 +64,8 @@ fn hdf5_2_newest_layout_is_a_clean_error() {
 #[test]
 fn write_then_read_is_the_identity() {
     let d = Demo::read(&fixture("demo_gzip.hdf5")).unwrap();
-    let path = scratch("roundtrip").join("demo.hdf5");
+    let dir = scratch("roundtrip");
+    let path = dir.join("demo.hdf5");
     d.write(&path).unwrap();
     assert_eq!(Demo::read(&path).unwrap(), d);
 }
