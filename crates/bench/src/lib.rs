@@ -14,6 +14,38 @@
 //!   append-only episode journal that makes runs resumable.
 //! - [`report`]: the `cerebra.results/1` object and markdown/LaTeX/CSV tables.
 //! - [`starter`]: the built-in starter suite; [`speed`]: throughput benchmarks.
+//!
+//! # Example
+//! The GT plan on the starter suite's Ideal tasks, on the symbolic backend: every transition is
+//! credited.
+//! ```
+//! use std::collections::BTreeMap;
+//!
+//! use cerebra_bench::episode::EpisodeConfig;
+//! use cerebra_bench::run::{ExecOptions, PlannerChoice, RunConfig, Silent, TaskRef, execute};
+//! use cerebra_world::TaskType;
+//!
+//! let tasks: Vec<_> = cerebra_bench::starter::starter_tasks()
+//!     .unwrap()
+//!     .into_iter()
+//!     .filter(|t| t.spec.task_type == TaskType::Ideal)
+//!     .collect();
+//! let cfg = RunConfig {
+//!     backend: "symbolic".into(),
+//!     planner: PlannerChoice::Gt,
+//!     episode: EpisodeConfig::default(),
+//!     trials: 2,
+//!     seed: 7,
+//!     tasks: tasks.iter().map(TaskRef::of).collect(),
+//!     version: "doc".into(),
+//!     policy: None,
+//!     policy_config: None,
+//! };
+//! let opts = ExecOptions::default();
+//! let records = execute(&tasks, &cfg, &cfg.jobs(), &BTreeMap::new(), None, &Silent, &opts).unwrap();
+//! assert_eq!(records.len(), 2 * tasks.len());
+//! assert!(records.iter().all(|r| r.credited + r.excluded == r.total && r.success));
+//! ```
 
 pub mod backend;
 pub mod episode;

@@ -8,6 +8,22 @@
 //! the current pose; on every one, [`Osc::torques`] applies
 //! `τ = Jᵀ[Λp F; Λr T] + bias + Nᵀ M (kp_null (q0 − q) − kd_null q̇)`, clipped to the actuator
 //! range, and [`GripperRamp::step`] moves the finger targets by 0.01 of their range.
+//!
+//! ```
+//! use cerebra_control::GripperRamp;
+//!
+//! // The Panda's finger actuators: joint 1 in [0, 0.04] m, joint 2 in [−0.04, 0] m.
+//! let ranges = [[0.0, 0.04], [-0.04, 0.0]];
+//! let mut ramp = GripperRamp::default();
+//! // A close command (+1) moves each finger a hundredth of its normalised range per substep:
+//! // after the 25 substeps of one control step the fingers are a quarter of the way in.
+//! let mut targets = [0.0; 2];
+//! for _ in 0..25 {
+//!     targets = ramp.step(1.0, ranges);
+//! }
+//! assert!((ramp.current[0] + 0.25).abs() < 1e-12);
+//! assert!((targets[0] - 0.015).abs() < 1e-12 && (targets[1] + 0.015).abs() < 1e-12);
+//! ```
 
 mod linalg;
 
