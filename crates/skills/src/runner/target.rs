@@ -107,24 +107,16 @@ impl SkillRunner {
             let d = bx.local(q);
             d[u].abs() < h[u] && d[v].abs() < h[v] && q[2] > floor - 0.02
         };
-        let footprint = |o: &ObjectInfo| {
-            let b = world_bounds(sim, &collision_geoms(sim, o));
-            (!b.is_empty()).then(|| {
-                let mid = [0.5 * (b.min[0] + b.max[0]), 0.5 * (b.min[1] + b.max[1])];
-                let half = [0.5 * (b.max[0] - b.min[0]), 0.5 * (b.max[1] - b.min[1])];
-                (mid, half)
-            })
+        let bounds = |o: &ObjectInfo| {
+            Some(world_bounds(sim, &collision_geoms(sim, o))).filter(|b| !b.is_empty())
         };
-        let held_object = task.scene.object(self.skill.object());
-        let held = held_object.and_then(footprint).map_or([0.03; 2], |f| f.1);
-        let held_height = held_object.map_or(0.0, |o| {
-            let b = world_bounds(sim, &collision_geoms(sim, o));
-            if b.is_empty() {
-                0.0
-            } else {
-                b.max[2] - b.min[2]
-            }
-        });
+        let footprint = |b: Aabb| -> Footprint {
+            let (m, e) = (b.center(), b.half());
+            ([m[0], m[1]], [e[0], e[1]])
+        };
+        let held_bounds = task.scene.object(self.skill.object()).and_then(bounds);
+        let held = held_bounds.map_or([0.03; 2], |b| footprint(b).1);
+        let held_height = held_bounds.map_or(0.0, |b| 2.0 * b.half()[2]);
         // Each other object's origin and footprint.
         let others: Vec<([f64; 3], Footprint)> = task
             .scene
@@ -138,12 +130,12 @@ impl SkillRunner {
             })
             .filter_map(|o| {
                 let q = cerebra_env::body_of(sim, &o.name).and_then(|b| sim.xpos(b))?;
-                inside(q).then_some(q).zip(footprint(o))
+                inside(q).then_some(q).zip(bounds(o).map(footprint))
             })
             .collect();
         // The gap between the held object's footprint at `p` and the nearest other one
         // (negative when they overlap): the larger of the two axis gaps.
-        let clearance = |p: [f64; 3]| {
+        let gap = |p: [f64; 3]| {
             others
                 .iter()
                 .map(|(_, (m, e))| {
@@ -182,7 +174,7 @@ impl SkillRunner {
             if covered(p) {
                 f64::NEG_INFINITY
             } else {
-                clearance(p)
+                gap(p)
             }
         };
         if clearance(c) > CLEAR {
@@ -244,7 +236,6 @@ impl SkillRunner {
         } else {
             &[1.0]
         };
-        let mut clear = (best.0, best.1);
         let mut far = (spread(c), c);
         for f in scales {
             for (i, j) in [
@@ -259,15 +250,15 @@ impl SkillRunner {
             ] {
                 let p = along(f * ru * i, f * rv * j);
                 let (d, e) = (clearance(p), spread(p));
-                if d > clear.0 + 0.005 {
-                    clear = (d, p);
+                if d > best.0 + 0.005 {
+                    best = (d, p);
                 }
                 if d > f64::NEG_INFINITY && e > far.0 + 0.005 {
                     far = (e, p);
                 }
             }
         }
-        if clear.0 > 0.0 { clear.1 } else { far.1 }
+        if best.0 > 0.0 { best.1 } else { far.1 }
     }
 }
 
