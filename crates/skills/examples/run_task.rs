@@ -1,10 +1,17 @@
 //! Runs the GT plan of one LIBERO task under the scripted controller and prints what happens.
 //! `cargo run --release -p cerebra-skills --example run_task -- SUITE/TASK ROW [verbose]`
+//! `CEREBRA_LOG=cerebra_skills=trace` shows every move the skills make.
 
 use cerebra_env::{CompiledTask, Env, EnvConfig};
 use cerebra_skills::{Command, Settings, SkillRunner};
 
 fn main() {
+    if let Ok(filter) = std::env::var("CEREBRA_LOG") {
+        tracing_subscriber::fmt()
+            .with_env_filter(tracing_subscriber::EnvFilter::new(filter))
+            .with_writer(std::io::stderr)
+            .init();
+    }
     let args: Vec<String> = std::env::args().collect();
     let home = cerebra_assets::Install::discover()
         .expect("a cache root")

@@ -71,7 +71,7 @@ impl SkillRunner {
         };
         // Remaining turn, past the threshold by a margin.
         let dq = if opening {
-            open_at + open_sign * 0.25 - q
+            open_at + open_sign * 0.18 - q
         } else {
             closed_at - open_sign * 0.15 - q
         };
@@ -83,13 +83,26 @@ impl SkillRunner {
                 let r = unit(radial(h));
                 let (p, prot) = self.gripper.pose(sim);
                 if opening {
-                    // Fingers close along the door face (perpendicular to the radius and the
-                    // axis), straddling the vertical handle bar.
-                    let across = crate::math::cross(axis, r);
+                    // Where the handle's arc stays well inside the arm's reach the fingers
+                    // close along the radius, across the vertical handle bar, one on each
+                    // side of it, below the bar that joins its top to the door: a firm grasp
+                    // that turns the door with the hand. Near the edge of the reach (LIBERO's
+                    // microwave hinged at the table's front edge) the arm cannot follow the
+                    // door that far: the fingers close along the door's normal over the
+                    // handle's top, a looser hold that lets the door run on.
+                    let end = about(h, dq);
+                    let base = super::robot_base(sim);
+                    let far =
+                        norm([end[0] - base[0], end[1] - base[1], 0.0]) >= super::pose::FAR_REACH;
+                    let (yaw, below) = if far {
+                        (yaw_of(crate::math::cross(axis, r)), 0.025)
+                    } else {
+                        (yaw_of(r), 0.04)
+                    };
                     let turn = dq * axis[2].signum();
-                    let rot = down(self.yaw_for_turn(sim, yaw_of(across), turn));
+                    let rot = down(self.yaw_for_turn(sim, yaw, turn));
                     self.work_rot = Some(rot);
-                    let grab = [h[0], h[1], handle.max[2] - 0.025];
+                    let grab = [h[0], h[1], handle.max[2] - below];
                     if self.gripper.opening(sim) < 0.07 {
                         self.mv([p[0], p[1], p[2] + 0.03], prot, OPEN, 0.01, 0.6);
                         self.hold(OPEN, 6);
@@ -103,8 +116,13 @@ impl SkillRunner {
                         0.0,
                         &[],
                     );
-                    self.mv([grab[0], grab[1], grab[2] + 0.05], rot, OPEN, 0.004, 0.6);
-                    self.mv(grab, rot, OPEN, 0.004, self.settings.contact_speed);
+                    if far {
+                        self.mv([grab[0], grab[1], grab[2] + 0.05], rot, OPEN, 0.004, 0.6);
+                        self.mv(grab, rot, OPEN, 0.004, self.settings.contact_speed);
+                    } else {
+                        // The fingers end against the joining bar.
+                        self.mv_to_contact(grab, rot, OPEN, 0.004, 1.0);
+                    }
                     self.squeeze();
                     self.then(Stage::Grabbed);
                 } else {
@@ -124,12 +142,14 @@ impl SkillRunner {
                         0.0,
                         &[],
                     );
-                    self.mv(start, rot, CLOSE, 0.006, 0.6);
+                    self.mv(start, rot, CLOSE, 0.012, 0.6);
                     let n = (dq.abs() / 0.15).ceil().max(1.0) as usize;
                     let base = add([h[0], h[1], z], scale(t, -0.01));
+                    // Each push ends as soon as the hand stops: the door, pushed ahead of the
+                    // arc, may reach its stop before the last of them.
                     for k in 1..=n {
                         let w = about(base, dq * k as f64 / n as f64);
-                        self.mv_within(w, rot, CLOSE, 0.01, 0.5, 40);
+                        self.mv_to_contact(w, rot, CLOSE, 0.01, 0.5);
                     }
                     self.then(Stage::Pulled);
                 }
@@ -146,21 +166,24 @@ impl SkillRunner {
                     return Ok(None);
                 }
                 let (p, rot) = self.gripper.pose(sim);
-                let n = (dq.abs() / 0.12).ceil().max(1.0) as usize;
+                let n = (dq.abs() / 0.2).ceil().max(1.0) as usize;
+                // The hand passes through the arc's waypoints (within 2.5 cm, or after 12
+                // steps: the wrist lags the door it holds) and stops only at its end.
                 for k in 1..=n {
                     let a = dq * k as f64 / n as f64;
+                    let (tol, budget) = if k == n { (0.01, 40) } else { (0.025, 12) };
                     self.mv_within(
                         about(p, a),
                         mat_mul(&rot_z(a * axis[2].signum()), &rot),
                         CLOSE,
-                        0.01,
-                        0.4,
-                        40,
+                        tol,
+                        0.5,
+                        budget,
                     );
                 }
                 self.then(Stage::Pulled);
             }
-            Stage::Pulled => self.let_go(sim, 0.10),
+            Stage::Pulled => self.let_go(sim, 0.05),
             _ => {
                 if done(q) {
                     return Ok(Some(Command::Done));

@@ -324,7 +324,7 @@ impl SkillRunner {
 }
 
 /// The robot base position (`robot0_base`).
-fn robot_base(sim: &Sim) -> [f64; 3] {
+pub(super) fn robot_base(sim: &Sim) -> [f64; 3] {
     sim.model()
         .id(ObjKind::Body, "robot0_base")
         .and_then(|b| sim.xpos(b))

@@ -9,7 +9,7 @@ use super::{SkillRunner, robot_base};
 use crate::math::{Mat3, column, mat_mul, norm, rot_z, scale, unit, wrap, yaw_of};
 
 /// Horizontal distance from the robot base beyond which grasps lean outwards by [`FAR_LEAN`].
-const FAR_REACH: f64 = 0.76;
+pub(super) const FAR_REACH: f64 = 0.76;
 
 /// The outward lean (rad) of grasps beyond [`FAR_REACH`].
 const FAR_LEAN: f64 = 0.15;
