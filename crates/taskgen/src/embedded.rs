@@ -13,7 +13,7 @@ use rand_chacha::rand_core::{Rng, SeedableRng};
 use crate::scenes::{GenScene, SCENES};
 
 /// The generator's name and version, recorded in every task it writes.
-pub const GENERATOR: &str = "cerebra-taskgen embedded/7";
+pub const GENERATOR: &str = "cerebra-taskgen embedded/8";
 
 /// The default mean and the spread of the target step count. RoboCerebra reports a mean of 9.1
 /// steps from 2 to over 20 (the released benchmark 9.4, from 4 to 15); the target is lower
@@ -352,7 +352,7 @@ impl<'s> Board<'s> {
             if !self.open_drawers().is_empty() {
                 options.push("store");
             }
-            if s.door.is_some_and(|(d, _, _)| Some(d) != self.sealed) {
+            if !packers.is_empty() && s.door.is_some_and(|(d, _, _)| Some(d) != self.sealed) {
                 options.push("heat");
             }
         }
@@ -479,7 +479,7 @@ impl<'s> Board<'s> {
                 self.store(o, d, dp, &table);
             }
             "heat" => {
-                let o = *pick_one(rng, &movers).unwrap_or(&movers[0]);
+                let o = *pick_one(rng, &packers).unwrap_or(&packers[0]);
                 let Some((door, region, dp)) = s.door else {
                     return false;
                 };

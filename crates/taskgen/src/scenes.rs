@@ -22,7 +22,8 @@ pub struct GenScene {
     pub def: &'static SceneDef,
     /// Small objects to pick up and move.
     pub graspable: &'static [&'static str],
-    /// The graspable objects that go into the containers reliably (all of them when empty).
+    /// The graspable objects that go into the containers, and behind the door, reliably (all of
+    /// them when empty).
     pub pack_ok: &'static [&'static str],
     /// The graspable objects that stack on the stack bases reliably (all of them when empty).
     pub stack_ok: &'static [&'static str],
@@ -285,6 +286,48 @@ pub const STUDY: SceneDef = SceneDef {
     ],
 };
 
+/// RoboCerebra's coffee table with a microwave (its door opening towards the table's middle), a
+/// mug, a bowl, a plate and groceries.
+pub const COFFEE_MICROWAVE: SceneDef = SceneDef {
+    problem: "LIBERO_Coffee_Table_Manipulation",
+    workspace: "coffee_table",
+    table: &[
+        TABLE_REGION,
+        ("microwave_init_region", [-0.01, 0.34, 0.01, 0.36]),
+        ("plate_init_region", [0.16, -0.24, 0.18, -0.22]),
+        ("akita_black_bowl_init_region", [0.15, -0.02, 0.17, 0.0]),
+        ("porcelain_mug_init_region", [-0.15, -0.12, -0.13, -0.10]),
+        ("butter_init_region", [-0.12, 0.06, -0.10, 0.08]),
+        ("popcorn_init_region", [0.0, -0.1, 0.02, -0.08]),
+    ],
+    sites: &[
+        ("heating_region", "microwave_1"),
+        ("top_side", "microwave_1"),
+    ],
+    fixtures: &[
+        ("coffee_table", "coffee_table"),
+        ("microwave_1", "microwave"),
+    ],
+    objects: &[
+        ("plate_1", "plate"),
+        ("akita_black_bowl_1", "akita_black_bowl"),
+        ("porcelain_mug_1", "porcelain_mug"),
+        ("butter_1", "butter"),
+        ("popcorn_1", "popcorn"),
+    ],
+    place: &[
+        ("microwave_1", "coffee_table_microwave_init_region"),
+        ("plate_1", "coffee_table_plate_init_region"),
+        (
+            "akita_black_bowl_1",
+            "coffee_table_akita_black_bowl_init_region",
+        ),
+        ("porcelain_mug_1", "coffee_table_porcelain_mug_init_region"),
+        ("butter_1", "coffee_table_butter_init_region"),
+        ("popcorn_1", "coffee_table_popcorn_init_region"),
+    ],
+};
+
 /// LIBERO's kitchen with a microwave and a white cabinet.
 pub const KITCHEN_MICROWAVE: SceneDef = SceneDef {
     problem: "LIBERO_Kitchen_Tabletop_Manipulation",
@@ -396,7 +439,7 @@ pub const LIVING_ROOM: SceneDef = SceneDef {
 };
 
 /// Every scene, RoboCerebra's three first.
-pub const SCENES: [GenScene; 7] = [
+pub const SCENES: [GenScene; 8] = [
     GenScene {
         key: "coffee",
         weight: 3,
@@ -507,6 +550,37 @@ pub const SCENES: [GenScene; 7] = [
         can_lift: false,
     },
     GenScene {
+        key: "coffee_microwave",
+        weight: 2,
+        def: &COFFEE_MICROWAVE,
+        graspable: &[
+            "porcelain_mug_1",
+            "akita_black_bowl_1",
+            "butter_1",
+            "popcorn_1",
+        ],
+        // What goes into the microwave within a segment.
+        pack_ok: &["akita_black_bowl_1"],
+        stack_ok: &[
+            "porcelain_mug_1",
+            "akita_black_bowl_1",
+            "butter_1",
+            "popcorn_1",
+        ],
+        containers: &[],
+        stack_bases: &["plate_1"],
+        spots: &[("coffee_table_table_region", "the coffee table")],
+        drawers: &[],
+        hideable: &[],
+        door: Some(("microwave_1", "microwave_1_heating_region", "the microwave")),
+        stove: None,
+        cookware: &[],
+        pourers: &["butter_1", "popcorn_1"],
+        pour_targets: &["akita_black_bowl_1", "plate_1"],
+        slide: None,
+        can_lift: false,
+    },
+    GenScene {
         key: "kitchen",
         weight: 1,
         def: &KITCHEN,
@@ -584,7 +658,7 @@ pub const SCENES: [GenScene; 7] = [
         weight: 0,
         def: &KITCHEN_MICROWAVE,
         graspable: &["porcelain_mug_1", "red_coffee_mug_1", "akita_black_bowl_1"],
-        pack_ok: &[],
+        pack_ok: &["akita_black_bowl_1"],
         stack_ok: &["porcelain_mug_1"],
         containers: &[],
         stack_bases: &["plate_1"],
@@ -603,9 +677,7 @@ pub const SCENES: [GenScene; 7] = [
             "the top drawer of the white cabinet",
         )],
         hideable: &[],
-        // The scripted System 1 does not open this microwave's door reliably ("blocked"): the
-        // door stays out of the activities until it does.
-        door: None,
+        door: Some(("microwave_1", "microwave_1_heating_region", "the microwave")),
         stove: None,
         cookware: &[],
         pourers: &["red_coffee_mug_1"],

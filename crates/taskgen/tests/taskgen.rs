@@ -10,7 +10,7 @@ use cerebra_planners::mock_server::{MockServer, Reply};
 use cerebra_taskgen::embedded::{LEN_MEAN, candidate};
 use cerebra_taskgen::llm::{Cascade, CascadeConfig};
 use cerebra_taskgen::pipeline::{self, Embedded, GenConfig, Quiet, VerifyLevel};
-use cerebra_taskgen::scenes::{COFFEE, COFFEE_CABINET, LIVING_ROOM};
+use cerebra_taskgen::scenes::{COFFEE, COFFEE_CABINET, COFFEE_MICROWAVE, LIVING_ROOM};
 use cerebra_taskgen::scripted_model;
 use cerebra_taskgen::stats::SuiteStats;
 use cerebra_taskgen::verify::{self, Stage};
@@ -326,6 +326,37 @@ fn an_object_is_stored_beside_one_hidden_in_the_middle_drawer_and_both_come_out(
     let v = verify::verify_physical(&task, &home, 300).expect("stored and taken out");
     assert!(v.passed());
     assert_eq!(v.ticks.len(), 5);
+}
+
+#[test]
+fn the_bowl_is_heated_in_the_microwave_on_the_coffee_table_within_the_released_budget() {
+    // The door is opened with the handle bar held across, the bowl set inside, and the door
+    // pushed shut: every step within the 150 control steps the released evaluator gives.
+    let home = cerebra_assets::Install::discover()
+        .expect("a cache root")
+        .root()
+        .to_path_buf();
+    let heat = "microwave_1_heating_region";
+    let d = draft_in(
+        &COFFEE_MICROWAVE,
+        &[
+            ("open the microwave", "open(microwave_1)"),
+            ("pick up the bowl", "pick(akita_black_bowl_1)"),
+            (
+                "put it in the microwave",
+                &format!("place_in(akita_black_bowl_1, {heat})"),
+            ),
+            ("close the microwave", "close(microwave_1)"),
+        ],
+        &[
+            &format!("(In akita_black_bowl_1 {heat})"),
+            "(Close microwave_1)",
+        ],
+    );
+    let task = verify::compile_checked(&d, None).expect("compiles");
+    let v = verify::verify_physical(&task, &home, 150).expect("heated within the budget");
+    assert!(v.passed());
+    assert_eq!(v.ticks.len(), 4);
 }
 
 #[test]
