@@ -1,4 +1,4 @@
-//! Category lists that RoboCerebra's released code hard-codes (robocerebra-protocol.md §6.1).
+//! Category lists that RoboCerebra's released code hard-codes (docs/protocol.md §6.1).
 
 /// `config.py:MOVABLE_OBJECT_LIST`: the 30 categories whose instance `_1` the random-disturbance code may
 /// move (by its free joint, or the hinge for `window` / `faucet`).

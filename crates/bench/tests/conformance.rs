@@ -1,5 +1,5 @@
 //! Conformance with the paper's metrics and the released evaluator's task-type semantics
-//! (robocerebra-protocol.md): case folders by type folder, the old goal.json format, the resume
+//! (docs/protocol.md): case folders by type folder, the old goal.json format, the resume
 //! rule, disturbances that cost credit, attribution, and what the planner observes.
 
 use std::collections::BTreeMap;

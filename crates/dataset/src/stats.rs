@@ -231,7 +231,7 @@ pub const PAPER: Reference = Reference {
     scenes: &[],
 };
 
-/// RoboCerebraBench as released (60 case folders; robocerebra-protocol.md, Appendix C): 557
+/// RoboCerebraBench as released (60 case folders; docs/protocol.md, Appendix C): 557
 /// goal.json items, substeps 4 to 15 (mean 9.4), 55 coffee-table and 5 kitchen cases. Its action
 /// categories per task are counted as this crate counts a suite's: the distinct skills of each
 /// case's steps once `task import` has read them (case folders written from the public case

@@ -1,5 +1,5 @@
 //! RoboCerebra's goal.json monitor, as the problem classes of its LIBERO fork evaluate it
-//! (robocerebra-protocol.md §3.1–3.2): per-object ordered goal lists advanced at most one item per
+//! (docs/protocol.md §3.1–3.2): per-object ordered goal lists advanced at most one item per
 //! check, the pseudo-predicates `pick` and `pour` that watch an object over time, the
 //! leave-the-table rule, and the skip-orientation flag a resume sets.
 //!

@@ -34,7 +34,7 @@ pub struct CameraSpec {
 /// Whose version of a problem class a scene is built with.
 ///
 /// RoboCerebra's benchmark runs on a fork of LIBERO that redefines the coffee-table, kitchen and
-/// study classes under LIBERO's own problem names (robocerebra-protocol.md §4.1, §6.2–6.3): other
+/// study classes under LIBERO's own problem names (docs/protocol.md §4.1, §6.2–6.3): other
 /// cameras, table-region zones at the table top, wider containment margins, a higher drop for the
 /// study's movable objects and a few asset edits. The other classes are the same in both.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]

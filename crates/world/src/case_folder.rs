@@ -1,4 +1,4 @@
-//! RoboCerebraBench case folders: import and export (robocerebra-protocol.md §1).
+//! RoboCerebraBench case folders: import and export (docs/protocol.md §1).
 //!
 //! A case folder holds:
 //! - `*.bddl` — the scene (the first match in name order is read, as RC's glob does);
@@ -652,7 +652,7 @@ pub fn import(dir: &Path, task_type: Option<TaskType>) -> Result<Imported, TaskE
 }
 
 /// Sets what the released evaluator switches on per task type (`eval_robocerebra`'s hard-coded
-/// flags, robocerebra-protocol.md §2.1): Random Disturbance moves from segment 1 (`dynamic`),
+/// flags, docs/protocol.md §2.1): Random Disturbance moves from segment 1 (`dynamic`),
 /// Observation Mismatching's one-step lag (`dynamic_shift_description`), both for Mix (whose first
 /// move falls in segment 2, the first teleported one). Every other type gets neither. Scripted
 /// events tied to steps (a cue hidden after a step) are Cerebra's own and are kept.

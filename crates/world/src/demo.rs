@@ -1,5 +1,5 @@
 //! RoboCerebraBench `demo.hdf5`: the demonstration whose states are the anchor states
-//! (robocerebra-protocol.md §1.2, §2.3).
+//! (docs/protocol.md §1.2, §2.3).
 //!
 //! The file follows robomimic's layout; RoboCerebra reads only `data/demo_1`:
 //!

@@ -33,7 +33,7 @@
 //!   related object with probability ½ when it is on the movable list, else an unrelated listed
 //!   one) and alternating direction. Observation Mismatching starts at the anchor of step `count`
 //!   with the skipped steps' transitions excluded from the denominator, and does not teleport at
-//!   segment `count` (RC §2.8).
+//!   segment `count` (docs/protocol.md §2.3).
 //! - **Free** (closed-loop mode): no teleports; errors compound; an `EverySegment{from}`
 //!   disturbance is armed for step `s ≥ from` once the steps before it are complete (a task event)
 //!   and fires during the next subgoal, in the tick callback, as under anchor switching.
