@@ -13,7 +13,7 @@ use rand_chacha::rand_core::{Rng, SeedableRng};
 use crate::scenes::{GenScene, SCENES};
 
 /// The generator's name and version, recorded in every task it writes.
-pub const GENERATOR: &str = "cerebra-taskgen embedded/8";
+pub const GENERATOR: &str = "cerebra-taskgen embedded/9";
 
 /// The default mean and the spread of the target step count. RoboCerebra reports a mean of 9.1
 /// steps from 2 to over 20 (the released benchmark 9.4, from 4 to 15); the target is lower
@@ -456,11 +456,7 @@ impl<'s> Board<'s> {
                 } else {
                     self.phrases.push(format!("move the {} to {rp}", n(o)));
                 }
-                self.step(
-                    format!("place the {} on {rp}", n(o)),
-                    format!("place_on({o}, {r})"),
-                );
-                self.goal.push(format!("(On {o} {r})"));
+                self.set_down(o, r, rp);
                 self.take_spot(r);
                 self.at.insert(o, r);
                 *self.moved.entry(o).or_default() += 1;
@@ -633,11 +629,25 @@ impl<'s> Board<'s> {
             format!("pour from the {} into the {}", n(o), n(t)),
             format!("pour({o}, {t})"),
         );
+        self.set_down(o, r, rp);
+    }
+
+    /// Sets `o` down on the spot `r` (phrase `rp`). On the whole table it is put `in` the
+    /// table's region, as RoboCerebraBench writes its put-backs (`in X coffee_table_table_region`;
+    /// the same zone credits it, and System 1 sets it down the same way); elsewhere, or where
+    /// `place_in` is skipped, `on`.
+    fn set_down(&mut self, o: &str, r: &str, rp: &str) {
+        let (skill, pred) =
+            if r.ends_with("_table_region") && !self.skip.contains(&ActionType::PlaceIn) {
+                ("place_in", "In")
+            } else {
+                ("place_on", "On")
+            };
         self.step(
             format!("place the {} on {rp}", n(o)),
-            format!("place_on({o}, {r})"),
+            format!("{skill}({o}, {r})"),
         );
-        self.goal.push(format!("(On {o} {r})"));
+        self.goal.push(format!("({pred} {o} {r})"));
     }
 
     fn store(&mut self, o: &str, d: &str, dp: &str, from: &str) {
@@ -747,11 +757,7 @@ impl<'s> Board<'s> {
             self.take_spot(r);
         } else if way == Some(ActionType::PlaceOn) {
             let (r, rp) = *pick_one(rng, &spots).unwrap_or(&spots[0]);
-            self.step(
-                format!("place the {} on {rp}", n(h)),
-                format!("place_on({h}, {r})"),
-            );
-            self.goal.push(format!("(On {h} {r})"));
+            self.set_down(h, r, rp);
             self.phrases
                 .push(format!("{verb} the {} and put it at {rp}", n(h)));
             self.take_spot(r);

@@ -74,11 +74,16 @@ pub const COFFEE: SceneDef = SceneDef {
         ("left_region", [-0.05, -0.15, 0.0, -0.1]),
         ("far_region", [0.175, 0.125, 0.225, 0.175]),
         ("near_region", [-0.025, 0.125, 0.025, 0.175]),
+        ("wooden_tray_init_region", [-0.01, -0.34, 0.01, -0.32]),
     ],
-    sites: &[("contain_region", "basket_1")],
+    sites: &[
+        ("contain_region", "basket_1"),
+        ("contain_region", "wooden_tray_1"),
+    ],
     fixtures: &[("coffee_table", "coffee_table")],
     objects: &[
         ("basket_1", "basket"),
+        ("wooden_tray_1", "wooden_tray"),
         ("plate_1", "plate"),
         ("alphabet_soup_1", "alphabet_soup"),
         ("tomato_sauce_1", "tomato_sauce"),
@@ -88,6 +93,7 @@ pub const COFFEE: SceneDef = SceneDef {
     ],
     place: &[
         ("basket_1", "coffee_table_basket_init_region"),
+        ("wooden_tray_1", "coffee_table_wooden_tray_init_region"),
         ("plate_1", "coffee_table_plate_init_region"),
         ("alphabet_soup_1", "coffee_table_alphabet_soup_init_region"),
         ("tomato_sauce_1", "coffee_table_tomato_sauce_init_region"),
@@ -447,7 +453,10 @@ pub const SCENES: [GenScene; 8] = [
         graspable: &["alphabet_soup_1", "tomato_sauce_1", "cream_cheese_1"],
         pack_ok: &["alphabet_soup_1", "tomato_sauce_1", "cream_cheese_1"],
         stack_ok: &["cream_cheese_1", "alphabet_soup_1"],
-        containers: &[("basket_1_contain_region", "the basket")],
+        containers: &[
+            ("basket_1_contain_region", "the basket"),
+            ("wooden_tray_1_contain_region", "the wooden tray"),
+        ],
         stack_bases: &["plate_1"],
         // RoboCerebra's fork puts every table zone but the whole-table one under the table, so
         // only the whole table (and surfaces of objects) can be a goal there.
