@@ -136,7 +136,7 @@ pub struct AxisRotation {
 
 /// The rotation LIBERO's samplers give a *movable* object of this class (`rotation`, `rotation_axis`).
 ///
-/// Beware LIBERO's convention (libero-platform.md §5.2): the movable-object samplers build an **xyzw**
+/// Beware LIBERO's convention (docs/libero.md §5.2): the movable-object samplers build an **xyzw**
 /// quaternion and write it unchanged into MuJoCo's **wxyz** free-joint slots, so the stored orientation is
 /// not the rotation declared here. Fixtures ignore this and use the region's `:yaw_rotation` about z.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -212,7 +212,7 @@ impl std::fmt::Display for JointTest {
     }
 }
 
-/// LIBERO's articulation model of a class (`objects/articulated_objects.py`, libero-platform.md §2.3).
+/// LIBERO's articulation model of a class (`objects/articulated_objects.py`, docs/libero.md §2.3).
 ///
 /// Predicates combine the per-joint tests over all the object's (or region's) joints: `open` and `turnon`
 /// hold when ANY joint passes, `close` and `turnoff` when ALL do. The `*_init` ranges are what `(:init)`
@@ -453,7 +453,7 @@ use AssetKind::{Articulated, Hope, Scanned, Turbosquid, Workspace};
 use Axis::{X, Y, Z};
 use Section::{Both, Fixtures, Objects};
 
-/// Default rotations per family (libero-platform.md §3.1).
+/// Default rotations per family (docs/libero.md §3.1).
 const HOPE_ROT: Rot = Rot::One(X, HALF_PI, HALF_PI);
 const SCANNED_ROT: Rot = Rot::One(X, HALF_PI, HALF_PI);
 const TURBO_ROT: Rot = Rot::One(X, 0.0, 0.0);

@@ -37,7 +37,7 @@ pub struct Results {
     /// Always [`RESULTS_SCHEMA`].
     pub schema: String,
     /// `paper` (anchor switching, comparable with the released evaluator) or `closed-loop`
-    /// (free-running), as DESIGN.md §5 asks results to be labelled.
+    /// (free-running), the label every result carries (docs/metrics.md, "Anchor switching").
     pub mode: String,
     /// What the rows are: the baseline, backend, planner observation, trials and the Acc_C kind.
     #[serde(default)]

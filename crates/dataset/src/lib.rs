@@ -16,6 +16,31 @@
 //!   categories per task and trajectory lengths, as tables and SVG/PNG plots.
 //!
 //! What it does not do: train anything, or write RLDS.
+//!
+//! ```
+//! use std::path::Path;
+//!
+//! use cerebra_dataset::stats::suite_stats;
+//! use cerebra_dataset::suite::Variant;
+//!
+//! // Fig. 3's figures for the built-in starter suite, its tasks placed under `test/`.
+//! let variants: Vec<Variant> = cerebra_bench::starter::starter_tasks()?
+//!     .into_iter()
+//!     .map(|task| Variant {
+//!         id: format!("test/{}", task.dir.display()),
+//!         dir: task.dir.clone(),
+//!         task,
+//!     })
+//!     .collect();
+//! let s = suite_stats(Path::new("starter"), &variants);
+//! assert_eq!((s.tasks, s.test_tasks, s.unsplit_tasks), (variants.len(), variants.len(), 0));
+//! // All 12 action categories are listed, and every GT plan step is counted under one of them.
+//! assert_eq!(s.action_types.len(), 12);
+//! let steps: usize = variants.iter().map(|v| v.task.spec.steps.len()).sum();
+//! assert_eq!(s.action_types.values().sum::<usize>(), steps);
+//! assert!(s.min_steps as f64 <= s.mean_steps && s.mean_steps <= s.max_steps as f64);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 pub mod cases;
 pub mod collect;

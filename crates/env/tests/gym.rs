@@ -31,7 +31,7 @@ fn reset_step_observe_and_state_round_trip() {
     );
     assert!(env.step([0.0; 7]).is_err(), "step before reset must fail");
     let obs = env.reset(0, Some(&row)).unwrap();
-    // LIBERO's golden values after set_init_state (libero-platform.md §10.8).
+    // LIBERO's golden values after set_init_state (docs/libero.md §10.8).
     let eef = &obs.vectors["robot0_eef_pos"];
     assert!(
         (eef[0] + 0.21081).abs() < 1e-5 && (eef[2] - 1.17568).abs() < 1e-5,

@@ -1,4 +1,4 @@
-//! LIBERO's observation timing (libero-platform.md §6.2): after `seed(0)`, `reset()`,
+//! LIBERO's observation timing (docs/libero.md §6.2): after `seed(0)`, `reset()`,
 //! `set_init_state(row)` and a fixed action sequence, the observation vectors `step()` returns
 //! must be LIBERO's own — sampled after substep 24 of 25, poses from that substep's start —
 //! not the final simulator state. The files in `tests/golden_obs/` come from

@@ -16,6 +16,47 @@
 //!
 //! A planner never knows which backend runs the episode.
 //!
+//! # Example
+//!
+//! ```
+//! use std::sync::Arc;
+//!
+//! use cerebra_planners::Mode::{Execute, Explore};
+//! use cerebra_planners::{Brief, Observation, Planner, SymbolicPlanner};
+//! use cerebra_world::{Predicate, Scene, SceneInfo, View, WorldState};
+//!
+//! let scene = Scene::parse("(define (problem p)
+//!   (:regions (a_region (:target kitchen_table)) (top_region (:target wooden_cabinet_1)))
+//!   (:fixtures kitchen_table - kitchen_table wooden_cabinet_1 - wooden_cabinet)
+//!   (:objects ketchup_1 - ketchup plate_1 - plate)
+//!   (:init (On plate_1 kitchen_table_a_region) (In ketchup_1 wooden_cabinet_1_top_region)))")?;
+//! let info = Arc::new(SceneInfo::new(&scene));
+//! let goal = Predicate::On("ketchup_1".into(), "plate_1".into());
+//! let mut planner = SymbolicPlanner::new(true);
+//! planner.begin(&Brief {
+//!     task_id: "doc".into(),
+//!     instruction: "put the ketchup on the plate".into(),
+//!     goal: vec![goal.clone()],
+//!     scene: info.clone(),
+//!     cues: Vec::new(),
+//!     anchored: false,
+//! })?;
+//! // The ketchup starts out of sight in the top drawer: the planner, seeing only the view,
+//! // opens the drawers in turn (bottom, middle, top) until it sees it, then picks and places.
+//! let mut state = WorldState::from_scene(&scene, &info)?;
+//! let mut modes = Vec::new();
+//! for _ in 0..10 {
+//!     let view = View::of(&info, &state);
+//!     let d = planner.next(&Observation { view, ..Observation::default() })?;
+//!     let Some(skill) = d.subgoal else { break };
+//!     modes.push(d.mode);
+//!     state.apply(&info, &skill)?;
+//! }
+//! assert_eq!(modes, [Explore, Explore, Explore, Execute, Execute]);
+//! assert!(state.eval(&info, &goal));
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
 //! # Features
 //! - `https` (off here, on in the `cerebra` binary): TLS for `https://` model servers through rustls
 //!   with the ring provider and Mozilla's roots (webpki-roots); `SSL_CERT_FILE` adds PEM roots.

@@ -15,6 +15,30 @@
 //!   the Python modules.
 //! - [`mapping`]: LIBERO observation → the request a trained policy expects.
 //! - [`learned`]: chunks, settle steps, latency, retries, the episode fault.
+//!
+//! # Example
+//!
+//! ```
+//! use cerebra_policies::wire::{Field, NdArray, Request, json_numpy, msgpack_numpy};
+//!
+//! // A chunk of two actions, encoded as an openpi server replies, reads back unchanged.
+//! let chunk = [[0.1, 0.0, -0.2, 0.0, 0.0, 0.05, -1.0], [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0]];
+//! let reply = Request {
+//!     fields: vec![("actions".into(), Field::Array(NdArray::f64_rows(&chunk)))],
+//! };
+//! let bytes = msgpack_numpy::pack(&reply);
+//! assert_eq!(msgpack_numpy::reply_actions(&msgpack_numpy::unpack(&bytes)?)?, chunk);
+//!
+//! // In json_numpy, an array is the base64 of its little-endian bytes (1.0: `00 … f0 3f`).
+//! let one = Request {
+//!     fields: vec![("x".into(), Field::Array(NdArray::f64(&[1.0])))],
+//! };
+//! assert_eq!(
+//!     json_numpy::pack(&one),
+//!     br#"{"x": {"__numpy__": "AAAAAAAA8D8=", "dtype": "<f8", "shape": [1]}}"#
+//! );
+//! # Ok::<(), cerebra_policies::wire::WireError>(())
+//! ```
 
 use std::sync::Arc;
 

@@ -23,6 +23,26 @@
 //! - [`servo`]: the OSC_POSE action towards a target pose.
 //! - [`math`]: the workspace's rotation and vector helpers.
 //!
+//! # Example
+//!
+//! ```
+//! use std::f64::consts::FRAC_PI_2;
+//!
+//! use cerebra_skills::down;
+//! use cerebra_skills::math::column;
+//! use cerebra_skills::servo::{self, Target};
+//!
+//! // The servo's step towards a top-down target 1 cm above the hand and a quarter turn away.
+//! let target = Target { pos: [0.0, 0.0, 0.11], rot: down(FRAC_PI_2), grip: 1.0 };
+//! assert_eq!(column(&target.rot, 2), [0.0, 0.0, -1.0]); // `down`: the site's z axis points down
+//! let (dist, angle) = servo::error([0.0, 0.0, 0.10], &down(0.0), &target);
+//! assert!((dist - 0.01).abs() < 1e-12 && (angle - FRAC_PI_2).abs() < 1e-12);
+//! // 1 cm is 0.2 of the 5 cm translation unit; the quarter turn about z is capped at 1.
+//! let a = servo::action([0.0, 0.0, 0.10], &down(0.0), &target, 1.0, 1.0);
+//! let want = [0.0, 0.0, 0.2, 0.0, 0.0, 1.0, 1.0];
+//! assert!(a.iter().zip(want).all(|(x, w)| (x - w).abs() < 1e-9), "{a:?}");
+//! ```
+//!
 //! # Adding a skill
 //!
 //! A new skill is one file under `src/runner/` with an `impl SkillRunner` block holding its

@@ -87,7 +87,7 @@ fn every_bddl_category_resolves() {
             *seen.entry(category).or_default() += 1;
         }
     }
-    // The number of files using each category, as libero-platform.md §3.1 measured.
+    // The number of files using each category, as docs/libero.md §3.1 measured.
     for (category, count) in [
         ("akita_black_bowl", 55),
         ("plate", 50),

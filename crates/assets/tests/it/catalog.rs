@@ -1,4 +1,4 @@
-//! Catalog facts checked against libero-platform.md §2.3 and §3.1.
+//! Catalog facts checked against docs/libero.md §2.3 and §3.1.
 
 use cerebra_assets::{
     Affordance, Articulation, AssetKind, Axis, Cmp, JointTest, JointType, Rotation, Section,

@@ -154,7 +154,7 @@ fn all_validate_clean() {
 
 #[test]
 fn clause_statistics_match_the_reference() {
-    // Atom counts over the 130 files, as measured on LIBERO (libero-platform.md §1.1).
+    // Atom counts over the 130 files, as measured on LIBERO (docs/libero.md §1.1).
     let mut goal = std::collections::BTreeMap::<String, usize>::new();
     let mut init = std::collections::BTreeMap::<String, usize>::new();
     for (_, src) in libero_files() {
