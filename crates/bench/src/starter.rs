@@ -200,8 +200,13 @@ fn fmt_f(x: f64) -> String {
 }
 
 /// Regions whose fixture is turned half a turn: the cabinets stand at −y, where LIBERO turns its
-/// wooden cabinet by π so that the drawers face the table's centre and the robot.
-const TURNED: [&str; 2] = ["wooden_cabinet_init_region", "white_cabinet_init_region"];
+/// wooden cabinet by π (and RoboCerebraBench its short cabinet) so that the drawers face the
+/// table's centre and the robot.
+const TURNED: [&str; 3] = [
+    "wooden_cabinet_init_region",
+    "white_cabinet_init_region",
+    "short_cabinet_init_region",
+];
 
 /// BDDL text for a scene with placement overrides (object → region key), extra init atoms and a
 /// goal. Objects the scene lists in `place` appear in `:init`; `place` overrides their region.

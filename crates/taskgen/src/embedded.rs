@@ -13,7 +13,7 @@ use rand_chacha::rand_core::{Rng, SeedableRng};
 use crate::scenes::{GenScene, SCENES};
 
 /// The generator's name and version, recorded in every task it writes.
-pub const GENERATOR: &str = "cerebra-taskgen embedded/9";
+pub const GENERATOR: &str = "cerebra-taskgen embedded/11";
 
 /// The default mean and the spread of the target step count. RoboCerebra reports a mean of 9.1
 /// steps from 2 to over 20 (the released benchmark 9.4, from 4 to 15); the target is lower
@@ -151,20 +151,45 @@ struct Board<'s> {
     sealed: Option<&'static str>,
 }
 
-/// The action types an activity uses.
-pub fn actions_of(activity: &str) -> &'static [ActionType] {
+/// The action types an activity uses, where `put` sets a thing down on a spot ([`Board::put`]).
+pub fn actions_of(activity: &str, put: ActionType) -> Vec<ActionType> {
     use ActionType::*;
     match activity {
-        "pack" => &[Pick, PlaceIn],
-        "serve" => &[Pick, Stack],
-        "tidy" => &[Pick, PlaceOn],
-        "inspect" => &[Pick, Lift, PlaceOn],
-        "store" | "heat" => &[Open, Pick, PlaceIn, Close],
-        "cook" => &[TurnOn, Pick, PlaceOn],
-        "preheat" => &[TurnOn],
-        "pour" => &[Pick, Pour, PlaceOn],
-        "slide" => &[Push, Pull],
-        _ => &[],
+        "pack" => vec![Pick, PlaceIn],
+        "serve" => vec![Pick, Stack],
+        "tidy" => vec![Pick, put],
+        "inspect" => vec![Pick, Lift, put],
+        "store" | "heat" => vec![Open, Pick, PlaceIn, Close],
+        "cook" => vec![TurnOn, Pick, put],
+        "preheat" => vec![TurnOn],
+        "pour" => vec![Pick, Pour, put],
+        "slide" => vec![Push, Pull],
+        _ => vec![],
+    }
+}
+
+/// Where a retrieved object goes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Way {
+    /// Into the scene's container.
+    Container,
+    /// On a stack base.
+    Base,
+    /// Down on a free spot.
+    Spot,
+    /// Poured into something, then down on a spot.
+    Pour,
+}
+
+impl Way {
+    /// The action types it takes, where `put` sets a thing down on a spot.
+    fn actions(self, put: ActionType) -> Vec<ActionType> {
+        match self {
+            Way::Container => vec![ActionType::PlaceIn],
+            Way::Base => vec![ActionType::Stack],
+            Way::Spot => vec![put],
+            Way::Pour => vec![ActionType::Pour, put],
+        }
     }
 }
 
@@ -276,6 +301,15 @@ impl<'s> Board<'s> {
         v
     }
 
+    /// The objects free to be put away in a drawer: those of the scene's [`GenScene::hideable`]
+    /// that System 1 also moves on the table (what fits a drawer without blocking it).
+    fn storable(&self, hidden: Option<&str>) -> Vec<&'static str> {
+        self.free_objects(self.scene.hideable, hidden)
+            .into_iter()
+            .filter(|o| self.scene.graspable.contains(o))
+            .collect()
+    }
+
     fn free_objects(&self, pool: &[&'static str], hidden: Option<&str>) -> Vec<&'static str> {
         pool.iter()
             .copied()
@@ -349,7 +383,7 @@ impl<'s> Board<'s> {
                     options.push("inspect");
                 }
             }
-            if !self.open_drawers().is_empty() {
+            if !self.open_drawers().is_empty() && !self.storable(hidden).is_empty() {
                 options.push("store");
             }
             if !packers.is_empty() && s.door.is_some_and(|(d, _, _)| Some(d) != self.sealed) {
@@ -369,7 +403,7 @@ impl<'s> Board<'s> {
         {
             // RoboCerebra's commonest chain of one object: pick it, pour it, put it back (pour
             // is a sixth of the released benchmark's goal items).
-            options.extend(["pour", "pour", "pour"]);
+            options.extend(["pour", "pour", "pour", "pour"]);
         }
         // The plate is slid when nothing is stacked on it; nothing is stacked on it after.
         if let Some((o, _, _)) = s.slide
@@ -377,7 +411,8 @@ impl<'s> Board<'s> {
         {
             options.push("slide");
         }
-        options.retain(|o| !actions_of(o).iter().any(|a| self.skip.contains(a)));
+        let put = self.put();
+        options.retain(|o| !actions_of(o, put).iter().any(|a| self.skip.contains(a)));
         // Tasks keep to a theme, as a household activity repeats its motions (RoboCerebra: about
         // 3.5 action categories per task): after the first step, most of the time only the
         // activities that add the fewest action types to the task's are drawn.
@@ -385,7 +420,7 @@ impl<'s> Board<'s> {
         // Pouring joins any theme of putting things somewhere, as RoboCerebra's commonest chain of
         // one object does (pick it, pour it into something, put it back).
         let new_categories = |o: &str| {
-            actions_of(o)
+            actions_of(o, put)
                 .iter()
                 .filter(|a| !used.contains(a) && **a != ActionType::Pour)
                 .count()
@@ -462,14 +497,8 @@ impl<'s> Board<'s> {
                 *self.moved.entry(o).or_default() += 1;
             }
             "store" => {
-                // Small flat objects fit a drawer best.
-                let flat: Vec<&'static str> = self
-                    .free_objects(s.hideable, hidden)
-                    .into_iter()
-                    .filter(|o| s.graspable.contains(o))
-                    .collect();
-                let pool = if flat.is_empty() { &movers } else { &flat };
-                let o = *pick_one(rng, pool).unwrap_or(&pool[0]);
+                let pool = self.storable(hidden);
+                let o = *pick_one(rng, &pool).unwrap_or(&pool[0]);
                 let drawers = self.open_drawers();
                 let (d, dp) = *pick_one(rng, &drawers).unwrap_or(&drawers[0]);
                 self.store(o, d, dp, &table);
@@ -503,11 +532,7 @@ impl<'s> Board<'s> {
                     self.stove_on = true;
                 }
                 self.pick(p, &table);
-                self.step(
-                    format!("place the {} on the cook region of the {}", n(p), n(stove)),
-                    format!("place_on({p}, {cook})"),
-                );
-                self.goal.push(format!("(On {p} {cook})"));
+                self.set_down(p, cook, &format!("the cook region of the {}", n(stove)));
                 if unit(rng) < 0.5 && !self.skip.contains(&ActionType::TurnOff) {
                     self.step(
                         "turn off the flat stove".into(),
@@ -604,11 +629,23 @@ impl<'s> Board<'s> {
         true
     }
 
+    /// How a thing is set down on a spot: `place_in` the spot's region, as RoboCerebraBench
+    /// writes every put-down on a region (the table, a cabinet's top, the stove's cook region:
+    /// `in`; `on` only onto an object, the rack), or `place_on` where `place_in` is skipped.
+    fn put(&self) -> ActionType {
+        if self.skip.contains(&ActionType::PlaceIn) {
+            ActionType::PlaceOn
+        } else {
+            ActionType::PlaceIn
+        }
+    }
+
     /// The ways this task may put a retrieved object somewhere ([`put_ways`] less `skip`).
-    fn put_ways(&self) -> Vec<ActionType> {
+    fn put_ways(&self) -> Vec<Way> {
+        let put = self.put();
         put_ways(self.scene)
             .into_iter()
-            .filter(|a| !self.skip.contains(a))
+            .filter(|w| !w.actions(put).iter().any(|a| self.skip.contains(a)))
             .collect()
     }
 
@@ -616,9 +653,8 @@ impl<'s> Board<'s> {
     /// its actions join `planned` (a pour is followed by a place).
     fn plan_retrieval(&mut self, rng: &mut ChaCha8Rng) {
         let ways = self.put_ways();
-        self.planned.extend(usual_way(rng, &ways));
-        if self.planned.contains(&ActionType::Pour) {
-            self.planned.push(ActionType::PlaceOn);
+        if let Some(w) = usual_way(rng, &ways) {
+            self.planned.extend(w.actions(self.put()));
         }
     }
 
@@ -632,20 +668,18 @@ impl<'s> Board<'s> {
         self.set_down(o, r, rp);
     }
 
-    /// Sets `o` down on the spot `r` (phrase `rp`). On the whole table it is put `in` the
-    /// table's region, as RoboCerebraBench writes its put-backs (`in X coffee_table_table_region`;
-    /// the same zone credits it, and System 1 sets it down the same way); elsewhere, or where
-    /// `place_in` is skipped, `on`.
+    /// Sets `o` down on the spot `r` (phrase `rp`), by [`Board::put`]: `in` the spot's region, as
+    /// RoboCerebraBench writes its put-backs (`in X coffee_table_table_region`), or `on` it.
     fn set_down(&mut self, o: &str, r: &str, rp: &str) {
-        let (skill, pred) =
-            if r.ends_with("_table_region") && !self.skip.contains(&ActionType::PlaceIn) {
-                ("place_in", "In")
-            } else {
-                ("place_on", "On")
-            };
+        let put = self.put();
+        let pred = if put == ActionType::PlaceIn {
+            "In"
+        } else {
+            "On"
+        };
         self.step(
             format!("place the {} on {rp}", n(o)),
-            format!("{skill}({o}, {r})"),
+            format!("{}({o}, {r})", put.name()),
         );
         self.goal.push(format!("({pred} {o} {r})"));
     }
@@ -701,22 +735,27 @@ impl<'s> Board<'s> {
         let verb = if explore { "find" } else { "take out" };
         // Where it goes: a container, a stack base or a spot, most of the time one whose action
         // the task already uses.
-        let ways: Vec<ActionType> = self
+        let ways: Vec<Way> = self
             .put_ways()
             .into_iter()
-            .filter(|a| match a {
-                ActionType::Stack => !bases.is_empty(),
-                ActionType::PlaceOn => !spots.is_empty(),
-                ActionType::Pour => {
+            .filter(|w| match w {
+                Way::Base => !bases.is_empty(),
+                Way::Spot => !spots.is_empty(),
+                Way::Pour => {
                     !spots.is_empty()
                         && s.pourers.contains(&h)
                         && !self.pour_targets(None, Some(h)).is_empty()
                 }
-                _ => true,
+                Way::Container => true,
             })
             .collect();
         let used = self.used();
-        let familiar: Vec<ActionType> = ways.iter().copied().filter(|a| used.contains(a)).collect();
+        let put = self.put();
+        let familiar: Vec<Way> = ways
+            .iter()
+            .copied()
+            .filter(|w| w.actions(put).iter().all(|a| used.contains(a)))
+            .collect();
         let way = if familiar.is_empty() {
             usual_way(rng, &ways)
         } else if unit(rng) < THEME {
@@ -724,7 +763,7 @@ impl<'s> Board<'s> {
         } else {
             pick_one(rng, &ways).copied()
         };
-        if way == Some(ActionType::PlaceIn) {
+        if way == Some(Way::Container) {
             let (c, cp) = s.containers[0];
             self.step(
                 format!("place the {} into {cp}", n(h)),
@@ -733,7 +772,7 @@ impl<'s> Board<'s> {
             self.goal.push(format!("(In {h} {c})"));
             self.phrases
                 .push(format!("{verb} the {} and put it in {cp}", n(h)));
-        } else if way == Some(ActionType::Stack) {
+        } else if way == Some(Way::Base) {
             let b = *pick_one(rng, &bases).unwrap_or(&bases[0]);
             self.step(
                 format!("stack the {} on the {}", n(h), n(b)),
@@ -743,7 +782,7 @@ impl<'s> Board<'s> {
             self.phrases
                 .push(format!("{verb} the {} and put it on the {}", n(h), n(b)));
             self.taken.push(b);
-        } else if way == Some(ActionType::Pour) {
+        } else if way == Some(Way::Pour) {
             let ts = self.pour_targets(None, Some(h));
             let t = *pick_one(rng, &ts).unwrap_or(&ts[0]);
             let (r, rp) = *pick_one(rng, &spots).unwrap_or(&spots[0]);
@@ -755,7 +794,7 @@ impl<'s> Board<'s> {
             ));
             self.poured.push(h);
             self.take_spot(r);
-        } else if way == Some(ActionType::PlaceOn) {
+        } else if way == Some(Way::Spot) {
             let (r, rp) = *pick_one(rng, &spots).unwrap_or(&spots[0]);
             self.set_down(h, r, rp);
             self.phrases
@@ -770,29 +809,29 @@ impl<'s> Board<'s> {
 
 /// Where a retrieved object goes when the task has no way of its own yet: most of the time on a
 /// surface (the way the tidying around it puts things), else any.
-fn usual_way(rng: &mut ChaCha8Rng, ways: &[ActionType]) -> Option<ActionType> {
-    if ways.contains(&ActionType::PlaceOn) && unit(rng) < THEME {
-        Some(ActionType::PlaceOn)
+fn usual_way(rng: &mut ChaCha8Rng, ways: &[Way]) -> Option<Way> {
+    if ways.contains(&Way::Spot) && unit(rng) < THEME {
+        Some(Way::Spot)
     } else {
         pick_one(rng, ways).copied()
     }
 }
 
 /// The ways a scene has of putting a retrieved object somewhere: a container, a stack base, a spot.
-fn put_ways(s: &GenScene) -> Vec<ActionType> {
+fn put_ways(s: &GenScene) -> Vec<Way> {
     let mut v = Vec::new();
     if !s.containers.is_empty() {
-        v.push(ActionType::PlaceIn);
+        v.push(Way::Container);
     }
     if !s.stack_bases.is_empty() {
-        v.push(ActionType::Stack);
+        v.push(Way::Base);
     }
     if !s.spots.is_empty() {
-        v.push(ActionType::PlaceOn);
+        v.push(Way::Spot);
     }
     // RoboCerebra's chain of a found object: pour it into something, then put it down.
     if !s.pourers.is_empty() && !s.pour_targets.is_empty() && !s.spots.is_empty() {
-        v.push(ActionType::Pour);
+        v.push(Way::Pour);
     }
     v
 }
@@ -871,14 +910,7 @@ pub fn candidate(
         (TaskType::MemoryExecution, Some((h, p, pp))) => {
             // The robot opens the container for another reason and sees the object, closes it,
             // does something else, and comes back for it.
-            let mut others: Vec<&'static str> = b
-                .free_objects(s.hideable, Some(h))
-                .into_iter()
-                .filter(|o| s.graspable.contains(o))
-                .collect();
-            if others.is_empty() {
-                others = b.free_objects(s.graspable, Some(h));
-            }
+            let others = b.storable(Some(h));
             // Half the time (always when there is nothing else to put away, or nothing would be
             // left on the table for the work in between) the robot only looks into the container
             // and closes it.

@@ -334,6 +334,55 @@ pub const COFFEE_MICROWAVE: SceneDef = SceneDef {
     ],
 };
 
+/// RoboCerebra's coffee table with the short cabinet of its "into the short cabinet" cases (three
+/// drawers with short pulls), a plate, a bowl and groceries, clear of where the drawers open.
+pub const COFFEE_SHORT: SceneDef = SceneDef {
+    problem: "LIBERO_Coffee_Table_Manipulation",
+    workspace: "coffee_table",
+    table: &[
+        TABLE_REGION,
+        ("short_cabinet_init_region", [-0.01, -0.31, 0.01, -0.29]),
+        ("plate_init_region", [0.16, 0.06, 0.18, 0.08]),
+        ("akita_black_bowl_init_region", [-0.02, 0.22, 0.0, 0.24]),
+        ("butter_init_region", [-0.15, 0.06, -0.13, 0.08]),
+        ("cream_cheese_init_region", [-0.21, -0.13, -0.19, -0.11]),
+        ("tomato_sauce_init_region", [0.12, 0.22, 0.14, 0.24]),
+        ("chocolate_pudding_init_region", [0.0, 0.06, 0.02, 0.08]),
+    ],
+    sites: &[
+        ("top_region", "short_cabinet_1"),
+        ("middle_region", "short_cabinet_1"),
+        ("bottom_region", "short_cabinet_1"),
+    ],
+    fixtures: &[
+        ("coffee_table", "coffee_table"),
+        ("short_cabinet_1", "short_cabinet"),
+    ],
+    objects: &[
+        ("plate_1", "plate"),
+        ("akita_black_bowl_1", "akita_black_bowl"),
+        ("butter_1", "butter"),
+        ("cream_cheese_1", "cream_cheese"),
+        ("tomato_sauce_1", "tomato_sauce"),
+        ("chocolate_pudding_1", "chocolate_pudding"),
+    ],
+    place: &[
+        ("short_cabinet_1", "coffee_table_short_cabinet_init_region"),
+        ("plate_1", "coffee_table_plate_init_region"),
+        (
+            "akita_black_bowl_1",
+            "coffee_table_akita_black_bowl_init_region",
+        ),
+        ("butter_1", "coffee_table_butter_init_region"),
+        ("cream_cheese_1", "coffee_table_cream_cheese_init_region"),
+        ("tomato_sauce_1", "coffee_table_tomato_sauce_init_region"),
+        (
+            "chocolate_pudding_1",
+            "coffee_table_chocolate_pudding_init_region",
+        ),
+    ],
+};
+
 /// LIBERO's kitchen with a microwave and a white cabinet.
 pub const KITCHEN_MICROWAVE: SceneDef = SceneDef {
     problem: "LIBERO_Kitchen_Tabletop_Manipulation",
@@ -445,7 +494,7 @@ pub const LIVING_ROOM: SceneDef = SceneDef {
 };
 
 /// Every scene, RoboCerebra's three first.
-pub const SCENES: [GenScene; 8] = [
+pub const SCENES: [GenScene; 9] = [
     GenScene {
         key: "coffee",
         weight: 3,
@@ -585,6 +634,52 @@ pub const SCENES: [GenScene; 8] = [
         stove: None,
         cookware: &[],
         pourers: &["butter_1", "popcorn_1"],
+        pour_targets: &["akita_black_bowl_1", "plate_1"],
+        slide: None,
+        can_lift: false,
+    },
+    GenScene {
+        key: "coffee_short",
+        weight: 2,
+        def: &COFFEE_SHORT,
+        graspable: &[
+            "butter_1",
+            "cream_cheese_1",
+            "tomato_sauce_1",
+            "chocolate_pudding_1",
+        ],
+        pack_ok: &[],
+        stack_ok: &[],
+        containers: &[],
+        stack_bases: &["plate_1"],
+        spots: &[("coffee_table_table_region", "the coffee table")],
+        drawers: &[
+            (
+                "short_cabinet_1_top_region",
+                "the top drawer of the short cabinet",
+            ),
+            (
+                "short_cabinet_1_middle_region",
+                "the middle drawer of the short cabinet",
+            ),
+            (
+                "short_cabinet_1_bottom_region",
+                "the bottom drawer of the short cabinet",
+            ),
+        ],
+        // What comes out of every drawer within a segment: the cream cheese and the pudding do
+        // not come out of the lower two (under the drawer above, the hand finds no grasp round
+        // them); the tomato sauce stands too tall for a shut drawer.
+        hideable: &["butter_1"],
+        door: None,
+        stove: None,
+        cookware: &[],
+        pourers: &[
+            "butter_1",
+            "cream_cheese_1",
+            "tomato_sauce_1",
+            "chocolate_pudding_1",
+        ],
         pour_targets: &["akita_black_bowl_1", "plate_1"],
         slide: None,
         can_lift: false,

@@ -10,7 +10,9 @@ use cerebra_planners::mock_server::{MockServer, Reply};
 use cerebra_taskgen::embedded::{LEN_MEAN, candidate};
 use cerebra_taskgen::llm::{Cascade, CascadeConfig};
 use cerebra_taskgen::pipeline::{self, Embedded, GenConfig, Quiet, VerifyLevel};
-use cerebra_taskgen::scenes::{COFFEE, COFFEE_CABINET, COFFEE_MICROWAVE, LIVING_ROOM};
+use cerebra_taskgen::scenes::{
+    COFFEE, COFFEE_CABINET, COFFEE_MICROWAVE, COFFEE_SHORT, LIVING_ROOM,
+};
 use cerebra_taskgen::scripted_model;
 use cerebra_taskgen::stats::SuiteStats;
 use cerebra_taskgen::verify::{self, Stage};
@@ -95,8 +97,12 @@ fn generated_candidates_pass_the_symbolic_loop_and_cover_the_paper_statistics() 
         "{} pours in {steps} steps",
         s.action_counts["pour"]
     );
-    // Every action type is generated somewhere: the scenes drawn by default, and those only
-    // named (the living room's plate is the only slide its zones credit).
+    // Things are set down `in` a region, as RoboCerebraBench writes it: `place_on` only where
+    // `place_in` is skipped.
+    assert_eq!(s.action_counts["place_on"], 0, "{:?}", s.action_counts);
+    // Every action type is generated somewhere: the scenes drawn by default, those only named
+    // (the living room's plate is the only slide its zones credit), and `place_on` without
+    // `place_in`.
     let mut named = tasks;
     for scene in cerebra_taskgen::scenes::SCENES
         .iter()
@@ -106,6 +112,26 @@ fn generated_candidates_pass_the_symbolic_loop_and_cover_the_paper_statistics() 
             let c = candidate(11, TaskType::Ideal, Some(scene), i, &[], LEN_MEAN);
             named.push(verify::compile_checked(&c.draft, None).expect("compiles"));
         }
+    }
+    for i in 0..10 {
+        let c = candidate(
+            11,
+            TaskType::Ideal,
+            None,
+            i,
+            &[ActionType::PlaceIn],
+            LEN_MEAN,
+        );
+        let t = verify::compile_checked(&c.draft, None).expect("compiles");
+        assert!(
+            t.spec
+                .steps
+                .iter()
+                .all(|s| s.skill.action != ActionType::PlaceIn),
+            "{}",
+            c.id
+        );
+        named.push(t);
     }
     let all = SuiteStats::of(&named);
     for a in ActionType::ALL {
@@ -355,6 +381,41 @@ fn the_bowl_is_heated_in_the_microwave_on_the_coffee_table_within_the_released_b
     );
     let task = verify::compile_checked(&d, None).expect("compiles");
     let v = verify::verify_physical(&task, &home, 150).expect("heated within the budget");
+    assert!(v.passed());
+    assert_eq!(v.ticks.len(), 4);
+}
+
+#[test]
+fn the_butter_comes_out_of_the_short_cabinets_bottom_drawer_within_the_released_budget() {
+    // The short cabinet's pulls are 4.6 mm tall and 1 cm proud of the front: the hand takes one
+    // across its width, turned a quarter, and stays above the table 2.6 cm below the bottom
+    // drawer's pull; the butter is set down clear of the open drawer's front, and the drawer is
+    // pushed shut with the hand turned the nearer way.
+    let home = cerebra_assets::Install::discover()
+        .expect("a cache root")
+        .root()
+        .to_path_buf();
+    let bottom = "short_cabinet_1_bottom_region";
+    let mut d = draft_in(
+        &COFFEE_SHORT,
+        &[
+            ("open the bottom drawer", &format!("open({bottom})")),
+            ("pick up the butter", "pick(butter_1)"),
+            (
+                "put it on the table",
+                "place_in(butter_1, coffee_table_table_region)",
+            ),
+            ("close the bottom drawer", &format!("close({bottom})")),
+        ],
+        &[
+            "(In butter_1 coffee_table_table_region)",
+            &format!("(Close {bottom})"),
+        ],
+    );
+    d.place = vec![("butter_1".into(), bottom.into())];
+    d.memory.hidden_objects = vec!["butter_1".into()];
+    let task = verify::compile_checked(&d, None).expect("compiles");
+    let v = verify::verify_physical(&task, &home, 150).expect("taken out within the budget");
     assert!(v.passed());
     assert_eq!(v.ticks.len(), 4);
 }

@@ -91,9 +91,7 @@ impl SkillRunner {
                     // door that far: the fingers close along the door's normal over the
                     // handle's top, a looser hold that lets the door run on.
                     let end = about(h, dq);
-                    let base = super::robot_base(sim);
-                    let far =
-                        norm([end[0] - base[0], end[1] - base[1], 0.0]) >= super::pose::FAR_REACH;
+                    let far = super::horizontal_reach(sim, end) >= super::pose::FAR_REACH;
                     let (yaw, below) = if far {
                         (yaw_of(crate::math::cross(axis, r)), 0.025)
                     } else {

@@ -8,8 +8,9 @@ use cerebra_world::ActionType;
 
 use super::hand::hand_lowest;
 use super::motion::{CLOSE, OPEN};
+use super::pose::{DRAWER_PITCH, front_grasp};
 use super::{Command, Failure, SkillRunner, Stage};
-use crate::geometry::{joint, joint_q, world_bounds};
+use crate::geometry::{Aabb, joint, joint_q, world_bounds};
 use crate::math::{add, column, scale, sub, unit};
 
 /// The direction a test asks the joint to move in: +1 for `q > v`, −1 for `q < v`.
@@ -120,7 +121,33 @@ impl SkillRunner {
                         );
                     }
                 }
-                if opening {
+                let parts = geoms.iter().map(|&g| world_bounds(sim, &[g]));
+                if opening && let Some(grip) = short_pull(parts, &handle, pull) {
+                    // A short pull (the short cabinet's: 4.7 cm wide, 4.6 mm tall, 1 cm proud
+                    // of the front) is too thin to be held from above and below, and the hand
+                    // held that way reaches into the table or the fronts above: it is held
+                    // across its width, the hand turned a quarter, its long side along the front,
+                    // the fingertips against the front; pitched down like the grasp round a bar,
+                    // so that over a drawer low on its cabinet the hand stays above the table.
+                    let rot = self.turned_near(sim, &front_grasp(pull, DRAWER_PITCH));
+                    let a = column(&rot, 2);
+                    let h = grip.center();
+                    tracing::debug!(part, ?grip, "short pull: held across its width");
+                    self.work_rot = Some(rot);
+                    let stage = add(h, scale(a, -0.14));
+                    self.approach_front(sim, task, h, pull, stage);
+                    self.mv(stage, rot, OPEN, 0.01, 0.8);
+                    self.mv(add(h, scale(a, -0.05)), rot, OPEN, 0.003, 0.4);
+                    self.mv_to_contact(
+                        add(h, scale(a, 0.02)),
+                        rot,
+                        OPEN,
+                        0.003,
+                        self.settings.contact_speed,
+                    );
+                    self.squeeze();
+                    self.then(Stage::Grabbed);
+                } else if opening {
                     // From the front, pitched down by DRAWER_PITCH, fingers closing vertically
                     // round the bar, opened just enough for it.
                     let rot = self.front_grasp_near(sim, pull);
@@ -157,8 +184,7 @@ impl SkillRunner {
                     )
                     .min[2];
                     if hand_lowest(front, &rot) < foot + 0.01 {
-                        let (x, y) = (column(&rot, 0), column(&rot, 1));
-                        rot = crate::math::from_columns(y, scale(x, -1.0), a);
+                        rot = self.turned_near(sim, &rot);
                         tracing::debug!(part, "low front: pushing with the hand turned");
                     }
                     self.work_rot = Some(rot);
@@ -268,6 +294,33 @@ impl SkillRunner {
     }
 }
 
+/// The widest handle (m, across the front) the open fingers take from the side.
+const SHORT_PULL: f64 = 0.06;
+
+/// The handle of a drawer as the fingers meet it, when it is a short pull: the drawer's parts
+/// (their bounds) that stand out as far as its outermost part `handle` does along `pull` (a bar
+/// and its posts, not the front behind them), when together they are at most [`SHORT_PULL`]
+/// wide across the front and less tall than wide.
+fn short_pull(parts: impl Iterator<Item = Aabb>, handle: &Aabb, pull: [f64; 3]) -> Option<Aabb> {
+    let out = |b: &Aabb| {
+        (0..3)
+            .map(|i| if pull[i] >= 0.0 { b.max[i] } else { b.min[i] } * pull[i])
+            .sum::<f64>()
+    };
+    let front = out(handle);
+    let mut grip = Aabb::EMPTY;
+    for b in parts {
+        if !b.is_empty() && out(&b) >= front - 0.006 {
+            grip.grow(b.min);
+            grip.grow(b.max);
+        }
+    }
+    let across = unit(crate::math::cross(pull, [0.0, 0.0, 1.0]));
+    let size = sub(grip.max, grip.min);
+    let width = (across[0] * size[0]).abs() + (across[1] * size[1]).abs();
+    (width <= SHORT_PULL && size[2] < width).then_some(grip)
+}
+
 /// The topmost body below the world that holds `body` (a cabinet for its drawer).
 fn root_body(sim: &Sim, mut body: usize) -> usize {
     while let Some(p) = sim.model().body_parent(body) {
@@ -306,5 +359,41 @@ mod tests {
         // Neither openable nor switchable, or unknown.
         assert!(joint_tests("akita_black_bowl").is_none());
         assert!(joint_tests("no_such_thing").is_none());
+    }
+
+    fn bx(min: [f64; 3], max: [f64; 3]) -> Aabb {
+        Aabb { min, max }
+    }
+
+    #[test]
+    fn a_short_pull_is_its_bar_and_posts_and_a_long_bar_is_not_one() {
+        // The short cabinet's middle drawer (pulled out along +y): its front, a 2 mm bar and
+        // two posts 1 cm proud of it, 4.7 cm wide and 4.6 mm tall together.
+        let front = bx([-0.087, -0.219, 0.519], [0.106, -0.209, 0.561]);
+        let bar = bx([-0.001, -0.201, 0.541], [0.02, -0.199, 0.545]);
+        let posts = [
+            bx([-0.012, -0.208, 0.541], [0.004, -0.199, 0.545]),
+            bx([0.016, -0.21, 0.541], [0.03, -0.198, 0.545]),
+            bx([0.028, -0.209, 0.541], [0.033, -0.205, 0.545]),
+            bx([-0.014, -0.209, 0.541], [-0.009, -0.205, 0.545]),
+        ];
+        let parts = [front, bar].into_iter().chain(posts);
+        let grip = short_pull(parts, &bar, [0.0, 1.0, 0.0]).expect("a short pull");
+        assert!((grip.max[0] - grip.min[0] - 0.047).abs() < 1e-9, "{grip:?}");
+        assert!(
+            grip.min[1] > front.max[1] - 0.002,
+            "the front is not part of it"
+        );
+        // The same parts pulled along −y: the front stands out furthest, and it is wide.
+        let turned = [front, bar].into_iter().chain(posts);
+        assert!(short_pull(turned, &front, [0.0, -1.0, 0.0]).is_none());
+        // The wooden cabinet's bottom drawer: a bar 8.9 cm long on two standoffs.
+        let bar = bx([-0.032, -0.208, 0.474], [0.057, -0.193, 0.49]);
+        let standoffs = [
+            bx([-0.025, -0.229, 0.477], [-0.015, -0.208, 0.488]),
+            bx([0.04, -0.229, 0.477], [0.05, -0.208, 0.488]),
+        ];
+        let parts = [bar].into_iter().chain(standoffs);
+        assert!(short_pull(parts, &bar, [0.0, 1.0, 0.0]).is_none());
     }
 }

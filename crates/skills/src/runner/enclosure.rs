@@ -158,6 +158,9 @@ pub(super) fn insert_pose(
     best.map(|(r, at, deep, _)| (r, at, deep))
 }
 
+/// The least height (m) between an enclosure's floor and its roof.
+const MIN_OPENING: f64 = 0.03;
+
 /// The enclosure of region `target` when a fixed roof of its own body covers it: the floor
 /// and roof over its centre, and the open side facing the robot most.
 pub(super) fn enclosure(task: &CompiledTask, sim: &Sim, target: &str) -> Option<Enclosure> {
@@ -179,8 +182,7 @@ pub(super) fn enclosure(task: &CompiledTask, sim: &Sim, target: &str) -> Option<
     let ext: [f64; 3] =
         std::array::from_fn(|row| (0..3).map(|i| (r[3 * row + i] * h[i]).abs()).sum::<f64>());
     let mut floor = f64::NEG_INFINITY;
-    let mut ceiling = f64::INFINITY;
-    let mut roof = Vec::new();
+    let mut over = Vec::new();
     for &g in &geoms {
         let b = world_bounds(sim, &[g]);
         if b.is_empty() || !b.covers_xy(c[0], c[1], 0.0) {
@@ -193,17 +195,21 @@ pub(super) fn enclosure(task: &CompiledTask, sim: &Sim, target: &str) -> Option<
             let spans = (0..2)
                 .all(|i| b.max[i].min(c[i] + ext[i]) - b.min[i].max(c[i] - ext[i]) > 1.2 * ext[i]);
             if spans {
-                ceiling = ceiling.min(b.min[2]);
-                roof.push(g);
+                over.push((g, b.min[2]));
             }
         }
-    }
-    if !ceiling.is_finite() || ceiling - c[2] > 0.35 {
-        return None;
     }
     if !floor.is_finite() {
         floor = c[2] - ext[2];
     }
+    // A roof leaves room for something under it: a plate lying on the floor (a stove's burner
+    // over its body) is the surface to set things on, not a roof.
+    over.retain(|&(_, z)| z >= floor + MIN_OPENING);
+    let ceiling = over.iter().map(|&(_, z)| z).fold(f64::INFINITY, f64::min);
+    if !ceiling.is_finite() || ceiling - c[2] > 0.35 {
+        return None;
+    }
+    let mut roof: Vec<usize> = over.into_iter().map(|(g, _)| g).collect();
     // The hand keeps out of the walls round the opening too.
     for &g in &geoms {
         let b = world_bounds(sim, &[g]);

@@ -7,9 +7,9 @@ use cerebra_scene::ObjectInfo;
 use cerebra_sim::{ObjKind, Sim};
 
 use super::hand::hand_overlap;
-use super::{Failure, SkillRunner, robot_base};
+use super::{Failure, SkillRunner, horizontal_reach, robot_base};
 use crate::geometry::{Aabb, collision_geoms, obstacle_geoms, planar_shape, world_bounds};
-use crate::math::{add, column, norm, rot_z, scale, sub, unit, yaw_of};
+use crate::math::{add, column, rot_z, scale, sub, unit, yaw_of};
 
 /// A grasp: grip-site point and hand yaw.
 #[derive(Debug, Clone, Copy)]
@@ -193,9 +193,8 @@ impl SkillRunner {
         let mut out: Vec<Grasp> = scored.into_iter().map(|(_, _, g)| g).collect();
         out.truncate(3);
         // Far from the robot, the best grasp again, leaning outwards, as a last try.
-        let base = robot_base(sim);
         if let Some(first) = out.first().copied()
-            && norm([first.point[0] - base[0], first.point[1] - base[1], 0.0]) > 0.6
+            && horizontal_reach(sim, first.point) > 0.6
         {
             out.push(Grasp {
                 tilt: true,

@@ -330,3 +330,9 @@ pub(super) fn robot_base(sim: &Sim) -> [f64; 3] {
         .and_then(|b| sim.xpos(b))
         .unwrap_or([-0.66, 0.0, 0.9])
 }
+
+/// The horizontal distance (m) of `p` from the robot base: how far out the arm reaches for it.
+pub(super) fn horizontal_reach(sim: &Sim, p: [f64; 3]) -> f64 {
+    let base = robot_base(sim);
+    crate::math::norm([p[0] - base[0], p[1] - base[1], 0.0])
+}

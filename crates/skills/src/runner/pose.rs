@@ -15,7 +15,7 @@ pub(super) const FAR_REACH: f64 = 0.76;
 const FAR_LEAN: f64 = 0.15;
 
 /// Downward pitch of the approach to a drawer handle.
-const DRAWER_PITCH: f64 = 0.45;
+pub(super) const DRAWER_PITCH: f64 = 0.45;
 
 /// The grip-site rotation that approaches a handle against `pull` (horizontal), pitched down
 /// by `pitch`, with the fingers closing in the vertical plane.
@@ -92,6 +92,20 @@ impl SkillRunner {
             let (y, z) = (column(&r, 1), column(&r, 2));
             crate::math::from_columns(scale(x, -1.0), scale(y, -1.0), z)
         }
+    }
+
+    /// `r` turned a quarter about its approach (its z axis), so that the fingers close across
+    /// where they closed before: of the two equivalent turns of the symmetric hand, the one
+    /// nearer the hand's current orientation.
+    pub(super) fn turned_near(&self, sim: &Sim, r: &Mat3) -> Mat3 {
+        let (x, y, z) = (column(r, 0), column(r, 1), column(r, 2));
+        let (_, cur) = self.gripper.pose(sim);
+        let side = if crate::math::dot(y, column(&cur, 0)) >= 0.0 {
+            1.0
+        } else {
+            -1.0
+        };
+        crate::math::from_columns(scale(y, side), scale(x, -side), z)
     }
 
     /// Like [`SkillRunner::yaw_near_current`], leaving room in the wrist for a later turn of

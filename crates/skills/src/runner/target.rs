@@ -89,7 +89,8 @@ impl SkillRunner {
     /// The point of a region to aim at: its centre, or, when something already stands there,
     /// the spot inside the region whose footprint keeps the widest gap to everything movable
     /// standing in it (where none keeps clear, the one furthest from their origins), never one
-    /// a drawer keeps under its cabinet. Footprints are the objects' horizontal bounds (the held
+    /// a drawer keeps under its cabinet, nor, on a whole table, one in the way the hand takes to
+    /// push an open drawer shut ([`open_drawer_ways`]). Footprints are the objects' horizontal bounds (the held
     /// object's as it hangs in the hand); the offsets run along the region's own horizontal
     /// axes (a drawer's site is turned so that its x axis points down).
     fn free_spot(&self, task: &CompiledTask, sim: &Sim, site: usize) -> [f64; 3] {
@@ -162,8 +163,16 @@ impl SkillRunner {
             .map(|g| world_bounds(sim, &[g]))
             .filter(|b| b.min[2] > (top - 0.005).max(floor + held_height))
             .collect();
+        // On a whole table, the way to an open drawer's front stays clear: the hand comes back
+        // to close it.
+        let large = h[u].min(h[v]) > 0.2;
+        let ways = if large {
+            open_drawer_ways(task, sim)
+        } else {
+            Vec::new()
+        };
         let covered = |p: [f64; 3]| {
-            cover.iter().any(|b| {
+            cover.iter().chain(&ways).any(|b| {
                 b.min[0] < p[0] + held[0]
                     && b.max[0] > p[0] - held[0]
                     && b.min[1] < p[1] + held[1]
@@ -187,7 +196,7 @@ impl SkillRunner {
             l[v] = dv;
             add(c, crate::math::mat_vec(&r, l))
         };
-        if h[u].min(h[v]) > 0.2 {
+        if large {
             // A large region (a whole table): the clear point nearest its centre, on a 5 cm grid
             // up to 15 cm out and within the arm's comfortable reach; its far corners are out
             // of reach, and fixtures stand by its edges.
@@ -260,6 +269,44 @@ impl SkillRunner {
         }
         if best.0 > 0.0 { best.1 } else { far.1 }
     }
+}
+
+/// How far (m) in front of an open drawer the hand needs the table clear to push it shut.
+const DRAWER_WAY: f64 = 0.10;
+
+/// The horizontal boxes the hand passes through to push each open drawer shut: the drawer's
+/// bounds, grown by [`DRAWER_WAY`] along the way it opened and 2 cm to each side.
+fn open_drawer_ways(task: &CompiledTask, sim: &Sim) -> Vec<Aabb> {
+    let m = sim.model();
+    let mut joints: Vec<usize> = task
+        .scene
+        .objects
+        .iter()
+        .flat_map(|o| &o.sites)
+        .flat_map(|x| &x.joints)
+        .filter_map(|j| crate::geometry::joint(sim, j))
+        .filter(|&j| m.jnt_type(j) == Some(2))
+        .collect();
+    joints.sort_unstable();
+    joints.dedup();
+    joints
+        .into_iter()
+        .filter_map(|j| {
+            let q = crate::geometry::joint_q(sim, j)?;
+            if q.abs() < 0.03 {
+                return None;
+            }
+            let out = crate::math::scale(crate::math::unit(sim.joint_axis(j)?), q.signum());
+            let mut b = world_bounds(sim, &crate::geometry::geoms_below(sim, m.jnt_body(j)?));
+            let tip = [0, 1, 2].map(|i| if out[i] >= 0.0 { b.max[i] } else { b.min[i] });
+            b.grow(add(tip, crate::math::scale(out, DRAWER_WAY)));
+            let side = [out[1].abs(), out[0].abs(), 0.0];
+            let g = crate::math::scale(side, 0.02);
+            b.grow(add(b.max, g));
+            b.grow(crate::math::sub(b.min, g));
+            Some(b)
+        })
+        .collect()
 }
 
 /// A horizontal footprint: centre and half extents (m).
