@@ -151,7 +151,8 @@ struct Board<'s> {
     sealed: Option<&'static str>,
 }
 
-/// The action types an activity uses, where `put` sets a thing down on a spot ([`Board::put`]).
+/// The action types an activity uses, where `put` sets a thing down on a spot (`place_in`, or
+/// `place_on` where `place_in` is skipped).
 pub fn actions_of(activity: &str, put: ActionType) -> Vec<ActionType> {
     use ActionType::*;
     match activity {

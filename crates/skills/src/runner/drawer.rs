@@ -8,7 +8,7 @@ use cerebra_world::ActionType;
 
 use super::hand::hand_lowest;
 use super::motion::{CLOSE, OPEN};
-use super::pose::{DRAWER_PITCH, front_grasp};
+use super::pose::{DRAWER_PITCH, front_grasp, turned};
 use super::{Command, Failure, SkillRunner, Stage};
 use crate::geometry::{Aabb, joint, joint_q, world_bounds};
 use crate::math::{add, column, scale, sub, unit};
@@ -122,7 +122,8 @@ impl SkillRunner {
                     }
                 }
                 let parts = geoms.iter().map(|&g| world_bounds(sim, &[g]));
-                if opening && let Some(grip) = short_pull(parts, &handle, pull) {
+                let short = short_pull(parts, &handle, pull);
+                if opening && let Some(grip) = short {
                     // A short pull (the short cabinet's: 4.7 cm wide, 4.6 mm tall, 1 cm proud
                     // of the front) is too thin to be held from above and below, and the hand
                     // held that way reaches into the table or the fronts above: it is held
@@ -184,7 +185,14 @@ impl SkillRunner {
                     )
                     .min[2];
                     if hand_lowest(front, &rot) < foot + 0.01 {
-                        rot = self.turned_near(sim, &rot);
+                        // A short pull's drawer: the nearer turn, as when it was opened. A bar's:
+                        // always the same turn (the nearer one takes LIBERO-10's bottom drawer
+                        // of the white cabinet 408 control steps to shut, against 199).
+                        rot = if short.is_some() {
+                            self.turned_near(sim, &rot)
+                        } else {
+                            turned(&rot, 1.0)
+                        };
                         tracing::debug!(part, "low front: pushing with the hand turned");
                     }
                     self.work_rot = Some(rot);

@@ -98,14 +98,13 @@ impl SkillRunner {
     /// where they closed before: of the two equivalent turns of the symmetric hand, the one
     /// nearer the hand's current orientation.
     pub(super) fn turned_near(&self, sim: &Sim, r: &Mat3) -> Mat3 {
-        let (x, y, z) = (column(r, 0), column(r, 1), column(r, 2));
         let (_, cur) = self.gripper.pose(sim);
-        let side = if crate::math::dot(y, column(&cur, 0)) >= 0.0 {
+        let side = if crate::math::dot(column(r, 1), column(&cur, 0)) >= 0.0 {
             1.0
         } else {
             -1.0
         };
-        crate::math::from_columns(scale(y, side), scale(x, -side), z)
+        turned(r, side)
     }
 
     /// Like [`SkillRunner::yaw_near_current`], leaving room in the wrist for a later turn of
@@ -119,8 +118,17 @@ impl SkillRunner {
     }
 }
 
+/// `r` turned a quarter about its approach (its z axis) one way (`side` 1) or the other (−1).
+pub(super) fn turned(r: &Mat3, side: f64) -> Mat3 {
+    let (x, y, z) = (column(r, 0), column(r, 1), column(r, 2));
+    crate::math::from_columns(scale(y, side), scale(x, -side), z)
+}
+
+/// How far (rad) the wrist joint may turn either way from its centre in a planned pose.
+const WRIST_LIMIT: f64 = 2.6;
+
 /// Of `yaw + kπ`, the one nearest the hand's yaw `cur` that keeps the wrist joint (now at `q7`;
-/// it turns against the hand's yaw) within ±2.6 rad, and within 2.7 rad of `turn` for a later
+/// it turns against the hand's yaw) within ±[`WRIST_LIMIT`] rad, and within 2.7 rad of `turn` for a later
 /// turn of `turn` about world z; `yaw` brought next to `cur` when none does.
 fn wrist_yaw(cur: f64, q7: f64, yaw: f64, turn: f64) -> f64 {
     let pi = std::f64::consts::PI;
@@ -129,7 +137,7 @@ fn wrist_yaw(cur: f64, q7: f64, yaw: f64, turn: f64) -> f64 {
         .into_iter()
         .filter(|y| {
             let at = q7 - (y - cur);
-            at.abs() < 2.6 && (at - turn).abs() < 2.7
+            at.abs() < WRIST_LIMIT && (at - turn).abs() < 2.7
         })
         .min_by(|a, b| (a - cur).abs().total_cmp(&(b - cur).abs()))
         .unwrap_or(base)
