@@ -1023,12 +1023,15 @@ mod tests {
         for s in &pool {
             assert_eq!(seen[s.key], 100 * u64::from(s.weight), "{}", s.key);
         }
-        // The memory types need a drawer to hide things in: the coffee table's two cabinets and
+        // The memory types need a drawer to hide things in: the coffee table's three cabinets and
         // the kitchen's.
         let keys: Vec<&str> = scenes_for(TaskType::MemoryExploration)
             .iter()
             .map(|s| s.key)
             .collect();
-        assert_eq!(keys, ["coffee_cabinet", "coffee_rack", "kitchen"]);
+        assert_eq!(
+            keys,
+            ["coffee_cabinet", "coffee_rack", "coffee_short", "kitchen"]
+        );
     }
 }
