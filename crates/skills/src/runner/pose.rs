@@ -83,28 +83,26 @@ impl SkillRunner {
     /// [`front_grasp`] for `pull`, rolled by π about the approach when that turns the wrist
     /// less from where the hand is now.
     pub(super) fn front_grasp_near(&self, sim: &Sim, pull: [f64; 3]) -> Mat3 {
-        let r = front_grasp(pull, DRAWER_PITCH);
-        let (_, cur) = self.gripper.pose(sim);
-        let x = column(&r, 0);
-        if crate::math::dot(x, column(&cur, 0)) >= 0.0 {
-            r
-        } else {
-            let (y, z) = (column(&r, 1), column(&r, 2));
-            crate::math::from_columns(scale(x, -1.0), scale(y, -1.0), z)
-        }
+        self.nearer(sim, front_grasp(pull, DRAWER_PITCH))
     }
 
     /// `r` turned a quarter about its approach (its z axis), so that the fingers close across
     /// where they closed before: of the two equivalent turns of the symmetric hand, the one
     /// nearer the hand's current orientation.
     pub(super) fn turned_near(&self, sim: &Sim, r: &Mat3) -> Mat3 {
+        self.nearer(sim, turned(r, 1.0))
+    }
+
+    /// Of `r` and `r` rolled by π about its approach (the symmetric hand's two equivalent
+    /// poses), the one whose closing axis faces the hand's current one.
+    fn nearer(&self, sim: &Sim, r: Mat3) -> Mat3 {
         let (_, cur) = self.gripper.pose(sim);
-        let side = if crate::math::dot(column(r, 1), column(&cur, 0)) >= 0.0 {
-            1.0
+        let (x, y, z) = (column(&r, 0), column(&r, 1), column(&r, 2));
+        if crate::math::dot(x, column(&cur, 0)) >= 0.0 {
+            r
         } else {
-            -1.0
-        };
-        turned(r, side)
+            crate::math::from_columns(scale(x, -1.0), scale(y, -1.0), z)
+        }
     }
 
     /// Like [`SkillRunner::yaw_near_current`], leaving room in the wrist for a later turn of

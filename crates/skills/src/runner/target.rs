@@ -200,11 +200,10 @@ impl SkillRunner {
             // A large region (a whole table): the clear point nearest its centre, on a 5 cm grid
             // up to 15 cm out and within the arm's comfortable reach; its far corners are out
             // of reach, and fixtures stand by its edges.
-            let base = super::robot_base(sim);
             let mut grid: Vec<[f64; 3]> = (-3..=3)
                 .flat_map(|i| (-3..=3).map(move |j| (0.05 * f64::from(i), 0.05 * f64::from(j))))
                 .map(|(du, dv)| along(du, dv))
-                .filter(|p| ((p[0] - base[0]).powi(2) + (p[1] - base[1]).powi(2)).sqrt() < 0.7)
+                .filter(|p| super::horizontal_reach(sim, *p) < 0.7)
                 .collect();
             grid.sort_by(|a, b| {
                 let d = |p: &[f64; 3]| (p[0] - c[0]).powi(2) + (p[1] - c[1]).powi(2);
