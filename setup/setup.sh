@@ -23,6 +23,12 @@ command -v cargo >/dev/null 2>&1 || {
   echo "hint: install a Rust toolchain (rustup); Cerebra builds with stable Rust" >&2
   exit 2
 }
+# The mesh simplifier the renderer uses (meshoptimizer) is C++, compiled with the workspace.
+command -v "${CXX:-c++}" >/dev/null 2>&1 || command -v g++ >/dev/null 2>&1 || command -v clang++ >/dev/null 2>&1 || {
+  echo "error: no C++ compiler (c++, g++ or clang++; or set CXX)" >&2
+  echo "hint: Debian/Ubuntu: apt-get install g++" >&2
+  exit 2
+}
 
 root=$(python3 "$here/fetch.py")
 lib="$root/mujoco-3.17.0/lib"

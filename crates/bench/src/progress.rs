@@ -14,25 +14,31 @@ pub struct Bar {
     sum: std::sync::Mutex<(f64, u64)>,
 }
 
+/// A bar of `len` `unit`s on stderr; `hidden` forces it off (it is also off when stderr is not a
+/// terminal).
+pub fn counter(len: u64, unit: &str, hidden: bool) -> ProgressBar {
+    let bar = ProgressBar::with_draw_target(
+        Some(len),
+        if hidden || !std::io::stderr().is_terminal() {
+            ProgressDrawTarget::hidden()
+        } else {
+            ProgressDrawTarget::stderr()
+        },
+    );
+    bar.set_style(
+        ProgressStyle::with_template(&format!(
+            "{{spinner}} [{{elapsed_precise}}] {{bar:32}} {{pos}}/{{len}} {unit}  {{msg}}"
+        ))
+        .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    bar
+}
+
 impl Bar {
     /// A bar; `hidden` forces it off (it is also off when stderr is not a terminal).
     pub fn new(hidden: bool) -> Bar {
-        let bar = ProgressBar::with_draw_target(
-            Some(0),
-            if hidden || !std::io::stderr().is_terminal() {
-                ProgressDrawTarget::hidden()
-            } else {
-                ProgressDrawTarget::stderr()
-            },
-        );
-        bar.set_style(
-            ProgressStyle::with_template(
-                "{spinner} [{elapsed_precise}] {bar:32} {pos}/{len} episodes  {msg}",
-            )
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-        );
         Bar {
-            bar,
+            bar: counter(0, "episodes", hidden),
             sum: std::sync::Mutex::new((0.0, 0)),
         }
     }

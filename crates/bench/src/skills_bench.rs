@@ -9,7 +9,6 @@
 //! predicate evaluated in the simulator.
 
 use std::collections::BTreeMap;
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -356,7 +355,7 @@ fn env_config(camera: bool) -> EnvConfig {
 /// Runs the benchmark.
 pub fn run(cfg: &Config) -> Result<Report, String> {
     let jobs = jobs(cfg)?;
-    let bar = bar(jobs.len() as u64, cfg.quiet);
+    let bar = crate::progress::counter(jobs.len() as u64, "episodes", cfg.quiet);
     let next = AtomicUsize::new(0);
     let results: Mutex<Vec<(usize, EpisodeRecord)>> = Mutex::new(Vec::new());
     let ok = Mutex::new((0usize, 0usize));
@@ -428,24 +427,6 @@ pub fn run(cfg: &Config) -> Result<Report, String> {
         episodes,
         videos,
     })
-}
-
-fn bar(len: u64, quiet: bool) -> indicatif::ProgressBar {
-    let bar = indicatif::ProgressBar::with_draw_target(
-        Some(len),
-        if quiet || !std::io::stderr().is_terminal() {
-            indicatif::ProgressDrawTarget::hidden()
-        } else {
-            indicatif::ProgressDrawTarget::stderr()
-        },
-    );
-    bar.set_style(
-        indicatif::ProgressStyle::with_template(
-            "{spinner} [{elapsed_precise}] {bar:32} {pos}/{len} episodes  {msg}",
-        )
-        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
-    bar
 }
 
 /// Per-suite figures of `episodes`.

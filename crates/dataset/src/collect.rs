@@ -476,7 +476,7 @@ pub fn collect(variants: &[Variant], cfg: &CollectConfig) -> Result<CollectSumma
         .iter()
         .map(|s| s.lock().map(|s| s.1.min(cfg.per_variant)).unwrap_or(0))
         .sum();
-    let bar = crate::progress::bar(total_wanted as u64, cfg.quiet, "demos");
+    let bar = cerebra_bench::progress::counter(total_wanted as u64, "demos", cfg.quiet);
     bar.set_position(have as u64);
     let next = AtomicUsize::new(0);
     let summary = Mutex::new(CollectSummary {

@@ -605,12 +605,14 @@ pub fn write(
         "observation.sim_state".into(),
         json!({"dtype": "float64", "shape": [width], "names": null}),
     );
+    // The mesh detail the frames were rendered at (Cerebra's own key; `full` is the assets').
+    let detail = crate::render::rendered_detail(demos).unwrap_or_else(|| "unknown".into());
     for feat in &summary.videos {
         features.insert(feat.clone(), json!({
             "dtype": "video", "shape": [size, size, 3], "names": ["height", "width", "channels"],
             "info": {"video.height": size, "video.width": size, "video.codec": "h264",
                      "video.pix_fmt": "yuv420p", "video.is_depth_map": false, "video.fps": FPS,
-                     "video.channels": 3, "has_audio": false}
+                     "video.channels": 3, "has_audio": false, "cerebra.mesh_detail": detail}
         }));
     }
     features.insert("timestamp".into(), scalar("float32"));

@@ -49,7 +49,6 @@ pub mod feature_stats;
 #[cfg(feature = "lerobot")]
 pub mod lerobot;
 pub mod plot;
-pub mod progress;
 pub mod progress_set;
 pub mod render;
 pub mod stats;

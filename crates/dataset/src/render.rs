@@ -47,8 +47,10 @@ pub struct RenderConfig {
     pub failed: bool,
     /// Render at most this many attempts of the shard (after skipping finished ones).
     pub limit: Option<usize>,
-    /// MuJoCo's shadows and multisampling (LIBERO's look) instead of the fast settings.
-    pub libero_quality: bool,
+    /// How images are rendered (default: the fast settings at their mesh detail).
+    pub settings: RenderSettings,
+    /// Threads rendering at once, each its own attempts. Default: every core.
+    pub workers: usize,
     /// Hide the progress bar.
     pub quiet: bool,
 }
@@ -66,20 +68,30 @@ pub struct RenderSummary {
     pub frames: usize,
     /// Camera images rendered now (frames × cameras).
     pub images: usize,
-    /// Seconds spent rendering (state loads and GL), excluding video encoding.
+    /// Seconds spent rendering (state loads and GL), excluding video encoding, summed over the
+    /// workers.
     pub render_s: f64,
-    /// Seconds spent encoding videos.
+    /// Seconds spent encoding videos, summed over the workers.
     pub encode_s: f64,
+    /// Threads that rendered.
+    #[serde(default)]
+    pub workers: usize,
     /// Wall seconds of the run.
     pub wall_s: f64,
     /// Image side.
     pub size: usize,
+    /// The mesh detail level the images were rendered at (`full` is the assets' own meshes).
+    #[serde(default)]
+    pub mesh_detail: String,
+    /// Whether MuJoCo's shadows and multisampling were on (LIBERO's look).
+    #[serde(default)]
+    pub libero_look: bool,
     /// Errors, naming the attempt.
     pub errors: Vec<String>,
 }
 
 impl RenderSummary {
-    /// Camera images per second of rendering time.
+    /// Camera images per second of one worker's rendering time.
     pub fn images_per_s(&self) -> f64 {
         self.images as f64 / self.render_s.max(1e-9)
     }
@@ -87,6 +99,33 @@ impl RenderSummary {
     /// Frames (all cameras of one time step) per second of wall time.
     pub fn frames_per_s(&self) -> f64 {
         self.frames as f64 / self.wall_s.max(1e-9)
+    }
+}
+
+/// The mesh detail level the videos of `demos` were rendered at, from the `render-*.json`
+/// reports `cerebra render` leaves there: the level's name, `mixed` when runs differ, `None`
+/// when no report names one.
+pub fn rendered_detail(demos: &Path) -> Option<String> {
+    let mut levels = std::collections::BTreeSet::new();
+    for e in std::fs::read_dir(demos).ok()?.flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        if !(name.starts_with("render-") && name.ends_with(".json")) {
+            continue;
+        }
+        let v: serde_json::Value = std::fs::read_to_string(e.path())
+            .ok()
+            .and_then(|t| serde_json::from_str(&t).ok())?;
+        if let Some(d) = v["summary"]["mesh_detail"]
+            .as_str()
+            .filter(|d| !d.is_empty())
+        {
+            levels.insert(d.to_string());
+        }
+    }
+    match levels.len() {
+        0 => None,
+        1 => levels.pop_first(),
+        _ => Some("mixed".into()),
     }
 }
 
@@ -116,6 +155,8 @@ pub fn render(cfg: &RenderConfig) -> Result<RenderSummary, DatasetError> {
     let mut sum = RenderSummary {
         shard_attempts: all.len(),
         size: cfg.size,
+        mesh_detail: cfg.settings.detail.name().to_string(),
+        libero_look: cfg.settings.shadow_size > 0 || cfg.settings.offscreen_samples > 0,
         ..RenderSummary::default()
     };
     let todo: Vec<&(PathBuf, Trajectory)> = all
@@ -128,13 +169,45 @@ pub fn render(cfg: &RenderConfig) -> Result<RenderSummary, DatasetError> {
         .take(cfg.limit.unwrap_or(usize::MAX))
         .collect();
     let frames_total: usize = todo.iter().map(|(_, t)| t.frames).sum();
-    let bar = crate::progress::bar(frames_total as u64, cfg.quiet, "frames");
-    for (json, t) in todo {
-        match render_one(cfg, json, t, &bar, &mut sum) {
-            Ok(()) => sum.rendered += 1,
-            Err(e) => sum.errors.push(e.to_string()),
-        }
+    let bar = cerebra_bench::progress::counter(frames_total as u64, "frames", cfg.quiet);
+    // Each worker renders every `workers`-th attempt with renderers of its own (GL contexts
+    // belong to the thread that made them).
+    let workers = cfg.workers.clamp(1, todo.len().max(1));
+    let parts: Vec<RenderSummary> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..workers)
+            .map(|w| {
+                let (todo, bar) = (&todo, &bar);
+                scope.spawn(move || {
+                    let mut part = RenderSummary::default();
+                    for (json, t) in todo.iter().skip(w).step_by(workers) {
+                        match render_one(cfg, json, t, bar, &mut part) {
+                            Ok(()) => part.rendered += 1,
+                            Err(e) => part.errors.push(e.to_string()),
+                        }
+                    }
+                    part
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| {
+                h.join().unwrap_or_else(|_| RenderSummary {
+                    errors: vec!["a render worker stopped on a panic".into()],
+                    ..RenderSummary::default()
+                })
+            })
+            .collect()
+    });
+    for p in parts {
+        sum.rendered += p.rendered;
+        sum.frames += p.frames;
+        sum.images += p.images;
+        sum.render_s += p.render_s;
+        sum.encode_s += p.encode_s;
+        sum.errors.extend(p.errors);
     }
+    sum.workers = workers;
     bar.finish_and_clear();
     sum.wall_s = t0.elapsed().as_secs_f64();
     Ok(sum)
@@ -158,11 +231,7 @@ fn render_one(
     let mut sim = scene
         .reset(ANCHOR_SEED, Some(first))
         .map_err(|e| DatasetError::new(json, format!("reset: {e}")))?;
-    let settings = if cfg.libero_quality {
-        RenderSettings::libero()
-    } else {
-        RenderSettings::fast()
-    };
+    let settings = cfg.settings;
     let mut cams = Vec::new();
     for (key, name) in CAMERAS {
         let id = scene

@@ -45,4 +45,5 @@ pub use gym::{Env, EnvConfig, GymObservation, Image, ObsTiming, StepResult};
 pub mod bench;
 pub mod monitors;
 pub mod predicates;
+pub mod render_bench;
 pub use env::*;

@@ -3,7 +3,8 @@
 //! - [`Model`] compiles MJCF text (from `cerebra-scene`) and resolves names to ids once.
 //! - [`Sim`] owns one `MjData` on a shared model: step, forward, flat state, contacts,
 //!   kinematics (site poses, Jacobians, the mass matrix) and actuator controls.
-//! - [`Renderer`] draws RGB and depth images offscreen through EGL, one renderer per thread.
+//! - [`Renderer`] draws RGB and depth images offscreen through EGL, one renderer per thread,
+//!   with the visual meshes at a chosen [`MeshDetail`].
 //! - [`mujoco_version`] and [`render_check`] are what `cerebra doctor` reports.
 //!
 //! What this crate does not do: it knows no BDDL, no LIBERO naming and no control law.
@@ -39,11 +40,13 @@
 //! ```
 
 mod error;
+mod lod;
 mod model;
 mod render;
 mod sim;
 
 pub use error::SimError;
+pub use lod::{MeshCounts, MeshDetail};
 pub use model::{Model, ObjKind};
 pub use render::{
     MAX_MARKERS, Marker, RenderReport, RenderSettings, Renderer, flip_rows, render_check,

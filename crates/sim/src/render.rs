@@ -5,6 +5,7 @@ use std::time::Instant;
 use mujoco_rs::prelude::{MjModel, MjvCamera, MjvOption};
 use mujoco_rs::renderer::MjRenderer;
 
+use crate::lod::{self, MeshCounts, MeshDetail};
 use crate::{Model, ObjKind, Sim, SimError};
 
 /// Rendering quality. MuJoCo reads these from the model's `<visual><quality>` when the GL
@@ -15,22 +16,32 @@ pub struct RenderSettings {
     pub shadow_size: u32,
     /// Multisampling samples for the offscreen buffer; 0 turns MSAA off. MuJoCo's default is 4.
     pub offscreen_samples: u32,
+    /// How detailed the visual meshes are drawn (physics never changes with it).
+    pub detail: MeshDetail,
 }
 
 impl RenderSettings {
-    /// Fast: no shadows, no multisampling (the default here; 10–20× faster on software GL).
+    /// Fast: no shadows, no multisampling, the default [`MeshDetail`] (the default here;
+    /// 10–20× faster on software GL).
     pub fn fast() -> RenderSettings {
         RenderSettings {
             shadow_size: 0,
             offscreen_samples: 0,
+            detail: MeshDetail::default(),
         }
     }
-    /// What LIBERO renders with: MuJoCo's defaults (shadow map 4096, 4× multisampling).
+    /// What LIBERO renders with: MuJoCo's defaults (shadow map 4096, 4× multisampling) and the
+    /// meshes at full detail.
     pub fn libero() -> RenderSettings {
         RenderSettings {
             shadow_size: 4096,
             offscreen_samples: 4,
+            detail: MeshDetail::Full,
         }
+    }
+    /// The same settings with the meshes at `detail`.
+    pub fn with_detail(self, detail: MeshDetail) -> RenderSettings {
+        RenderSettings { detail, ..self }
     }
 }
 
@@ -48,6 +59,7 @@ pub struct Renderer {
     width: usize,
     height: usize,
     ncam: usize,
+    meshes: MeshCounts,
     // The copy of the model whose visual settings made the GL context.
     _vis_model: MjModel,
 }
@@ -77,6 +89,11 @@ impl Renderer {
                 reason: "each side must be between 1 and 4096",
             });
         }
+        // The copy shares the simulation model's layout snapshot (taken here if it was not yet),
+        // so the renderer keeps this context: it rebuilds one from the simulation's model, at
+        // full detail and with that model's visual settings, when the layouts differ, and the
+        // mesh detail below changes the face counts the snapshot records.
+        let _ = model.raw.layout();
         let mut vis_model: MjModel = (*model.raw).clone();
         {
             let vis = vis_model.vis_mut();
@@ -85,6 +102,7 @@ impl Renderer {
             vis.global.offwidth = vis.global.offwidth.max(width as i32);
             vis.global.offheight = vis.global.offheight.max(height as i32);
         }
+        let meshes = lod::reduce(&mut vis_model, settings.detail);
         // robosuite's offscreen view: collision geoms (group 0) hidden, visual geoms shown.
         let mut opts = MjvOption::default();
         opts.geomgroup[0] = 0;
@@ -104,6 +122,7 @@ impl Renderer {
             width,
             height,
             ncam: model.ncam(),
+            meshes,
             _vis_model: vis_model,
         })
     }
@@ -115,6 +134,10 @@ impl Renderer {
     /// Image height in pixels.
     pub fn height(&self) -> usize {
         self.height
+    }
+    /// The triangles this renderer's visual meshes have, at full detail and as drawn.
+    pub fn mesh_counts(&self) -> MeshCounts {
+        self.meshes
     }
 
     /// Renders the current state of `sim` from the fixed camera `camera` (an id from
@@ -302,6 +325,72 @@ mod tests {
         let mut px = vec![1, 1, 2, 2, 3, 3];
         flip_rows(&mut px, 2);
         assert_eq!(px, vec![3, 3, 2, 2, 1, 1]);
+    }
+
+    /// A 10 cm square of 40×40 cells (3,200 triangles) under a light, seen from above, with the fast settings'
+    /// visual quality (so that a context rebuilt from this model looks like the fast one).
+    fn grid_model() -> Model {
+        let n = 40;
+        let mut vertex = String::new();
+        let mut face = String::new();
+        for j in 0..=n {
+            for i in 0..=n {
+                let (x, y) = (
+                    0.1 * (i as f64 / n as f64 - 0.5),
+                    0.1 * (j as f64 / n as f64 - 0.5),
+                );
+                vertex += &format!("{x} {y} 0 ");
+            }
+        }
+        let id = |i: usize, j: usize| j * (n + 1) + i;
+        for j in 0..n {
+            for i in 0..n {
+                let (a, b, c, d) = (id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
+                face += &format!("{a} {b} {c} {a} {c} {d} ");
+            }
+        }
+        Model::from_xml_str(&format!(
+            r#"<mujoco>
+              <visual><quality shadowsize="0" offsamples="0"/></visual>
+              <asset><mesh name="grid" vertex="{vertex}" face="{face}" inertia="shell"/></asset>
+              <worldbody>
+                <light pos="0.01 0.01 0.04" dir="0 0 -1" specular="0.8 0.8 0.8"/>
+                <camera name="top" pos="0 0 0.12" xyaxes="1 0 0 0 1 0"/>
+                <geom type="mesh" mesh="grid" group="1" contype="0" conaffinity="0" rgba="0.7 0.7 0.7 1"/>
+                <geom type="box" size="0.005 0.005 0.005" pos="0 0 0.03" group="0"/>
+              </worldbody>
+            </mujoco>"#
+        ))
+        .expect("grid model")
+    }
+
+    /// The simplified meshes are what the renderer draws, also for a model whose layout nobody
+    /// asked for before (the renderer would otherwise rebuild its context from the simulation's
+    /// model, at full detail), and the simulation's model keeps every face.
+    #[test]
+    fn mesh_detail_draws_fewer_triangles_and_leaves_the_simulation_model_alone() {
+        let frame = |detail: MeshDetail| {
+            // The renderer comes first, before anything has asked for the model's layout.
+            let model = grid_model();
+            let settings = RenderSettings::fast().with_detail(detail);
+            let mut r = Renderer::new(&model, 64, 64, settings, false).unwrap();
+            let mut sim = Sim::new(&model).unwrap();
+            let cam = model.require(ObjKind::Camera, "top").unwrap();
+            r.render(&mut sim, cam).unwrap();
+            // The simulation's model still has all faces: a full-detail renderer made from it
+            // now counts them all.
+            let full = RenderSettings::fast().with_detail(MeshDetail::Full);
+            let again = Renderer::new(&model, 8, 8, full, false).unwrap();
+            (r.rgb().to_vec(), r.mesh_counts(), again.mesh_counts())
+        };
+        let (full, full_counts, _) = frame(MeshDetail::Full);
+        assert_eq!(full_counts.full, 3200);
+        assert_eq!(full_counts.drawn, 3200);
+        let (coarse, coarse_counts, after) = frame(MeshDetail::Coarse);
+        assert_eq!(coarse_counts.full, 3200);
+        assert!(coarse_counts.drawn <= 320, "{coarse_counts:?}");
+        assert_eq!(after.drawn, 3200, "the simulation's model lost faces");
+        assert!(full != coarse, "the coarse renderer drew the full meshes");
     }
 
     #[test]

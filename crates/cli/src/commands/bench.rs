@@ -2,6 +2,7 @@
 //! `cerebra bench sim`: control steps/s of the physical backend (see `sim_bench.rs`).
 //! `cerebra bench skills`: GT plans of LIBERO under the scripted System 1 (`skills_bench.rs`).
 //! `cerebra bench physical`: the whole physical loop and suite wall times (`physical_bench.rs`).
+//! `cerebra bench render`: frame time and image distance per mesh detail level (`render_bench.rs`).
 
 use std::path::PathBuf;
 
@@ -36,6 +37,9 @@ pub enum Cmd {
     /// The whole physical loop beside raw mj_step, render cost per planner query, and the
     /// suite's wall time in paper and closed-loop mode.
     Physical(super::physical_bench::Args),
+    /// Frame time and image distance from the full-detail render of each mesh detail level,
+    /// over LIBERO's scenes and RoboCerebra's three.
+    Render(super::render_bench::Args),
 }
 
 /// Runs a benchmark.
@@ -44,6 +48,7 @@ pub fn run(global: &Global, cmd: Cmd) -> anyhow::Result<Status> {
         Cmd::Sim(args) => return super::sim_bench::run(args),
         Cmd::Skills(args) => return super::skills_bench::run(args),
         Cmd::Physical(args) => return super::physical_bench::run(global, args),
+        Cmd::Render(args) => return super::render_bench::run(args),
         Cmd::Symbolic {
             tasks,
             seconds,

@@ -148,9 +148,11 @@ pub struct RenderArgs {
     /// Render at most N attempts of the shard.
     #[arg(long)]
     limit: Option<usize>,
-    /// MuJoCo's shadows and multisampling (LIBERO's look; much slower on software GL).
+    #[command(flatten)]
+    look: super::scene::LookArgs,
+    /// Threads rendering at once (default: every core).
     #[arg(long)]
-    libero_quality: bool,
+    workers: Option<usize>,
     /// Print the summary as JSON.
     #[arg(long)]
     json: bool,
@@ -169,7 +171,10 @@ pub fn render(global: &Global, a: RenderArgs) -> anyhow::Result<Status> {
         size: a.size,
         failed: a.failed,
         limit: a.limit,
-        libero_quality: a.libero_quality,
+        settings: a.look.settings(),
+        workers: a
+            .workers
+            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),
         quiet: global.no_progress || a.json,
     };
     let sum = render::render(&cfg)?;
@@ -192,7 +197,7 @@ pub fn render(global: &Global, a: RenderArgs) -> anyhow::Result<Status> {
         print_json(&report)?;
     } else {
         print_stdout(&format!(
-            "shard {}/{}: {} attempts, {} skipped, {} rendered: {} frames × {} cameras at {}², {:.2} frames/s wall ({:.2} camera images/s rendering, {:.0} s encoding)\n",
+            "shard {}/{}: {} attempts, {} skipped, {} rendered: {} frames × {} cameras at {}², mesh detail {}, {} workers: {:.2} frames/s wall ({:.2} camera images/s per worker rendering, {:.0} s encoding)\n",
             shard.index,
             shard.count,
             sum.shard_attempts,
@@ -201,6 +206,8 @@ pub fn render(global: &Global, a: RenderArgs) -> anyhow::Result<Status> {
             sum.frames,
             render::CAMERAS.len(),
             sum.size,
+            sum.mesh_detail,
+            sum.workers,
             sum.frames_per_s(),
             sum.images_per_s(),
             sum.encode_s

@@ -9,6 +9,7 @@ pub mod eval;
 pub mod r#gen;
 pub mod merge;
 pub mod physical_bench;
+pub mod render_bench;
 pub mod scene;
 pub mod sim_bench;
 pub mod skills_bench;

@@ -6,7 +6,7 @@ use anyhow::{Context, bail};
 use cerebra_assets::Install;
 use cerebra_env::{CompiledTask, init_row};
 use cerebra_scene::AssetPaths;
-use cerebra_sim::{ObjKind, RenderSettings, Renderer, Sim};
+use cerebra_sim::{MeshDetail, ObjKind, RenderSettings, Renderer, Sim};
 
 use crate::output::{Global, OutputFormat, Status, print_json, print_stdout};
 
@@ -52,9 +52,8 @@ pub enum Cmd {
         /// Image width and height in pixels.
         #[arg(long, default_value_t = 256)]
         size: usize,
-        /// Render as LIBERO does (shadows, 4× multisampling) instead of the fast setting.
-        #[arg(long)]
-        libero_quality: bool,
+        #[command(flatten)]
+        look: LookArgs,
         /// Output PNG.
         #[arg(short, long)]
         output: PathBuf,
@@ -168,19 +167,14 @@ pub fn run(_global: &Global, cmd: Cmd) -> anyhow::Result<Status> {
             state: s,
             camera,
             size,
-            libero_quality,
+            look,
             output,
             depth,
         } => {
             let task = load(&bddl)?;
             let mut sim = state(&task, &bddl, &s)?;
             let cam = sim.model().require(ObjKind::Camera, &camera)?;
-            let settings = if libero_quality {
-                RenderSettings::libero()
-            } else {
-                RenderSettings::fast()
-            };
-            let mut r = Renderer::new(sim.model(), size, size, settings, depth)?;
+            let mut r = Renderer::new(sim.model(), size, size, look.settings(), depth)?;
             let markers = cerebra_env::visual_markers(&task, &sim);
             r.render_with_markers(&mut sim, cam, &markers)?;
             r.save_png(&output)?;
@@ -204,4 +198,40 @@ pub fn run(_global: &Global, cmd: Cmd) -> anyhow::Result<Status> {
             Ok(Status::Success)
         }
     }
+}
+
+/// How images are rendered: the fast settings at a mesh detail level, or LIBERO's look.
+#[derive(Debug, Clone, clap::Args)]
+pub struct LookArgs {
+    /// Render as LIBERO does: shadows, 4× multisampling and the meshes at full detail (much
+    /// slower on software GL).
+    #[arg(long)]
+    pub libero_quality: bool,
+    /// Mesh detail: full (the assets' meshes), fine, balanced or coarse; physics never changes
+    /// with it (default: the fast settings' level, full with --libero-quality; see
+    /// `cerebra bench render`).
+    #[arg(long, value_parser = parse_detail)]
+    pub mesh_detail: Option<MeshDetail>,
+}
+
+impl LookArgs {
+    /// The render settings asked for.
+    pub fn settings(&self) -> RenderSettings {
+        let base = if self.libero_quality {
+            RenderSettings::libero()
+        } else {
+            RenderSettings::fast()
+        };
+        match self.mesh_detail {
+            Some(d) => base.with_detail(d),
+            None => base,
+        }
+    }
+}
+
+fn parse_detail(s: &str) -> Result<MeshDetail, String> {
+    MeshDetail::parse(s).ok_or_else(|| {
+        let names: Vec<&str> = MeshDetail::ALL.iter().map(|d| d.name()).collect();
+        format!("unknown mesh detail '{s}' (one of {})", names.join(", "))
+    })
 }
