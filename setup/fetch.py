@@ -85,6 +85,8 @@ def unpack(pkg, wheel, root):
                 os.makedirs(os.path.dirname(out), exist_ok=True)
                 with z.open(m) as fi, open(out + ".part", "wb") as fo:
                     shutil.copyfileobj(fi, fo)
+                if (z.getinfo(m).external_attr >> 16) & 0o111:
+                    os.chmod(out + ".part", 0o755)  # a program (the bundled ffmpeg)
                 os.replace(out + ".part", out)
     for link in pkg.get("symlinks", []):
         p = os.path.join(root, link["path"])

@@ -350,25 +350,28 @@ mod tests {
         for _ in 0..2 {
             r.frame(frame(), "place(a)");
         }
-        match r.finish() {
-            Ok(files) => {
-                let names: Vec<String> = files
-                    .iter()
-                    .filter_map(|f| f.file_name().map(|n| n.to_string_lossy().into_owned()))
-                    .collect();
-                assert_eq!(
-                    names,
-                    [
-                        "trial0.jsonl",
-                        "trial0.mp4",
-                        "trial0.seg01.mp4",
-                        "trial0.seg02.mp4"
-                    ]
-                );
-            }
-            // Machines without the ffmpeg program write no videos and say so.
-            Err(e) => assert!(e.contains("ffmpeg"), "{e}"),
-        }
+        // Setup installs ffmpeg, so every machine the tests run on writes the videos.
+        let files = r
+            .finish()
+            .expect("videos (setup installs ffmpeg into the cache)");
+        let names: Vec<String> = files
+            .iter()
+            .filter_map(|f| f.file_name().map(|n| n.to_string_lossy().into_owned()))
+            .collect();
+        assert_eq!(
+            names,
+            [
+                "trial0.jsonl",
+                "trial0.mp4",
+                "trial0.seg01.mp4",
+                "trial0.seg02.mp4"
+            ]
+        );
+        let seg = files
+            .iter()
+            .find(|f| f.ends_with("trial0.seg01.mp4"))
+            .unwrap();
+        assert_eq!(crate::video::video_size(seg), Some((16, 16)));
     }
 
     #[test]

@@ -1,8 +1,45 @@
-//! mp4 output through the `ffmpeg` program (Debian's `ffmpeg` package), fed raw RGB frames.
+//! mp4 output through the `ffmpeg` program, fed raw RGB frames. Setup installs a static ffmpeg
+//! (with libx264) into the cache; [`ffmpeg`] finds it.
 
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
+use std::sync::OnceLock;
+
+/// Where setup puts ffmpeg, relative to the cache root (`setup/lock.json`).
+const CACHED_FFMPEG: &str = "ffmpeg-7.0.2/bin/ffmpeg";
+
+/// The ffmpeg program every video goes through: `$CEREBRA_FFMPEG` if set, else the one setup
+/// installed in the cache, else `ffmpeg` on the `PATH`.
+pub fn ffmpeg() -> &'static Path {
+    static PROGRAM: OnceLock<PathBuf> = OnceLock::new();
+    PROGRAM.get_or_init(|| {
+        if let Some(p) = std::env::var_os("CEREBRA_FFMPEG").filter(|p| !p.is_empty()) {
+            return PathBuf::from(p);
+        }
+        cerebra_assets::Install::discover()
+            .ok()
+            .map(|i| i.root().join(CACHED_FFMPEG))
+            .filter(|p| p.is_file())
+            .unwrap_or_else(|| PathBuf::from("ffmpeg"))
+    })
+}
+
+/// Width and height of the first video stream of `path`, read from ffmpeg's description of it.
+pub fn video_size(path: &Path) -> Option<(usize, usize)> {
+    let o = Command::new(ffmpeg())
+        .args(["-hide_banner", "-i"])
+        .arg(path)
+        .output()
+        .ok()?;
+    let text = String::from_utf8_lossy(&o.stderr);
+    let line = text.lines().find(|l| l.contains("Video:"))?;
+    line.split(|c: char| c == ',' || c.is_whitespace())
+        .find_map(|w| {
+            let (a, b) = w.split_once('x')?;
+            Some((a.parse().ok()?, b.parse().ok()?))
+        })
+}
 
 /// Writes `frames` (`(width, height, rgb top row first)`, all the same size) as an H.264 mp4 at
 /// `fps`.
@@ -37,7 +74,7 @@ impl Mp4Writer {
     /// # Errors
     /// A message when `ffmpeg` cannot be started.
     pub fn start(path: &Path, w: usize, h: usize, fps: u32) -> Result<Mp4Writer, String> {
-        let child = Command::new("ffmpeg")
+        let child = Command::new(ffmpeg())
             .args([
                 "-y",
                 "-loglevel",
@@ -63,7 +100,10 @@ impl Mp4Writer {
             .stdin(Stdio::piped())
             .spawn()
             .map_err(|e| {
-                format!("could not start ffmpeg ({e}); install the 'ffmpeg' package for videos")
+                format!(
+                    "could not start {} ({e}); run setup/setup.sh (it installs ffmpeg into the cache), or set CEREBRA_FFMPEG",
+                    ffmpeg().display()
+                )
             })?;
         Ok(Mp4Writer {
             child,

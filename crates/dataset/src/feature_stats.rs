@@ -160,7 +160,7 @@ pub fn image_stats(rgb: &[u8], frames: usize) -> Stats {
 /// [`DatasetError`] naming the video when ffmpeg cannot decode it.
 pub fn video_stats(path: &Path, side: usize, frames: usize) -> Result<Stats, DatasetError> {
     let every = frames.div_ceil(IMAGE_SAMPLES).max(1);
-    let o = std::process::Command::new("ffmpeg")
+    let o = std::process::Command::new(cerebra_bench::video::ffmpeg())
         .args(["-loglevel", "error", "-i"])
         .arg(path)
         .args([

@@ -239,7 +239,7 @@ fn concat_videos(inputs: &[PathBuf], out: &Path) -> Result<(), DatasetError> {
         .collect();
     std::fs::write(&list, text).map_err(|e| err(&list, e))?;
     let tmp = out.with_extension("part.mp4");
-    let st = std::process::Command::new("ffmpeg")
+    let st = std::process::Command::new(cerebra_bench::video::ffmpeg())
         .args([
             "-y",
             "-loglevel",
@@ -661,21 +661,7 @@ pub fn write(
 }
 
 fn video_side(path: &Path) -> Option<usize> {
-    let o = std::process::Command::new("ffprobe")
-        .args([
-            "-v",
-            "error",
-            "-select_streams",
-            "v:0",
-            "-show_entries",
-            "stream=width",
-            "-of",
-            "csv=p=0",
-        ])
-        .arg(path)
-        .output()
-        .ok()?;
-    String::from_utf8_lossy(&o.stdout).trim().parse().ok()
+    cerebra_bench::video::video_size(path).map(|(w, _)| w)
 }
 
 /// One episode read back from the data file.
