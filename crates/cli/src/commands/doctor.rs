@@ -1,4 +1,5 @@
-//! `cerebra doctor`: what is installed where, versions, and whether an offscreen frame renders.
+//! `cerebra doctor`: what is installed where, versions, whether an offscreen frame renders, and
+//! which ffmpeg writes the videos.
 
 use serde::Serialize;
 
@@ -28,7 +29,15 @@ struct Report {
     packages: Option<Manifest>,
     mujoco: Mujoco,
     render: Render,
+    video: Video,
     ok: bool,
+}
+
+#[derive(Debug, Serialize)]
+struct Video {
+    ok: bool,
+    program: String,
+    version: Option<String>,
 }
 
 #[derive(Debug, Serialize)]
@@ -47,6 +56,8 @@ struct Render {
     gl_driver: Option<String>,
     elapsed_ms: Option<f64>,
     error: Option<String>,
+    /// The mesh detail level the fast settings draw at.
+    mesh_detail: &'static str,
 }
 
 /// Runs the doctor: exit 0 when everything works, 1 when something is missing or broken.
@@ -84,6 +95,7 @@ fn gather(size: usize) -> Report {
             gl_driver: r.gl_renderer,
             elapsed_ms: Some(r.elapsed_ms),
             error: (r.mean_pixel <= 0.0).then(|| "the frame is all black".to_owned()),
+            mesh_detail: cerebra_sim::MeshDetail::default().name(),
         },
         Err(e) => Render {
             ok: false,
@@ -93,11 +105,30 @@ fn gather(size: usize) -> Report {
             gl_driver: None,
             elapsed_ms: None,
             error: Some(e.to_string()),
+            mesh_detail: cerebra_sim::MeshDetail::default().name(),
         },
+    };
+    let program = cerebra_bench::video::ffmpeg();
+    let version = std::process::Command::new(program)
+        .arg("-version")
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .and_then(|o| {
+            // "ffmpeg version 7.0.2-static https://… Copyright …": the first three words.
+            let text = String::from_utf8_lossy(&o.stdout);
+            let words: Vec<&str> = text.split_whitespace().take(3).collect();
+            (!words.is_empty()).then(|| words.join(" "))
+        });
+    let video = Video {
+        ok: version.is_some(),
+        program: program.display().to_string(),
+        version,
     };
     let ok = installation.as_ref().is_some_and(CheckReport::is_complete)
         && mujoco.version == mujoco.expected
-        && render.ok;
+        && render.ok
+        && video.ok;
     Report {
         schema: "cerebra.doctor/1",
         cerebra_version: env!("CARGO_PKG_VERSION"),
@@ -107,6 +138,7 @@ fn gather(size: usize) -> Report {
         packages,
         mujoco,
         render,
+        video,
         ok,
     }
 }
@@ -160,15 +192,23 @@ fn render_text(r: &Report) -> String {
     let rd = &r.render;
     match &rd.error {
         None => out.push_str(&format!(
-            "ok   render       offscreen {}x{} frame in {:.0} ms, mean pixel {:.1}, GL driver {}\n",
+            "ok   render       offscreen {}x{} frame in {:.0} ms, mean pixel {:.1}, GL driver {}, meshes at {} detail\n",
             rd.width.unwrap_or(0),
             rd.height.unwrap_or(0),
             rd.elapsed_ms.unwrap_or(0.0),
             rd.mean_pixel.unwrap_or(0.0),
-            rd.gl_driver.as_deref().unwrap_or("unknown")
+            rd.gl_driver.as_deref().unwrap_or("unknown"),
+            rd.mesh_detail
         )),
         Some(e) => out.push_str(&format!(
             "FAIL render       {e}\n     hint: offscreen rendering needs EGL with Mesa (Debian: apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri)\n"
+        )),
+    }
+    match &r.video.version {
+        Some(v) => out.push_str(&format!("ok   video        {} ({v})\n", r.video.program)),
+        None => out.push_str(&format!(
+            "FAIL video       {} does not run\n     hint: setup/setup.sh installs ffmpeg into the cache; CEREBRA_FFMPEG names another\n",
+            r.video.program
         )),
     }
     out.push_str(if r.ok {
