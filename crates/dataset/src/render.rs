@@ -156,7 +156,7 @@ pub fn render(cfg: &RenderConfig) -> Result<RenderSummary, DatasetError> {
         shard_attempts: all.len(),
         size: cfg.size,
         mesh_detail: cfg.settings.detail.name().to_string(),
-        libero_look: cfg.settings.shadow_size > 0 || cfg.settings.offscreen_samples > 0,
+        libero_look: cfg.settings.has_libero_effects(),
         ..RenderSummary::default()
     };
     let todo: Vec<&(PathBuf, Trajectory)> = all

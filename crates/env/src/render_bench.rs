@@ -76,7 +76,7 @@ pub fn measure(
     let mut out = Vec::new();
     for detail in order {
         let settings = RenderSettings::fast().with_detail(detail);
-        let (mut sim, _) = task.reset_with_controller(0, Some(row))?;
+        let mut sim = task.reset(0, Some(row))?;
         let mut renderer = Renderer::new(sim.model(), size, size, settings, false)?;
         let (mut frames, mut seconds, mut renders) = (Vec::new(), 0.0, 0usize);
         for state in &states {

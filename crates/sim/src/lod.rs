@@ -101,13 +101,13 @@ const MIN_FACES: usize = 64;
 /// bench render`: at a thirtieth of it the kitchen backdrop's shading drifts visibly); a texture
 /// coordinate off by 1 % of the image counts as 1 mm.
 const NORMAL_WEIGHT: f32 = 0.3;
+const TEXCOORD_WEIGHT: f32 = 0.1;
 
 /// The side of the cells in which one vertex stays where it is (metres); see [`grid_locks`].
 /// 1.5 cm was chosen with `cerebra bench render`: at 5 cm a living room's table top is lit
 /// visibly differently (mean absolute difference 1.3 at the finest level), at 1 cm little more is
 /// gained.
 const LOCK_CELL: f32 = 0.015;
-const TEXCOORD_WEIGHT: f32 = 0.1;
 
 /// One simplified face: the (vertex, normal, texcoord) index triples of its three corners,
 /// relative to the mesh's own arrays.
@@ -128,19 +128,21 @@ pub(crate) fn reduce(model: &mut MjModel, detail: MeshDetail) -> MeshCounts {
         if !is_drawn {
             continue;
         }
-        let faces = mesh_faces(model, mesh);
-        counts.full += faces.len();
-        let simplified = match detail.tolerance() {
-            Some(tol) if faces.len() >= MIN_FACES => simplified(model, mesh, &faces, detail, tol),
-            _ => None,
-        };
-        match simplified {
-            Some(s) if s.len() < faces.len() => {
-                write_faces(model, mesh, &s);
-                counts.drawn += s.len();
+        let count = face_count(model, mesh);
+        counts.full += count;
+        counts.drawn += match detail.tolerance() {
+            Some(tol) if count >= MIN_FACES => {
+                let faces = mesh_faces(model, mesh);
+                match simplified(model, mesh, &faces, detail, tol) {
+                    Some(s) if s.len() < count => {
+                        write_faces(model, mesh, &s);
+                        s.len()
+                    }
+                    _ => count,
+                }
             }
-            _ => counts.drawn += faces.len(),
-        }
+            _ => count,
+        };
     }
     counts
 }
@@ -165,6 +167,13 @@ fn drawn_meshes(model: &MjModel) -> Vec<bool> {
         }
     }
     drawn
+}
+
+/// How many faces `mesh` has.
+fn face_count(model: &MjModel, mesh: usize) -> usize {
+    // SAFETY: mesh_facenum holds nmesh entries; `mesh` comes from drawn_meshes, below nmesh.
+    let n = unsafe { *model.ffi().mesh_facenum.add(mesh) };
+    n.max(0) as usize
 }
 
 /// The faces of `mesh`, as (vertex, normal, texcoord) triples relative to its own arrays

@@ -39,6 +39,10 @@ impl RenderSettings {
             detail: MeshDetail::Full,
         }
     }
+    /// Whether MuJoCo's shadows or multisampling are on (LIBERO's look).
+    pub fn has_libero_effects(&self) -> bool {
+        self.shadow_size > 0 || self.offscreen_samples > 0
+    }
     /// The same settings with the meshes at `detail`.
     pub fn with_detail(self, detail: MeshDetail) -> RenderSettings {
         RenderSettings { detail, ..self }

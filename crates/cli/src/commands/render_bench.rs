@@ -37,19 +37,20 @@ pub struct Args {
     output_format: OutputFormat,
 }
 
+/// The BDDL files of `dir`, sorted.
+fn bddl_files(dir: &std::path::Path) -> anyhow::Result<Vec<PathBuf>> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .with_context(|| format!("could not read {}", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "bddl"))
+        .collect();
+    v.sort();
+    Ok(v)
+}
+
 /// The default scenes: every LIBERO scene once, and RoboCerebra's three.
 fn default_tasks(install: &Install) -> anyhow::Result<Vec<PathBuf>> {
     let dir = install.bddl_dir();
-    let sorted = |suite: &str| -> anyhow::Result<Vec<PathBuf>> {
-        let d = dir.join(suite);
-        let mut v: Vec<PathBuf> = std::fs::read_dir(&d)
-            .with_context(|| format!("could not read {}", d.display()))?
-            .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|p| p.extension().is_some_and(|x| x == "bddl"))
-            .collect();
-        v.sort();
-        Ok(v)
-    };
     let mut tasks = Vec::new();
     for suite in [
         "libero_spatial",
@@ -57,11 +58,11 @@ fn default_tasks(install: &Install) -> anyhow::Result<Vec<PathBuf>> {
         "libero_goal",
         "libero_10",
     ] {
-        tasks.extend(sorted(suite)?.into_iter().take(1));
+        tasks.extend(bddl_files(&dir.join(suite))?.into_iter().take(1));
     }
     // libero_90's files are named <SCENE>_<task>; one per scene.
     let mut seen = std::collections::BTreeSet::new();
-    for p in sorted("libero_90")? {
+    for p in bddl_files(&dir.join("libero_90"))? {
         let stem = p.file_stem().and_then(|s| s.to_str()).unwrap_or("");
         let scene = stem
             .split('_')
@@ -76,12 +77,7 @@ fn default_tasks(install: &Install) -> anyhow::Result<Vec<PathBuf>> {
         }
     }
     if let Some(rc) = installed("tools/reference/rc_bddl") {
-        let mut v: Vec<PathBuf> = std::fs::read_dir(&rc)?
-            .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|p| p.extension().is_some_and(|x| x == "bddl"))
-            .collect();
-        v.sort();
-        tasks.extend(v);
+        tasks.extend(bddl_files(&rc)?);
     }
     Ok(tasks)
 }
